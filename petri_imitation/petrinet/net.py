@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import copy as _copy
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any, SupportsIndex, TypeVar, cast
+from typing import Any, NoReturn, SupportsIndex, TypeVar, cast
 
 import numpy as np
 
@@ -81,6 +81,13 @@ def _check_id(node_id: object, kind: str) -> str:
     return node_id
 
 
+def _count(value: object, what: Callable[[], str], minimum: int) -> int:
+    """``value`` checked as a count of at least ``minimum``; ``what()`` names it in the error (built only then)."""
+    if type(value) is int and minimum <= value <= MAX_COUNT:  # the common case, without building the name
+        return value
+    return _check_count(value, what(), minimum)
+
+
 def _check_count(value: object, what: str, minimum: int) -> int:
     if isinstance(value, bool):
         raise NetStructureError(f"{what} must be an integer, got {value!r}")
@@ -135,16 +142,17 @@ class PetriNet:
         """Add a place with ``tokens`` initial tokens; returns it."""
         _check_id(id, "place")
         self._refuse_duplicate(id)
-        tokens = _check_count(tokens, f"initial tokens of place {id!r}", 0)
+        tokens = _count(tokens, lambda: f"initial tokens of place {id!r}", 0)
         if capacity is not None:
             capacity = _check_count(capacity, f"capacity of place {id!r}", 0)
             if tokens > capacity:
                 raise NetStructureError(
                     f"place {id!r} holds {tokens} tokens over its capacity {capacity}"
                 )
-        place = Place(id, name, tokens, capacity, dict(meta or {}))
+        place = Place(id, name, tokens, capacity, dict(meta) if meta else {})
         self._places[id] = place
-        self._changed()
+        if self._cache:
+            self._cache.clear()
         return place
 
     def add_transition(
@@ -153,9 +161,10 @@ class PetriNet:
         """Add a transition; returns it."""
         _check_id(id, "transition")
         self._refuse_duplicate(id)
-        transition = Transition(id, name, dict(meta or {}))
+        transition = Transition(id, name, dict(meta) if meta else {})
         self._transitions[id] = transition
-        self._changed()
+        if self._cache:
+            self._cache.clear()
         return transition
 
     def add_arc(
@@ -167,26 +176,38 @@ class PetriNet:
         id: str | None = None,
         meta: Mapping[str, Any] | None = None,
     ) -> Arc:
-        """Add an arc place->transition or transition->place of ``weight`` >= 1."""
-        src_place, tgt_place = self._kind_of(source), self._kind_of(target)
-        if src_place == tgt_place:
-            kind = "place" if src_place else "transition"
-            raise InvalidArcError(
-                f"arc {source!r} -> {target!r} joins two {kind}s; arcs join a place and a transition"
-            )
-        weight = _check_count(weight, f"weight of arc {source!r} -> {target!r}", 1)
-        if (source, target) in self._arcs:
+        """Add an arc place->transition or transition->place of ``weight`` >= 1.
+
+        Constant time: the arc and its id are looked up in dicts, never by a scan of the arcs.
+        """
+        places = self._places
+        if source in places:
+            wrong = target in places or target not in self._transitions
+        else:
+            wrong = source not in self._transitions or target not in places
+        if wrong:
+            self._refuse_arc(source, target)
+        weight = _count(weight, lambda: f"weight of arc {source!r} -> {target!r}", 1)
+        key = (source, target)
+        if key in self._arcs:
             raise DuplicateIdError(f"{source} -> {target}", "arc")
         if id is not None:
             _check_id(id, "arc")
             if id in self._arc_ids():
                 raise DuplicateIdError(id, "arc")
-        arc = Arc(source, target, weight, id, dict(meta or {}))
-        self._arcs[(source, target)] = arc
+        arc = Arc(source, target, weight, id, dict(meta) if meta else {})
+        self._arcs[key] = arc
         if id is not None:
             self._arc_ids().add(id)
-        self._changed()
+        if self._cache:
+            self._cache.clear()
         return arc
+
+    def _refuse_arc(self, source: str, target: str) -> NoReturn:
+        """The error for an arc whose ends are unknown (UnknownNodeError) or of one kind (InvalidArcError)."""
+        kind = "place" if self._kind_of(source) else "transition"
+        self._kind_of(target)
+        raise InvalidArcError(f"arc {source!r} -> {target!r} joins two {kind}s; arcs join a place and a transition")
 
     def _arc_ids(self) -> set[str]:
         """The ids of the arcs that have one (built once, kept up to date by ``add_arc``)."""

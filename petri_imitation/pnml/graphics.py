@@ -79,19 +79,18 @@ def _check_attr(element: str, name: str, value: str) -> None:
 
 
 def _pair(el: etree._Element, positive: bool) -> tuple[float, float]:
-    if set(el.attrib) != {"x", "y"}:
+    keys = el.keys()
+    if len(keys) != 2 or "x" not in keys or "y" not in keys:
         raise GraphicsError(f"<{etree.QName(el).localname}> needs exactly the attributes x and y")
-    values = []
-    for key in ("x", "y"):
-        text = el.get(key, "")  # present: the attribute set is exactly {x, y}
+    x, y = el.get("x", ""), el.get("y", "")  # present: the attribute set is exactly {x, y}
+    for key, text in (("x", x), ("y", y)):
         ok = _is_positive_decimal(text) if positive else bool(_DECIMAL.match(text.strip()))
         if not ok:
             kind = "positive decimal (max 999.9, 1 decimal)" if positive else "decimal"
             raise GraphicsError(f"<{etree.QName(el).localname} {key}={text!r}> is not a {kind}")
-        values.append(float(text))
     if len(el):
         raise GraphicsError(f"<{etree.QName(el).localname}> has child elements")
-    return values[0], values[1]
+    return float(x), float(y)
 
 
 def parse_graphics(el: etree._Element, kind: str) -> dict[str, Any]:
@@ -109,9 +108,10 @@ def parse_graphics(el: etree._Element, kind: str) -> dict[str, Any]:
     for child in el:
         if not isinstance(child.tag, str):
             continue  # comments and processing instructions
-        if (child.tail or "").strip():
+        tail = child.tail
+        if tail and not tail.isspace():
             raise GraphicsError("<graphics> holds text")
-        name = etree.QName(child).localname
+        name = child.tag.rpartition("}")[2]
         if name not in _ALLOWED[kind]:
             raise GraphicsError(f"<{name}> is not allowed in the graphics of a {kind}")
         if name == "position" and kind == "edge":

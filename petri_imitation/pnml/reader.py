@@ -15,7 +15,7 @@ import copy
 import gc
 import os
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import IO, Any
 
@@ -52,6 +52,7 @@ _SINGLE_LABELS = {"name", "initialMarking", "inscription", "capacity"}
 _TOOL_DATA = {"transition": dialects.PIPE_TRANSITION_DATA, "arc": (*dialects.PIPE_ARC_DATA, "type", "arctype")}
 
 _NODE_TAGS = ("place", "transition", "referencePlace", "referenceTransition")
+_REAL = ("place", "transition")
 _INT = re.compile(r"^[+-]?[0-9]+$")
 
 
@@ -59,7 +60,7 @@ _INT = re.compile(r"^[+-]?[0-9]+$")
 _DEFAULT_PAGE = {"id": "page", "parent": None}
 
 
-@dataclass
+@dataclass(slots=True)
 class _Item:
     """One node, reference node or arc as read, before the net is built."""
 
@@ -95,7 +96,9 @@ class _Reader:
             kind = "another namespace" if self.ns else "no namespace"
             self.report.add(kind, f"document uses {which}, not {PNML_NS!r}; read anyway")
         self.root = root
-        self.seen_ids: dict[str, int | None] = {}
+        self.text_tag = f"{self.prefix}text"
+        self.names: dict[object, str | None] = {}  # tag -> local name (None for comments), see local()
+        self.seen_ids: dict[str, etree._Element] = {}  # xml id -> the element that declared it
         self.resolved: dict[str, tuple[str, str | None, str]] = {}
         self.report.dialect = self.dialect()
 
@@ -114,8 +117,15 @@ class _Reader:
         return PNMLError(reason, path=self.path, line=line, element_id=element_id)
 
     def local(self, el: etree._Element) -> str | None:
-        """Local name of an element of the document's namespace; None for others (and comments)."""
+        """Local name of an element of the document's namespace; "{foreign}" for others, None for comments."""
         tag = el.tag
+        try:
+            return self.names[tag]
+        except KeyError:
+            name = self.names[tag] = self.local_name(tag)
+            return name
+
+    def local_name(self, tag: object) -> str | None:
         if not isinstance(tag, str):
             return None
         if self.ns:
@@ -123,11 +133,16 @@ class _Reader:
             return tag[len(prefix):] if tag.startswith(prefix) else "{foreign}"
         return "{foreign}" if tag.startswith("{") else tag
 
-    def children(self, el: etree._Element) -> Iterable[tuple[str, etree._Element]]:
+    def children(self, el: etree._Element) -> list[tuple[str, etree._Element]]:
+        """``(local name, child)`` of each child element (comments and processing instructions left out)."""
+        names = self.names
+        out = []
         for child in el:
-            name = self.local(child)
+            tag = child.tag
+            name = names[tag] if tag in names else self.local(child)
             if name is not None:
-                yield name, child
+                out.append((name, child))
+        return out
 
     def verbatim(self, el: etree._Element) -> str:
         """The element as an XML string, the document's namespace removed (see docs/pnml.md)."""
@@ -145,11 +160,12 @@ class _Reader:
         xml_id = el.get("id")
         if xml_id is None or not xml_id.strip():
             raise self.error(f"<{what}> without an id", el)
-        if xml_id in self.seen_ids:
-            first = self.seen_ids[xml_id]
+        seen = self.seen_ids
+        if xml_id in seen:
+            first = _line(seen[xml_id])
             at = f" (first at line {first})" if first else ""
             raise self.error(f"duplicate id {xml_id!r}{at}", el)
-        self.seen_ids[xml_id] = _line(el)
+        seen[xml_id] = el
         return xml_id
 
     # ------------------------------------------------------------ document
@@ -393,19 +409,35 @@ class _Reader:
     # ------------------------------------------------------------ nodes and arcs
     def read_item(self, tag: str, el: etree._Element, page: str | None, report: ReadReport) -> _Item:
         xml_id = self.register_id(el, tag)
-        item = _Item(tag, el, xml_id, page, source=el.get("source"), target=el.get("target"))
         what = f"{tag} {xml_id!r}"
         if tag == "arc":
+            item = _Item(tag, el, xml_id, page, source=el.get("source"), target=el.get("target"))
             self.check_arc_kind(el, what)
+        else:
+            item = _Item(tag, el, xml_id, page)
         ours: dict[str, Any] = {}
-        seen: dict[str, int | None] = {}
+        seen: dict[str, etree._Element] = {}
         for name, child in self.children(el):
             if name in _SINGLE_LABELS:
                 self.once(name, child, seen, what)
             if not self.item_child(tag, name, child, item, ours, what):
                 self.unknown(child, item.pnml, what, report)
-        item.id = ours.get("id", xml_id)
-        item.meta = {**ours.get("meta", {}), **item.meta}
+        item.id = xml_id
+        if ours:
+            self.apply_ours(item, ours)
+        if tag in ("referencePlace", "referenceTransition"):
+            ref = el.get("ref")
+            if ref is None:
+                raise self.error(f"{what} has no ref attribute", el)
+            item.pnml["ref"] = ref
+        return item
+
+    @staticmethod
+    def apply_ours(item: _Item, ours: dict[str, Any]) -> None:
+        """What our own toolspecific (and ProM's invisible mark) said about an item: id, meta, capacity."""
+        item.id = ours.get("id", item.xml_id)
+        if "meta" in ours:
+            item.meta = {**ours["meta"], **item.meta}
         if ours.get("invisible"):
             item.meta["invisible"] = True
         if "capacity" in ours:
@@ -413,12 +445,6 @@ class _Reader:
         for label, elements in ours.get("label_unknown", {}).items():
             labels = item.pnml.setdefault("labels", {})
             labels.setdefault(label, {}).setdefault("unknown", []).extend(elements)
-        if tag in ("referencePlace", "referenceTransition"):
-            ref = el.get("ref")
-            if ref is None:
-                raise self.error(f"{what} has no ref attribute", el)
-            item.pnml["ref"] = ref
-        return item
 
     def item_child(self, tag: str, name: str, child: etree._Element, item: _Item, ours: dict[str, Any],
                    what: str) -> bool:
@@ -445,13 +471,13 @@ class _Reader:
             return False
         return True
 
-    def once(self, name: str, child: etree._Element, seen: dict[str, int | None], what: str) -> None:
+    def once(self, name: str, child: etree._Element, seen: dict[str, etree._Element], what: str) -> None:
         """Refuse a second label of a kind PNML allows once (name, initialMarking, inscription)."""
         if name in seen:
-            first = seen[name]
+            first = _line(seen[name])
             raise self.error(f"{what} has a second <{name}>" + (f" (the first at line {first})" if first else "")
                              + f"; an element holds at most one <{name}>", child, element_id=_owner_id(child))
-        seen[name] = _line(child)
+        seen[name] = child
 
     def check_arc_kind(self, el: etree._Element, what: str) -> None:
         """Refuse inhibitor, reset and other arcs that are not P/T arcs, by name."""
@@ -507,7 +533,7 @@ class _Reader:
         if text is None:
             report.add("{n} labels without <text>", f"{what}: <inscription> without <text>; weight 1")
             return 1
-        if dialects.is_class_counts(text):
+        if not text.isdigit() and dialects.is_class_counts(text):
             item.classes = self.class_counts(text, f"{what}: inscription", child)
             return 1
         return self.integer(text, 1, f"{what}: inscription", child)
@@ -527,7 +553,7 @@ class _Reader:
         if info:
             item.pnml.setdefault("labels", {})["initialMarking"] = info
         if text is not None:
-            if dialects.is_class_counts(text):
+            if not text.isdigit() and dialects.is_class_counts(text):
                 item.classes = self.class_counts(text, f"{what}: initialMarking", el)
                 return 0
             return self.integer(text, 0, f"{what}: initialMarking", el)
@@ -552,6 +578,10 @@ class _Reader:
         return total
 
     def integer(self, text: str, minimum: int, what: str, el: etree._Element) -> int:
+        if text.isdigit() and text.isascii():  # the common case: plain digits, no sign, no spaces
+            value = int(text)
+            if value >= minimum:
+                return value
         stripped = text.strip()
         if not _INT.match(stripped):
             raise self.error(f"{what} is not an integer: {stripped!r}", el, element_id=_owner_id(el))
@@ -567,7 +597,12 @@ class _Reader:
         self, el: etree._Element, what: str, report: ReadReport, extra: tuple[str, ...] = ()
     ) -> tuple[str | None, dict[str, Any]]:
         """``(text, info)`` of a label: ``info`` holds graphics, toolspecific, unknown children."""
-        text = None
+        if len(el) == 1:  # the common <label><text>...</text></label>, read without the loop below
+            only = el[0]
+            if only.tag == self.text_tag:
+                plain = only.text or ""
+                return (None if plain == "" and self.local(el) == "name" else plain), {}
+        text: str | None = None
         info: dict[str, Any] = {}
         label = self.local(el)
         for name, child in self.children(el):
@@ -689,7 +724,7 @@ class _Reader:
         for item in ctx.items:
             if item.kind not in ("place", "transition"):
                 continue
-            meta = dict(item.meta)
+            meta = item.meta  # the item is done with: its meta is copied into the net
             pnml = self.node_pnml(item, first_page)
             if pnml:
                 meta["pnml"] = pnml
@@ -797,22 +832,7 @@ class _Reader:
         for item in ctx.items:
             if item.kind != "arc":
                 continue
-            what = f"arc {item.xml_id!r}"
-            src_attr, tgt_attr = item.source, item.target
-            if src_attr is None or tgt_attr is None:
-                raise self.error(f"{what} lacks a {'source' if src_attr is None else 'target'} attribute", item.el)
-            src, src_ref = self.resolve(nodes, src_attr, "", item, f"{what}: source")
-            tgt, tgt_ref = self.resolve(nodes, tgt_attr, "", item, f"{what}: target")
-            if net.is_place(src) == net.is_place(tgt):
-                kind = "places" if net.is_place(src) else "transitions"
-                raise self.error(
-                    f"{what} joins two {kind} ({src!r} -> {tgt!r}); arcs join a place and a transition",
-                    item.el)
-            if src_ref is not None:
-                item.pnml["source_ref"] = src_ref
-            if tgt_ref is not None:
-                item.pnml["target_ref"] = tgt_ref
-            ends = (src, tgt)
+            ends = self.arc_ends(net, nodes, item)
             if ends in merged:
                 first, others, total = merged[ends]
                 others.append(item)
@@ -820,6 +840,30 @@ class _Reader:
             else:
                 merged[ends] = (item, [], item.weight)
         return merged
+
+    def arc_ends(self, net: PetriNet, nodes: dict[str, _Item], item: _Item) -> tuple[str, str]:
+        """``(source, target)`` engine ids of an arc, through reference nodes (recorded in its PNML record)."""
+        src_attr, tgt_attr = item.source, item.target
+        first = nodes.get(src_attr) if src_attr is not None else None
+        second = nodes.get(tgt_attr) if tgt_attr is not None else None
+        if (first is not None and second is not None and first.kind in _REAL and second.kind in _REAL
+                and first.kind != second.kind):  # the common case: a place and a transition, no references
+            return first.id, second.id
+        what = f"arc {item.xml_id!r}"
+        if src_attr is None or tgt_attr is None:
+            raise self.error(f"{what} lacks a {'source' if src_attr is None else 'target'} attribute", item.el)
+        src, src_ref = self.resolve(nodes, src_attr, "", item, f"{what}: source")
+        tgt, tgt_ref = self.resolve(nodes, tgt_attr, "", item, f"{what}: target")
+        if net.is_place(src) == net.is_place(tgt):
+            kind = "places" if net.is_place(src) else "transitions"
+            raise self.error(
+                f"{what} joins two {kind} ({src!r} -> {tgt!r}); arcs join a place and a transition",
+                item.el)
+        if src_ref is not None:
+            item.pnml["source_ref"] = src_ref
+        if tgt_ref is not None:
+            item.pnml["target_ref"] = tgt_ref
+        return src, tgt
 
     def add_arcs(self, net: PetriNet, ctx: _NetContext,
                  merged: dict[tuple[str, str], tuple[_Item, list[_Item], int]], first_page: str | None) -> None:
@@ -830,7 +874,7 @@ class _Reader:
                 ctx.report.add("{n} parallel arcs summed",
                                f"arcs {ids} all join {src!r} -> {tgt!r}; kept as arc {item.xml_id!r} "
                                f"with the summed weight {total}", iso=True)
-            meta = dict(item.meta)
+            meta = item.meta  # the item is done with: its meta is copied into the net
             pnml = self.node_pnml(item, first_page)
             if pnml:
                 meta["pnml"] = pnml
@@ -841,9 +885,12 @@ class _Reader:
 
     @staticmethod
     def node_pnml(item: _Item, first_page: str | None) -> dict[str, Any]:
-        pnml = {k: v for k, v in item.pnml.items() if k != "ref"}
+        """The PNML record kept in a node's or arc's meta: ``item.pnml`` without ``ref``, with a page not the first."""
+        pnml = item.pnml
+        if "ref" in pnml:
+            pnml = {k: v for k, v in pnml.items() if k != "ref"}
         if item.page is not None and item.page != first_page:
-            pnml["page"] = item.page
+            pnml = {**pnml, "page": item.page}
         return pnml
 
 
@@ -912,14 +959,16 @@ def _read(data: bytes, path: str | None, strict: bool = False) -> tuple[list[Pet
         _refuse_xinclude(tree.getroot(), path)
         reader = _Reader(tree.getroot(), path)
         nets = reader.nets()
-    if strict and not reader.report.is_iso:
-        problems = reader.report.non_iso()
+        report = reader.report
+        del reader, tree  # freed now: the collector, once back, need not walk the tree's proxies
+    if strict and not report.is_iso:
+        problems = report.non_iso()
         listing = "; ".join(problems[:3]) + (f"; and {len(problems) - 3} more" if len(problems) > 3 else "")
-        raise PNMLError(f"not ISO/IEC 15909-2 PNML (strict reading): {reader.report.summary()}"
+        raise PNMLError(f"not ISO/IEC 15909-2 PNML (strict reading): {report.summary()}"
                         + (f" ({listing})" if listing else ""), path=path)
     for net in nets:
-        vars(net)["pnml_report"] = reader.report
-    return nets, reader.report
+        vars(net)["pnml_report"] = report
+    return nets, report
 
 
 def _refuse_xinclude(root: etree._Element, path: str | None) -> None:
