@@ -17,15 +17,18 @@ scratch block, so the peak is about ``3 n^2`` float64 (S, R, A; scikit-learn's i
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
+from types import ModuleType
 from typing import Any
 
 import numpy as np
 
+from ._ap_storage import EncodedSimilarity, encode
 from ._validate import as_features, as_square
 from .errors import MotionError, NotFittedError
 from .similarity import negative_squared_euclidean, off_diagonal, resolve_preference
 
-__all__ = ["AffinityPropagation", "APResult", "affinity_propagation", "preference_sweep"]
+__all__ = ["AffinityPropagation", "APResult", "affinity_propagation", "cluster_features", "preference_sweep"]
 
 
 @dataclass
@@ -140,7 +143,7 @@ class _Messages:
         A *= self.damping
         A -= tmp
 
-    def iterate(self) -> np.ndarray:
+    def iterate(self, last: bool = False) -> np.ndarray:
         """One AP iteration (responsibilities, then availabilities); returns its exemplar decisions (n,) bool."""
         n = self.n
         self.colsum.fill(0.0)
@@ -149,6 +152,107 @@ class _Messages:
         for r0 in range(0, n, self.block):
             self._availabilities(r0, min(n, r0 + self.block))
         return np.asarray((np.diag(self.A) + np.diag(self.R)) > 0)
+
+    def release(self) -> np.ndarray:
+        """Drop R and A; return the noisy S (n, n)."""
+        del self.R, self.A, self.tmp
+        return self.S
+
+
+class _KernelMessages:
+    """R and A (both (n, n)) updated by the compiled loops of ``_ap_kernel``, one pass per row.
+
+    One :meth:`_step` does the availabilities of one iteration and the responsibilities of the
+    next (the first call only the responsibilities), so :meth:`iterate` reads and writes each
+    row of R and A once. Bit-identical to :class:`_Messages`.
+    """
+
+    def __init__(self, n: int, damping: float, kernel: ModuleType) -> None:
+        self.kernel, self.damping, self.keep = kernel, damping, 1.0 - damping
+        self.R = np.zeros((n, n))
+        self.A = np.zeros((n, n))
+        self.colsum, self.next_colsum = np.zeros(n), np.zeros(n)
+        self.decisions = np.zeros(n, dtype=bool)
+        self.started = False
+
+    def _step(self, do_a: bool, do_r: bool) -> None:
+        raise NotImplementedError
+
+    def _advance(self, do_a: bool, do_r: bool) -> None:
+        self._step(do_a, do_r)
+        if do_r:
+            self.colsum, self.next_colsum = self.next_colsum, self.colsum
+
+    def iterate(self, last: bool = False) -> np.ndarray:
+        """One AP iteration; returns its exemplar decisions (n,) bool. ``last``: no next responsibilities."""
+        if not self.started:
+            self._advance(False, True)
+            self.started = True
+        self._advance(True, not last)
+        return self.decisions.copy()
+
+
+class _DenseKernelMessages(_KernelMessages):
+    """Compiled updates over a stored noisy S (n, n): peak about ``3 n^2`` float64."""
+
+    def __init__(self, S: np.ndarray, damping: float, kernel: ModuleType) -> None:
+        super().__init__(S.shape[0], damping, kernel)
+        self.S = S
+
+    def _step(self, do_a: bool, do_r: bool) -> None:
+        self.kernel.step_dense(self.S, self.R, self.A, self.colsum, self.next_colsum, self.decisions,
+                               self.damping, self.keep, do_a, do_r)
+
+    def release(self) -> np.ndarray:
+        """Drop R and A; return the noisy S (n, n)."""
+        del self.R, self.A
+        return self.S
+
+
+class _ImplicitKernelMessages(_KernelMessages):
+    """Compiled updates with each row of S rebuilt from the features (``_ap_storage``): peak about
+    ``2.1 n^2`` float64 (R, A, and the int8 ulp differences)."""
+
+    def __init__(self, encoded: EncodedSimilarity, damping: float, kernel: ModuleType) -> None:
+        super().__init__(encoded.X.shape[0], damping, kernel)
+        self.encoded = encoded
+        self.row = np.empty(encoded.X.shape[0])
+
+    def _step(self, do_a: bool, do_r: bool) -> None:
+        self.kernel.step_implicit(*self.encoded.arrays(), self.row, self.R, self.A, self.colsum, self.next_colsum,
+                                  self.decisions, self.damping, self.keep, do_a, do_r)
+
+    def release(self) -> np.ndarray:
+        """Drop R and A; return the noisy S (n, n), rebuilt bit for bit."""
+        del self.R, self.A
+        return self.encoded.decode(self.kernel)
+
+
+_Engine = _Messages | _DenseKernelMessages | _ImplicitKernelMessages
+ENGINES = ("auto", "compiled", "numpy")
+IMPLICIT_MAX_FEATURES = 16
+"""Most features for which S is recomputed per iteration instead of stored (beyond, storing is faster)."""
+
+
+@lru_cache(maxsize=1)
+def _compiled_kernel() -> ModuleType | None:
+    try:
+        from . import _ap_kernel
+    except ImportError:  # numba missing or broken: the numpy updates
+        return None
+    return _ap_kernel
+
+
+def _kernel(engine: str) -> ModuleType | None:
+    """The compiled kernel module for ``engine`` ("auto": when numba imports), or None for numpy."""
+    if engine not in ENGINES:
+        raise MotionError(f"engine must be one of {ENGINES}, got {engine!r}")
+    if engine == "numpy":
+        return None
+    kernel = _compiled_kernel()
+    if kernel is None and engine == "compiled":
+        raise MotionError("engine='compiled' needs numba, which does not import here")
+    return kernel
 
 
 def _assign(S: np.ndarray, exemplars: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -167,26 +271,34 @@ def _assign(S: np.ndarray, exemplars: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return centres, np.searchsorted(centres, labels)
 
 
-def _run(S: np.ndarray, damping: float, max_iter: int, convergence_iter: int, block: int) -> APResult:
-    n = S.shape[0]
-    messages = _Messages(S, damping, block)
+def _run(messages: _Engine, n: int, max_iter: int, convergence_iter: int) -> tuple[APResult, np.ndarray]:
+    """Iterate until the decisions hold ``convergence_iter`` iterations; returns the result and the noisy S."""
     history = np.zeros((n, convergence_iter), dtype=bool)
     converged, iteration = False, 0
     decisions = np.zeros(n, dtype=bool)
     for iteration in range(max_iter):  # noqa: B007 - the count is reported
-        decisions = messages.iterate()
+        decisions = messages.iterate(last=iteration == max_iter - 1)
         history[:, iteration % convergence_iter] = decisions
         if iteration >= convergence_iter:
             held = history.sum(axis=1)
             if np.all((held == convergence_iter) | (held == 0)) and decisions.any():
                 converged = True
                 break
+    S = messages.release()
     del messages
     exemplars = np.flatnonzero(decisions)
     if exemplars.size == 0:
-        return APResult(np.array([], dtype=np.intp), np.full(n, -1, dtype=np.intp), iteration + 1, False)
+        return APResult(np.array([], dtype=np.intp), np.full(n, -1, dtype=np.intp), iteration + 1, False), S
     centres, labels = _assign(S, exemplars)
-    return APResult(centres, labels, iteration + 1, converged)
+    return APResult(centres, labels, iteration + 1, converged), S
+
+
+def _dense_messages(S: np.ndarray, damping: float, block: int, kernel: ModuleType | None) -> _Engine:
+    return _DenseKernelMessages(S, damping, kernel) if kernel is not None else _Messages(S, damping, block)
+
+
+def _default_block(n: int) -> int:
+    return max(1, (1 << 17) // n)
 
 
 def affinity_propagation(
@@ -199,18 +311,23 @@ def affinity_propagation(
     random_state: Any = None,
     copy: bool = True,
     block_rows: int | None = None,
+    engine: str = "auto",
 ) -> APResult:
     """Cluster by affinity propagation over the similarity matrix ``S`` (shape (n, n), larger = more alike).
 
     ``preference``: a number, ``n`` numbers, ``"median"`` (default) or ``"minimum"`` of the
     off-diagonal similarities, or ``"quantile:q"``. ``random_state`` seeds the tie-breaking
     noise (``None`` means 0, so runs repeat). ``copy=False`` lets the run overwrite ``S``.
-    ``block_rows`` sets the rows updated at a time (default: about 1 MB of scratch).
+    ``block_rows`` sets the rows the numpy updates and the noise take at a time (default: about
+    1 MB of scratch). ``engine``: ``"compiled"`` (numba loops, one pass per row), ``"numpy"``
+    (row blocks of numpy operations), ``"auto"`` (compiled when numba imports); all give the
+    same bits. Peak memory: S, R and A, about ``3 n^2`` float64.
     Degenerate inputs: one point is its own cluster; when all similarities and preferences
     are equal, every point is an exemplar if the preference is larger, else one cluster.
     When no exemplar emerges, labels are -1 and ``converged`` is False.
     """
     _check_settings(damping, max_iter, convergence_iter)
+    kernel = _kernel(engine)
     S = as_square(S, "S")
     if copy:
         S = S.copy()
@@ -221,10 +338,57 @@ def affinity_propagation(
     if trivial is not None:
         return trivial
     n = S.shape[0]
-    block = block_rows if block_rows is not None else max(1, (1 << 17) // n)
+    block = int(block_rows) if block_rows is not None else _default_block(n)
     S.reshape(-1)[:: n + 1] = preference
     _add_noise(S, _rng(random_state), block)
-    return _run(S, float(damping), int(max_iter), int(convergence_iter), int(block))
+    messages = _dense_messages(S, float(damping), block, kernel)
+    del S
+    return _run(messages, n, int(max_iter), int(convergence_iter))[0]
+
+
+def cluster_features(
+    X: np.ndarray,
+    *,
+    preference: Any = None,
+    damping: float = 0.5,
+    max_iter: int = 200,
+    convergence_iter: int = 15,
+    random_state: Any = None,
+    engine: str = "auto",
+) -> tuple[APResult, np.ndarray, np.ndarray | float]:
+    """Affinity propagation over the rows of ``X`` (n, d) by negative squared Euclidean distance.
+
+    Returns the result, the noisy S (n, n; preference and noise on it, as scikit-learn's
+    ``affinity_matrix_``) and the preference used. With the compiled engine and ``d <=
+    IMPLICIT_MAX_FEATURES``, S is not kept while the messages run: each row is rebuilt from X
+    and the stored ulp differences (``_ap_storage``), so the peak is about ``2.1 n^2`` float64
+    (R, A, n^2 int8) after a set-up of about ``1.3 n^2`` (S, its codes); else S is kept (about
+    ``3 n^2``). A preference statistic (median, quantile) costs two more ``n^2`` at set-up.
+    """
+    _check_settings(damping, max_iter, convergence_iter)
+    kernel = _kernel(engine)
+    S = negative_squared_euclidean(X)
+    preference_value = resolve_preference(S, preference)
+    trivial = _degenerate(S, preference_value)
+    if trivial is not None:
+        return trivial, S, preference_value
+    n = S.shape[0]
+    S.reshape(-1)[:: n + 1] = preference_value
+    rng, block = _rng(random_state), _default_block(n)
+    encoded = None
+    if kernel is not None and X.shape[1] <= IMPLICIT_MAX_FEATURES:
+        encoded = encode(S, X, rng, block, kernel)  # None: too many exceptions, S holds the noisy matrix
+    else:
+        _add_noise(S, rng, block)
+    messages: _Engine
+    if encoded is not None and kernel is not None:
+        del S
+        messages = _ImplicitKernelMessages(encoded, float(damping), kernel)
+    else:
+        messages = _dense_messages(S, float(damping), block, kernel)
+        del S
+    result, S = _run(messages, n, int(max_iter), int(convergence_iter))
+    return result, S, preference_value
 
 
 def preference_sweep(
@@ -283,19 +447,33 @@ class AffinityPropagation:
 
     def fit(self, X: Any, y: Any = None) -> AffinityPropagation:
         """Cluster ``X`` (features (n, d), or similarities (n, n) when precomputed); returns self."""
-        own = True
         if self.affinity == "euclidean":
             features = as_features(X, "X")
-            S = negative_squared_euclidean(features)
+            result, self.affinity_matrix_, self.preference_ = cluster_features(
+                features,
+                preference=self.preference,
+                damping=self.damping,
+                max_iter=self.max_iter,
+                convergence_iter=self.convergence_iter,
+                random_state=self.random_state,
+            )
+            self.cluster_centers_ = features[result.exemplars].copy()
         elif self.affinity == "precomputed":
-            features = None
-            S = as_square(X, "X (precomputed similarities)")
-            own = not (isinstance(X, np.ndarray) and np.shares_memory(S, X))
+            result = self._fit_precomputed(X)
         else:
             raise MotionError(f"affinity must be 'euclidean' or 'precomputed', got {self.affinity!r}")
+        self.labels_ = result.labels
+        self.cluster_centers_indices_ = result.exemplars
+        self.n_iter_ = result.n_iter
+        self.converged_ = result.converged
+        return self
+
+    def _fit_precomputed(self, X: Any) -> APResult:
+        S = as_square(X, "X (precomputed similarities)")
+        own = not (isinstance(X, np.ndarray) and np.shares_memory(S, X))
         self.affinity_matrix_ = S
         self.preference_ = resolve_preference(S, self.preference)
-        result = affinity_propagation(
+        return affinity_propagation(
             S,
             preference=self.preference_,
             damping=self.damping,
@@ -304,13 +482,6 @@ class AffinityPropagation:
             random_state=self.random_state,
             copy=self.copy and not own,
         )
-        self.labels_ = result.labels
-        self.cluster_centers_indices_ = result.exemplars
-        self.n_iter_ = result.n_iter
-        self.converged_ = result.converged
-        if features is not None:
-            self.cluster_centers_ = features[result.exemplars].copy()
-        return self
 
     @property
     def exemplars_(self) -> np.ndarray:
