@@ -14,7 +14,7 @@ ignored; ``"holding"`` is a fact without arguments), a tuple or list
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -46,7 +46,7 @@ from .formulas import (
     format_fact,
 )
 
-__all__ = ["normalize_fact", "place_facts", "bind", "MarkingEvaluator", "goal_formula"]
+__all__ = ["normalize_fact", "place_facts", "bind", "MarkingEvaluator", "PlaceColumns", "goal_formula"]
 
 _FACT = re.compile(r"\s*([^\s(),]+)\s*(?:\((.*)\))?\s*\Z", re.DOTALL)
 
@@ -230,8 +230,66 @@ _OPS = {
 }
 
 
+class PlaceColumns:
+    """Per-place columns of a marking matrix, extracted on demand and cached.
+
+    A wide matrix (e.g. 3.4 M states x 244 places) is read a column at a time
+    badly (every row is touched for each column), so the columns a formula needs
+    are extracted together, in one pass over blocks of rows.
+
+    Parameters
+    ----------
+    markings : ndarray, shape (k, n_places), integer
+    max_bytes : int
+        Cache budget; the columns used longest ago are dropped past it.
+    """
+
+    #: Rows per block of the extraction pass (a block of a wide net stays in cache).
+    BLOCK = 1 << 15
+
+    def __init__(self, markings: np.ndarray, max_bytes: int = 512 << 20) -> None:
+        self.markings = markings
+        self.k = int(markings.shape[0])
+        self.max_bytes = max_bytes
+        self._cache: dict[int, np.ndarray] = {}
+
+    def fetch(self, places: Iterable[int]) -> None:
+        """Extract the missing columns of ``places`` in one pass (they are then cached)."""
+        missing = sorted({int(p) for p in places} - self._cache.keys())
+        if not missing:
+            return
+        m = self.markings
+        if self.k <= self.BLOCK or len(missing) == 1:
+            block = np.ascontiguousarray(m[:, missing].T)
+        else:
+            block = np.empty((len(missing), self.k), dtype=m.dtype)
+            for lo in range(0, self.k, self.BLOCK):
+                block[:, lo:lo + self.BLOCK] = m[lo:lo + self.BLOCK][:, missing].T
+        for row, p in zip(block, missing, strict=True):
+            self._cache[p] = row
+        self._trim()
+
+    def column(self, p: int) -> np.ndarray:
+        """The tokens of place index ``p`` in every marking, shape (k,), the matrix's dtype."""
+        col = self._cache.pop(p, None)
+        if col is None:
+            self.fetch([p])
+            col = self._cache.pop(p)
+        self._cache[p] = col  # most recently used last
+        return col
+
+    def _trim(self) -> None:
+        size = sum(c.nbytes for c in self._cache.values())
+        while size > self.max_bytes and len(self._cache) > 1:
+            oldest = next(iter(self._cache))
+            size -= self._cache.pop(oldest).nbytes
+
+
 class MarkingEvaluator:
     """Evaluates bound propositional formulas on a block of markings, with caches.
+
+    Atoms are computed on whole place columns (:class:`PlaceColumns`); the
+    enabling column of a transition is computed once, from its preset only.
 
     Parameters
     ----------
@@ -243,29 +301,49 @@ class MarkingEvaluator:
         self.net = net
         self.markings = markings
         self.k = int(markings.shape[0])
+        self.columns = PlaceColumns(markings)
         self._enabled: dict[int, np.ndarray] = {}
         self._cache: dict[Formula, np.ndarray] = {}
         self._dead: np.ndarray | None = None
+        self._presets: list[np.ndarray] | None = None
+
+    def _preset(self, t: int) -> np.ndarray:
+        """Place indices of transition ``t``'s inputs and of its capacity-bounded outputs."""
+        if self._presets is None:
+            inputs = np.asarray(self.net.input_matrix)
+            caps = self.net.finite_capacities
+            change = np.asarray(self.net.incidence_matrix)
+            presets = []
+            for row in range(self.net.n_transitions):
+                used = set(np.flatnonzero(inputs[row]).tolist())
+                if caps is not None:
+                    used |= {i for i in np.flatnonzero(change[row] > 0).tolist() if caps[i] is not None}
+                presets.append(np.array(sorted(used), dtype=np.int64))
+            self._presets = presets
+        return self._presets[t]
 
     def enabled(self, t: int) -> np.ndarray:
         """Bool mask, shape (k,): transition index ``t`` enabled (inputs and strict capacities)."""
         mask = self._enabled.get(t)
         if mask is None:
+            self.columns.fetch(self._preset(t).tolist())
             inputs = self.net.input_matrix[t]
-            cols = np.flatnonzero(inputs)
-            mask = np.all(self.markings[:, cols] >= inputs[cols], axis=1) if cols.size else np.ones(self.k, dtype=bool)
+            mask = np.ones(self.k, dtype=bool)
+            for i in np.flatnonzero(inputs).tolist():
+                mask &= self.columns.column(i) >= inputs[i]
             caps = self.net.finite_capacities
             if caps is not None:
                 change = self.net.incidence_matrix[t]
-                for i in np.flatnonzero(change > 0):
+                for i in np.flatnonzero(change > 0).tolist():
                     if caps[i] is not None:
-                        mask &= self.markings[:, i] + change[i] <= caps[i]
+                        mask &= self.columns.column(i) + change[i] <= caps[i]
             self._enabled[t] = mask
         return mask
 
     def dead(self) -> np.ndarray:
         """Bool mask, shape (k,): no transition enabled."""
         if self._dead is None:
+            self.columns.fetch(p for t in range(self.net.n_transitions) for p in self._preset(t).tolist())
             live = np.zeros(self.k, dtype=bool)
             for t in range(self.net.n_transitions):
                 live |= self.enabled(t)
@@ -273,23 +351,77 @@ class MarkingEvaluator:
         return self._dead
 
     def tokens(self, expr: IntExpr) -> np.ndarray:
-        """Integer vector, shape (k,): the expression's value in each marking."""
+        """Integer vector, shape (k,): the expression's value in each marking (int32 or int64)."""
         if not isinstance(expr, Tokens):
             raise LogicError(f"{expr} names a fact: bind the formula to the net first (bind)")
-        if not expr.places:
-            return np.full(self.k, expr.constant, dtype=np.int64)
-        idx = [self.net.place_index(p) for p in expr.places]
-        if len(idx) == 1:
-            values = self.markings[:, idx[0]].astype(np.int64)
-        else:
-            values = self.markings[:, idx].sum(axis=1, dtype=np.int64)
-        return values + expr.constant if expr.constant else values
+        values = self._sum([self.net.place_index(p) for p in expr.places], expr.constant)
+        return values.astype(self._wide_dtype(len(expr.places), expr.constant), copy=False)
+
+    def _wide_dtype(self, n_terms: int, constant: int) -> type[np.signedinteger]:
+        """int32 when ``n_terms`` columns plus ``constant`` cannot overflow it, else int64."""
+        top = int(np.iinfo(self.markings.dtype).max) if self.markings.dtype.kind in "iu" else 2**62
+        return np.int32 if n_terms * top + abs(constant) < 2**31 else np.int64
+
+    def _sum(self, idx: list[int], constant: int = 0) -> np.ndarray:
+        """Sum of the columns ``idx`` (with repeats) plus ``constant``; one column alone is returned as is."""
+        if not idx:
+            return np.full(self.k, constant, dtype=np.int64)
+        self.columns.fetch(idx)
+        if len(idx) == 1 and not constant:
+            return self.columns.column(idx[0])
+        values = self.columns.column(idx[0]).astype(self._wide_dtype(len(idx), constant))
+        for i in idx[1:]:
+            values += self.columns.column(i)
+        if constant:
+            values += constant
+        return values
+
+    def _compare(self, f: Compare) -> np.ndarray:
+        """``left op right`` with the constants moved right: a column sum against a number when possible."""
+        left, right = f.left, f.right
+        if not (isinstance(left, Tokens) and isinstance(right, Tokens)):
+            raise LogicError(f"{f} names a fact: bind the formula to the net first (bind)")
+        bound = right.constant - left.constant
+        lhs = [self.net.place_index(p) for p in left.places]
+        rhs = [self.net.place_index(p) for p in right.places]
+        op = _OPS[f.op]
+        if not lhs and not rhs:
+            return np.full(self.k, bool(op(0, bound)), dtype=bool)
+        if not rhs:
+            return op(self._sum(lhs), bound)
+        if not lhs:
+            return op(-bound, self._sum(rhs))
+        dtype = self._wide_dtype(len(lhs) + len(rhs), bound)
+        return op(self._sum(lhs).astype(dtype) - self._sum(rhs).astype(dtype), bound)
+
+    def places_of(self, formula: Formula) -> set[int]:
+        """Place indices whose columns ``formula``'s atoms read."""
+        out: set[int] = set()
+        stack = [formula]
+        while stack:
+            node = stack.pop()
+            if isinstance(node, Tokens):
+                out.update(self.net.place_index(p) for p in node.places)
+            elif isinstance(node, Fireable):
+                for name in node.transitions:
+                    out.update(self._preset(self.net.transition_index(name)).tolist())
+            elif isinstance(node, Deadlock):
+                for index in range(self.net.n_transitions):
+                    out.update(self._preset(index).tolist())
+            stack.extend(node.children())
+        return out
+
+    def prefetch(self, formula: Formula) -> None:
+        """Extract in one pass every column ``formula``'s atoms need."""
+        self.columns.fetch(self.places_of(formula))
 
     def __call__(self, formula: Formula) -> np.ndarray:
         """Bool mask, shape (k,), of a bound propositional formula."""
         cached = self._cache.get(formula)
         if cached is not None:
             return cached
+        if self.k > PlaceColumns.BLOCK:
+            self.prefetch(formula)
         result = self._eval(formula)
         self._cache[formula] = result
         return result
@@ -298,7 +430,7 @@ class MarkingEvaluator:
         if isinstance(f, Const):
             return np.full(self.k, f.value, dtype=bool)
         if isinstance(f, Compare):
-            return _OPS[f.op](self.tokens(f.left), self.tokens(f.right))
+            return self._compare(f)
         if isinstance(f, Fireable):
             mask = np.zeros(self.k, dtype=bool)
             for t in dict.fromkeys(f.transitions):

@@ -296,8 +296,7 @@ class Checker:
 
     def _upper_bound(self, original: Formula, bound: UpperBound) -> CheckResult:
         g = self.graph
-        idx = [self.net.place_index(p) for p in bound.places]
-        values = g.markings[:, idx].sum(axis=1, dtype=np.int64)
+        values = self.evaluator.tokens(Tokens(tuple(bound.places)))
         best = int(values.argmax())
         witness = self._path_witness(
             self._path_from_start(best), f"attains {int(values[best])} tokens in {', '.join(bound.places)}",
@@ -324,6 +323,10 @@ class Checker:
                     return CheckResult(original, kind[0] == "EF", True, witness, "on-the-fly",
                                        g.n_states, stop_reason=g.stop_reason)
             return CheckResult(original, None, False, None, method, g.n_states, stop_reason=g.stop_reason)
+        self.evaluator.prefetch(bound)  # every column the atoms read, in one pass
+        kind = _reachability_kind(bound)
+        if kind is not None:  # EF p / AG p at the start: one scan of p over the reachable states
+            return self._reachability_on_graph(original, kind[0], kind[1])
         if isinstance(bound, (All, Exists)) and _ctl_of(bound) is None:
             # LTL at the top: only the start state matters; build the product from it
             universal = isinstance(bound, All)
@@ -340,6 +343,16 @@ class Checker:
         verdict = bool(sat[0])
         witness = self.explain(bound, 0, verdict)
         return CheckResult(original, verdict, True, witness, method, g.n_states)
+
+    def _reachability_on_graph(self, original: Formula, kind: str, prop: Formula) -> CheckResult:
+        """``EF prop`` or ``AG prop`` in the start state of a complete graph: a scan of the labels."""
+        target = prop if kind == "EF" else Not(prop)
+        hits = np.flatnonzero(self.sat(target))
+        if not hits.size:
+            return CheckResult(original, kind == "AG", True, None, "ctl", self.graph.n_states)
+        state = int(hits[0])  # states are numbered by BFS level: the first is nearest the start
+        witness = self._path_witness(self._path_from_start(state), f"reaches a marking where {target} holds")
+        return CheckResult(original, kind == "EF", True, witness, "ctl", self.graph.n_states)
 
     # ------------------------------------------------------------------ labelling
     def sat(self, formula: Formula) -> np.ndarray:
@@ -445,7 +458,6 @@ class Checker:
         seen = np.zeros(n, dtype=bool)
         seen[start] = True
         frontier = np.array([start], dtype=np.int64)
-        edge_ids = np.arange(v.edge_target.size, dtype=np.int64)
         hit = None
         while frontier.size:
             at = frontier[target[frontier]]
@@ -454,7 +466,7 @@ class Checker:
                 break
             if allowed is not None:
                 frontier = frontier[allowed[frontier]]
-            eids = ctl.gather_rows(v.indptr, edge_ids, frontier)
+            eids = ctl.row_positions(v.indptr, frontier)
             if eids.size == 0:
                 break
             tg = v.edge_target[eids]

@@ -26,7 +26,9 @@ import numpy as np
 
 from ..analysis import ReachabilityGraph
 
-__all__ = ["GraphView", "ex", "ax", "eu", "au", "eg", "ef", "af", "ag", "DEADLOCK_SEMANTICS"]
+__all__ = [
+    "GraphView", "gather_rows", "row_positions", "ex", "ax", "eu", "au", "eg", "ef", "af", "ag", "DEADLOCK_SEMANTICS",
+]
 
 DEADLOCK_SEMANTICS = ("mcc", "stutter", "maximal")
 
@@ -55,15 +57,21 @@ class GraphView:
             raise ValueError(f"deadlock must be one of {DEADLOCK_SEMANTICS}, got {deadlock!r}")
         self.graph = graph
         self.n = graph.n_states
+        ids = np.int32 if self.n < 2**31 else np.int64  # state ids: 32 bits halve the memory
         self.indptr = np.asarray(graph.indptr, dtype=np.int64)
-        self.edge_target = np.asarray(graph.edge_target, dtype=np.int64)
-        self.edge_source = np.asarray(graph.edge_source, dtype=np.int64)
+        self.edge_target = np.asarray(graph.edge_target, dtype=ids)
         self.out_degree = np.diff(self.indptr)
+        self.edge_source = np.repeat(np.arange(self.n, dtype=ids), self.out_degree)
         order = np.argsort(self.edge_target, kind="stable")
         self.rsource = self.edge_source[order]
+        del order
+        self.in_degree = np.bincount(self.edge_target, minlength=self.n)
         self.rindptr = np.zeros(self.n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(self.edge_target, minlength=self.n), out=self.rindptr[1:])
+        np.cumsum(self.in_degree, out=self.rindptr[1:])
+        #: a backward step over frontier states with more in-edges than this scans all edges instead
+        self.dense_edges = max(1, self.edge_target.size // 8)
         self.dead = (self.out_degree == 0) & np.asarray(graph.expanded, dtype=bool)
+        self._stamp: np.ndarray | None = None
         self.ctl_stutter = deadlock == "stutter"
         self.ltl_stutter = deadlock in ("stutter", "mcc")
 
@@ -74,35 +82,58 @@ class GraphView:
             from scipy.sparse import csr_matrix
             from scipy.sparse.csgraph import connected_components
 
-            m = csr_matrix(
-                (np.ones(self.edge_target.size, dtype=np.int8), self.edge_target, self.indptr),
+            target: np.ndarray = self.edge_target
+            m: csr_matrix = csr_matrix(
+                (np.ones(target.size, dtype=np.int8), target, self.indptr),
                 shape=(self.n, self.n),
             )
             labels = connected_components(m, directed=True, connection="strong")[1]
             self._scc = labels
         return labels
 
+    def distinct(self, states: np.ndarray) -> np.ndarray:
+        """``states`` without repeats, in linear time (order of first occurrence not kept)."""
+        if states.size < 2:
+            return states
+        stamp = self._stamp
+        if stamp is None:
+            stamp = self._stamp = np.empty(self.n, dtype=np.int64)
+        pos = np.arange(states.size, dtype=np.int64)
+        stamp[states] = pos  # with repeats, one of the positions wins each state
+        return states[stamp[states] == pos]
+
     def predecessors(self, states: np.ndarray) -> np.ndarray:
         """Predecessors of the given states, concatenated (with repeats)."""
         return gather_rows(self.rindptr, self.rsource, states)
 
+    def successor_counts(self, sat: np.ndarray) -> np.ndarray:
+        """Int vector, shape (n,): edges of each state leading into ``sat`` (a prefix sum over the CSR)."""
+        dtype = np.int32 if self.edge_target.size < 2**31 else np.int64
+        prefix: np.ndarray = np.zeros(self.edge_target.size + 1, dtype=dtype)
+        np.cumsum(sat[self.edge_target], dtype=dtype, out=prefix[1:])
+        counts: np.ndarray = prefix[self.indptr[1:]] - prefix[self.indptr[:-1]]
+        return counts.astype(np.int64, copy=False)
+
     def successors_any(self, sat: np.ndarray) -> np.ndarray:
         """Bool vector: some edge leads to a state in ``sat``."""
-        if self.edge_target.size == 0:
-            return np.zeros(self.n, dtype=bool)
-        hits = np.bincount(self.edge_source, weights=sat[self.edge_target], minlength=self.n)
-        return hits > 0
+        return self.successor_counts(sat) > 0
 
 
-def gather_rows(indptr: np.ndarray, data: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """Concatenation of ``data[indptr[r]:indptr[r+1]]`` over ``rows`` (CSR rows, vectorised)."""
+def row_positions(indptr: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Positions ``indptr[r]:indptr[r+1]`` over ``rows``, concatenated (CSR rows, vectorised), int64."""
     starts = indptr[rows]
     counts = indptr[rows + 1] - starts
     total = int(counts.sum())
     if total == 0:
-        return np.empty(0, dtype=data.dtype)
+        return np.empty(0, dtype=np.int64)
     offsets = np.repeat(starts - (np.cumsum(counts) - counts), counts)
-    return data[offsets + np.arange(total)]
+    offsets += np.arange(total, dtype=np.int64)
+    return offsets
+
+
+def gather_rows(indptr: np.ndarray, data: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Concatenation of ``data[indptr[r]:indptr[r+1]]`` over ``rows`` (CSR rows, vectorised)."""
+    return data[row_positions(indptr, rows)]
 
 
 def ex(view: GraphView, sat: np.ndarray) -> np.ndarray:
@@ -119,20 +150,33 @@ def ax(view: GraphView, sat: np.ndarray) -> np.ndarray:
 
 
 def eu(view: GraphView, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``E[a U b]``: least fixpoint, grown backwards from the b-states through a-states."""
+    """``E[a U b]``: least fixpoint, grown backwards from the b-states through a-states.
+
+    One backward level at a time: over the predecessor lists of the frontier while
+    it is small, over all edges at once (a prefix sum per state) when it is large.
+    """
     result = b.copy()
     frontier = np.flatnonzero(result)
     while frontier.size:
+        if int(view.in_degree[frontier].sum()) > view.dense_edges:
+            step = view.successors_any(_mask(view.n, frontier)) & a & ~result
+            result |= step
+            frontier = np.flatnonzero(step)
+            continue
         preds = view.predecessors(frontier)
-        if preds.size == 0:
-            break
         new = preds[a[preds] & ~result[preds]]
         if new.size == 0:
             break
-        new = np.unique(new)
         result[new] = True
-        frontier = new
+        frontier = view.distinct(new)
     return result
+
+
+def _mask(n: int, states: np.ndarray) -> np.ndarray:
+    """Bool vector, shape (n,), true at ``states``."""
+    out = np.zeros(n, dtype=bool)
+    out[states] = True
+    return out
 
 
 def ef(view: GraphView, sat: np.ndarray) -> np.ndarray:
@@ -148,14 +192,14 @@ def ag(view: GraphView, sat: np.ndarray) -> np.ndarray:
 def eg(view: GraphView, sat: np.ndarray) -> np.ndarray:
     """``EG f``: a maximal path staying in f (an infinite one, or one ending in a dead f-state)."""
     inside = sat.copy()
-    if view.edge_target.size:
-        count = np.bincount(view.edge_source, weights=inside[view.edge_target], minlength=view.n)
-        count = count.astype(np.int64)
-    else:
-        count = np.zeros(view.n, dtype=np.int64)
+    count = view.successor_counts(inside)
     remove = np.flatnonzero(inside & (count == 0) & ~view.dead)
     while remove.size:
         inside[remove] = False
+        if int(view.in_degree[remove].sum()) > view.dense_edges:  # many removed: one pass over all edges
+            count -= view.successor_counts(_mask(view.n, remove))
+            remove = np.flatnonzero(inside & (count == 0) & ~view.dead)
+            continue
         preds = view.predecessors(remove)
         if preds.size == 0:
             break

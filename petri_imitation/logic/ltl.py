@@ -25,7 +25,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
-from .ctl import GraphView, gather_rows
+from .ctl import GraphView, row_positions
 from .errors import LogicError
 
 __all__ = ["Buchi", "translate", "reduce", "Product", "nnf", "Lasso"]
@@ -410,7 +410,6 @@ class Product:
             starts = np.arange(n, dtype=np.int64)
         starts = np.asarray(starts, dtype=np.int64)
         # forward construction over global ids s * nq + q, compacted at the end
-        edge_ids = np.arange(view.edge_target.size, dtype=np.int64)
         seen = np.zeros(n * nq if nq else 0, dtype=bool)
         init_nodes = []
         for q in buchi.initial:
@@ -427,8 +426,9 @@ class Product:
         count = int(frontier.size)
         next_check = 4096
         self.partial = False
-        # the forward search tree: parent[node] = the node it was first reached from
-        parent = np.full(seen.size, -1, dtype=idtype)
+        # the forward search tree: parent[node] - 1 = the node it was first reached from
+        # (zeros are allocated lazily: only the pages of nodes reached are touched)
+        parent = np.zeros(seen.size, dtype=idtype)
         self._parent = parent
         # with early_stop only lassos are wanted: edges between different SCCs of the
         # graph lie on no cycle, so they are not stored (the tree gives the prefix)
@@ -448,9 +448,9 @@ class Product:
                 if not buchi.succ[q]:
                     continue
                 states = fs_sorted[group]
-                eids = gather_rows(view.indptr, edge_ids, states)
-                src = view.edge_source[eids]
-                tgt = view.edge_target[eids]
+                eids = row_positions(view.indptr, states)
+                src = view.edge_source[eids].astype(np.int64)
+                tgt = view.edge_target[eids].astype(np.int64)
                 if view.ltl_stutter:
                     d = states[view.dead[states]]
                     if d.size:
@@ -476,7 +476,7 @@ class Product:
                     if new.any():
                         fresh, first = np.unique(b[new], return_index=True)
                         seen[fresh] = True
-                        parent[fresh] = a[new][first]
+                        parent[fresh] = a[new][first] + 1
                         new_parts.append(fresh)
                         count += int(fresh.size)
             if count > max_nodes:
@@ -502,7 +502,7 @@ class Product:
         self.node_state = nodes // nq if nq else nodes
         self.node_q = nodes % nq if nq else nodes
         idtype = np.int32 if seen.size + 1 < 2**31 else np.int64
-        remap = np.full(seen.size, -1, dtype=idtype)
+        remap = np.zeros(seen.size, dtype=idtype)  # read at built nodes only; lazily allocated
         remap[nodes] = np.arange(nodes.size, dtype=idtype)
         if rows:
             r = remap[np.concatenate(rows)]
@@ -591,7 +591,7 @@ class Product:
         inits = set(self.init_global.tolist())
         path = [int(glob[node])]
         while path[-1] not in inits:
-            p = int(self._parent[path[-1]])
+            p = int(self._parent[path[-1]]) - 1
             if p < 0:
                 return None
             path.append(p)
