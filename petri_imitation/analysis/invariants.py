@@ -72,7 +72,8 @@ class SemiflowResult(Sequence[Semiflow]):
     """The minimal semiflows found, with ``complete`` (all of them) and ``stop_reason``.
 
     When a limit stopped the computation, the semiflows returned are still exact
-    minimal-support semiflows, but others may exist.
+    minimal-support semiflows, but others may exist; ``stop_reason`` is
+    ``"max_seconds"``, ``"max_semiflows"`` or ``"max_bytes"`` and ``detail`` says it in words.
     """
 
     semiflows: tuple[Semiflow, ...]
@@ -80,6 +81,8 @@ class SemiflowResult(Sequence[Semiflow]):
     complete: bool
     stop_reason: str | None = None
     seconds: float = 0.0
+    #: What stopped the computation, in words (None when complete).
+    detail: str | None = None
 
     def __len__(self) -> int:
         return len(self.semiflows)
@@ -107,8 +110,257 @@ class SemiflowResult(Sequence[Semiflow]):
 # ---------------------------------------------------------------------- Farkas
 _SMALL = 1 << 40  # int64 rows are combined as a*r + b*s; keep |entries| below this
 
+#: Default limit on the Farkas tableau's working memory, bytes (see :func:`p_semiflows`).
+DEFAULT_MAX_BYTES = 512 * 2**20
+#: Working bytes per tableau cell: the tableau and the next step's (int64), supports (bool, float32), temporaries.
+_BYTES_PER_CELL = 24
+_BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
+#: Multiply-adds of one batch of the adjacency test (a few milliseconds): the deadline is checked between batches.
+_PAIR_WORK = 10_000_000
+#: Cells of one batch of new rows: the deadline is checked between batches.
+_COMBINE_CELLS = 2_000_000
+
+
+@dataclass
+class _Budget:
+    """The limits of one Farkas run: a wall-clock deadline, tableau rows, tableau bytes."""
+
+    deadline: float | None
+    max_rows: int | None
+    max_bytes: int | None
+
+    def late(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    def max_cells(self, dtype: np.dtype) -> int | None:
+        if self.max_bytes is None:
+            return None
+        per_cell = _BYTES_PER_OBJECT_CELL if dtype.kind == "O" else _BYTES_PER_CELL
+        return self.max_bytes // per_cell
+
+    def room(self, kept: int, columns: int, dtype: np.dtype) -> tuple[int | None, str]:
+        """How many new rows one step may add to ``kept`` rows of ``columns`` cells, and the limit that says so."""
+        room, reason = None, "max_semiflows"
+        if self.max_rows is not None:
+            room = self.max_rows - kept
+        cells = self.max_cells(dtype)
+        if cells is not None:
+            by_bytes = cells // max(columns, 1) - kept
+            if room is None or by_bytes < room:
+                room, reason = by_bytes, "max_bytes"
+        return room, reason
+
+
+@dataclass
+class _Tableau:
+    """The Farkas tableau ``[Y | A Y]``: shape (rows, n + k), the first n columns the combinations ``Y``.
+
+    ``active`` marks the columns of ``A Y`` not yet eliminated (an eliminated column is all zero).
+    """
+
+    full: np.ndarray
+    n: int
+    active: np.ndarray
+
+    def finished_rows(self) -> np.ndarray:
+        """Rows of ``Y`` that are zero on every column not yet eliminated: semiflows of the whole system."""
+        rem = self.full[:, self.n:][:, self.active]
+        done = ~(rem != 0).any(axis=1) if rem.shape[1] else np.ones(self.full.shape[0], dtype=bool)
+        return self.full[done, :self.n]
+
+    def compact(self) -> None:
+        """Drop the eliminated columns once they are as many as the active ones."""
+        inactive = int((~self.active).sum())
+        if inactive >= max(64, int(self.active.sum())):
+            keep = np.concatenate([np.arange(self.n), self.n + np.flatnonzero(self.active)])
+            self.full = self.full[:, keep]
+            self.active = np.ones(len(keep) - self.n, dtype=bool)
+
+
+def _farkas(
+    a: np.ndarray,
+    *,
+    max_rows: int | None,
+    max_seconds: float | None,
+    max_bytes: int | None = DEFAULT_MAX_BYTES,
+) -> tuple[np.ndarray, bool, str | None, str | None]:
+    """Minimal-support non-negative integer ``y`` with ``y^T a = 0``; rows of ``y`` returned.
+
+    ``a`` has shape (n, k): one row per variable. Returns (Y of shape (m, n), complete, stop_reason,
+    detail): the reason is ``"max_seconds"`` (checked between and inside elimination steps, per
+    batch of row pairs), ``"max_semiflows"`` (a step would keep more than ``max_rows`` rows) or
+    ``"max_bytes"`` (the tableau would need more working memory than ``max_bytes``).
+    """
+    t0 = time.perf_counter()
+    budget = _Budget(None if max_seconds is None else t0 + max_seconds, max_rows, max_bytes)
+    n = a.shape[0]
+    rem = _distinct_columns(a)
+    cells = budget.max_cells(np.dtype(np.int64))
+    if cells is not None and n * (n + rem.shape[1]) > cells:
+        need = n * (n + rem.shape[1]) * _BYTES_PER_CELL
+        return np.zeros((0, n), dtype=np.int64), False, "max_bytes", (
+            f"not computed: the Farkas tableau of {n:,} x {n + rem.shape[1]:,} cells needs about "
+            f"{need / 2**20:,.0f} MB of working memory, over max_bytes = {_mb(max_bytes)}")
+    tab = _Tableau(np.concatenate([np.eye(n, dtype=np.int64), rem], axis=1), n, np.ones(rem.shape[1], dtype=bool))
+    columns = rem.shape[1]
+    while tab.active.any():
+        stop = "max_seconds" if budget.late() else _eliminate_one(tab, budget)
+        if stop is not None:
+            return tab.finished_rows(), False, stop, _stop_detail(stop, tab, columns, budget, t0)
+        tab.compact()
+    return tab.full[:, :n], True, None, None
+
+
+def _mb(max_bytes: int | None) -> str:
+    return "none" if max_bytes is None else f"{max_bytes / 2**20:,.0f} MB"
+
+
+def _stop_detail(reason: str, tab: _Tableau, columns: int, budget: _Budget, t0: float) -> str:
+    """The words for a stop: which limit, after how much of the elimination."""
+    done = columns - int(tab.active.sum())
+    where = f"after {done:,} of {columns:,} elimination steps, with {tab.full.shape[0]:,} rows"
+    if reason == "max_seconds":
+        return f"stopped by the time limit after {time.perf_counter() - t0:.2f} s, {where}"
+    if reason == "max_semiflows":
+        return f"stopped {where}: the next step would keep more than max_semiflows = {budget.max_rows:,} rows"
+    return (f"stopped {where}: the next step's tableau would need more working memory than "
+            f"max_bytes = {_mb(budget.max_bytes)}")
+
+
+def _pick_column(tab: _Tableau) -> int:
+    """The active column whose elimination adds the fewest rows (``npos * nneg - npos - nneg``)."""
+    rem = tab.full[:, tab.n:]
+    npos = (rem > 0).sum(axis=0)
+    nneg = (rem < 0).sum(axis=0)
+    score = npos * nneg - npos - nneg
+    score[~tab.active] = np.iinfo(np.int64).max
+    return int(np.argmin(score))
+
+
+def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
+    """Eliminate one column of ``tab`` in place; a stop reason (``tab`` unchanged) when a limit is hit."""
+    n, full = tab.n, tab.full
+    j = _pick_column(tab)
+    col = full[:, n + j].copy()
+    pos, neg, zero = np.flatnonzero(col > 0), np.flatnonzero(col < 0), np.flatnonzero(col == 0)
+    room, reason = budget.room(len(zero), full.shape[1], full.dtype)
+    if budget.late():
+        return "max_seconds"
+    pairs, stop = _adjacent_pairs(full[:, :n] != 0, pos, neg, budget, room, reason)
+    if stop is not None:
+        return stop
+    new = _combine(full, col, pairs, budget) if len(pairs[0]) else full[:0]
+    if new is None:
+        return "max_seconds"
+    out = np.concatenate([full[zero], new], axis=0) if len(new) else full[zero]
+    if out.dtype == object and np.abs(out).max(initial=0) < _SMALL:
+        out = out.astype(np.int64)
+    tab.full = out
+    tab.active = tab.active.copy()
+    tab.active[j] = False
+    return None
+
+
+def _distinct_columns(a: np.ndarray) -> np.ndarray:
+    """``a`` (int64) without zero columns and duplicate or opposite columns: they add no constraint.
+
+    Works on the non-zero entries only (O(non-zeros)): each column is divided by its gcd and
+    signed so that its first non-zero entry is positive, hashed, and equal hashes are checked
+    exactly; the first column of each normal form is kept, in the original order.
+    """
+    n = a.shape[0]
+    cols, rows = np.nonzero(np.asarray(a).T)  # column-major: sorted by column, then row
+    if len(cols) == 0:
+        return np.zeros((n, 0), dtype=np.int64)
+    values = np.asarray(a)[rows, cols].astype(np.int64)
+    starts = np.flatnonzero(np.r_[True, cols[1:] != cols[:-1]])
+    gcds = np.gcd.reduceat(np.abs(values), starts)
+    signs = np.where(values[starts] > 0, 1, -1)
+    normal = values // np.repeat(gcds * signs, np.diff(np.r_[starts, len(cols)]))
+    weights = np.random.default_rng(0).random(size=n)
+    hashes: list[float] = np.add.reduceat(weights[rows] * normal, starts).tolist()
+    ends = np.r_[starts[1:], len(cols)].tolist()
+    seen: dict[float, list[tuple[int, int]]] = {}
+    keep: list[int] = []
+    for k, (lo, hi) in enumerate(zip(starts.tolist(), ends, strict=True)):
+        group = seen.setdefault(hashes[k], [])
+        if any(np.array_equal(rows[lo:hi], rows[glo:ghi]) and np.array_equal(normal[lo:hi], normal[glo:ghi])
+               for glo, ghi in group):
+            continue
+        group.append((lo, hi))
+        keep.append(int(cols[lo]))
+    return np.asarray(a[:, keep], dtype=np.int64).reshape(n, len(keep))
+
+
+_Pairs = tuple[np.ndarray, np.ndarray]
+
+
+def _pair_blocks(pos: np.ndarray, neg: np.ndarray, block: int) -> Iterator[_Pairs]:
+    """Every (row of ``pos``, row of ``neg``) pair, in blocks of about ``block`` pairs (never all at once)."""
+    neg_chunk = min(len(neg), block)
+    pos_chunk = max(1, block // neg_chunk)
+    for plo in range(0, len(pos), pos_chunk):
+        p = pos[plo:plo + pos_chunk]
+        for nlo in range(0, len(neg), neg_chunk):
+            q = neg[nlo:nlo + neg_chunk]
+            yield np.repeat(p, len(q)), np.tile(q, len(p))
+
+
+def _adjacent_pairs(
+    supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, budget: _Budget, room: int | None, reason: str,
+) -> tuple[_Pairs, str | None]:
+    """Pairs (row of ``pos``, row of ``neg``) whose combination has a minimal support.
+
+    ``supp`` is the support matrix (rows x variables, bool). A pair qualifies when no
+    other row's support lies inside the union of theirs. Returns the pairs (two index
+    arrays) and None, or a stop reason: ``"max_seconds"`` (checked before every batch of
+    pairs) or ``reason`` once more than ``room`` pairs qualify.
+    """
+    empty = np.zeros(0, dtype=np.int64)
+    if not (len(pos) and len(neg)):
+        return (empty, empty), None
+    if room is not None and room < 1:
+        return (empty, empty), reason
+    supp_f = supp.astype(np.float32)
+    block = max(1, _PAIR_WORK // max(1, supp.size))
+    found_p: list[np.ndarray] = []
+    found_n: list[np.ndarray] = []
+    count = 0
+    for bp, bn in _pair_blocks(pos, neg, block):
+        if budget.late():
+            return (empty, empty), "max_seconds"
+        union = supp[bp] | supp[bn]
+        # outside[r, q] = number of variables of row r's support outside pair q's union
+        outside = supp_f @ (~union).astype(np.float32).T
+        ok = np.flatnonzero((outside < 0.5).sum(axis=0) == 2)
+        found_p.append(bp[ok])
+        found_n.append(bn[ok])
+        count += len(ok)
+        if room is not None and count > room:
+            return (empty, empty), reason
+    return (np.concatenate(found_p), np.concatenate(found_n)), None
+
+
+def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget) -> np.ndarray | None:
+    """The rows ``cn * full[p] + cp * full[q]`` cancelling ``col`` for each pair, normalised.
+
+    Built in batches of about ``_COMBINE_CELLS`` cells; None when the deadline passes between two.
+    Switches to Python integers (object arrays) when int64 could overflow.
+    """
+    p_idx, n_idx = pairs
+    batch = max(1, _COMBINE_CELLS // max(1, full.shape[1]))
+    parts = []
+    for lo in range(0, len(p_idx), batch):
+        if budget.late():
+            return None
+        parts.append(_combine_batch(full, col, p_idx[lo:lo + batch], n_idx[lo:lo + batch]))
+    if any(part.dtype == object for part in parts):
+        parts = [part.astype(object) for part in parts]
+    return np.concatenate(parts, axis=0)
+
 
 def _normalise(rows: np.ndarray) -> np.ndarray:
+    """Each row divided by the gcd of its entries."""
     if rows.shape[0] == 0:
         return rows
     if rows.dtype == object:
@@ -124,142 +376,47 @@ def _normalise(rows: np.ndarray) -> np.ndarray:
     return rows // g[:, None]
 
 
-def _farkas(
-    a: np.ndarray,
-    *,
-    max_rows: int | None,
-    max_seconds: float | None,
-) -> tuple[np.ndarray, bool, str | None]:
-    """Minimal-support non-negative integer ``y`` with ``y^T a = 0``; rows of ``y`` returned.
-
-    ``a`` has shape (n, k): one row per variable. Returns (Y of shape (m, n), complete, stop_reason).
-    """
-    t0 = time.perf_counter()
-    deadline = None if max_seconds is None else t0 + max_seconds
-    n, _ = a.shape
-    rem = _distinct_columns(a)  # remaining columns
-    y = np.eye(n, dtype=np.int64)
-    while rem.shape[1]:
-        if deadline is not None and time.perf_counter() > deadline:
-            return _finished_rows(y, rem), False, "max_seconds"
-        sign = np.sign(rem).astype(np.int64) if rem.dtype != object else np.sign(rem.astype(float)).astype(np.int64)
-        npos = (sign > 0).sum(axis=0)
-        nneg = (sign < 0).sum(axis=0)
-        j = int(np.argmin(npos * nneg - npos - nneg))
-        col = rem[:, j]
-        s = sign[:, j]
-        zero = np.flatnonzero(s == 0)
-        limit = None if max_rows is None else max_rows - len(zero)
-        new_rows, stop = _adjacent_pairs(y != 0, np.flatnonzero(s > 0), np.flatnonzero(s < 0), deadline, limit)
-        if stop is not None:
-            return _finished_rows(y, rem), False, stop
-        full = np.concatenate([y, rem], axis=1)
-        kept = full[zero]  # rows already zero on column j, then the new combinations
-        full = np.concatenate([kept, _combine(full, col, new_rows)], axis=0) if new_rows else kept
-        full = np.delete(full, n + j, axis=1)
-        y, rem = full[:, :n], full[:, n:]
-        if y.dtype == object and rem.shape[1] and np.abs(full).max(initial=0) < _SMALL:
-            y, rem = y.astype(np.int64), rem.astype(np.int64)
-    return y, True, None
-
-
-def _distinct_columns(a: np.ndarray) -> np.ndarray:
-    """``a`` (int64) without zero columns and duplicate or opposite columns: they add no constraint."""
-    n = a.shape[0]
-    cols: list[np.ndarray] = []
-    seen: set[bytes] = set()
-    for j in range(a.shape[1]):
-        c = a[:, j].astype(np.int64)
-        if not c.any():
-            continue
-        nz = c[np.flatnonzero(c)[0]]
-        g = np.gcd.reduce(np.abs(c))
-        key = (c // g * (1 if nz > 0 else -1)).tobytes()
-        if key in seen:
-            continue
-        seen.add(key)
-        cols.append(c)
-    return np.array(cols, dtype=np.int64).T.reshape(n, len(cols))
-
-
-def _adjacent_pairs(
-    supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, deadline: float | None, limit: int | None,
-) -> tuple[list[tuple[int, int]], str | None]:
-    """Pairs (row of ``pos``, row of ``neg``) whose combination has a minimal support.
-
-    ``supp`` is the support matrix (rows x variables, bool). A pair qualifies when no
-    other row's support lies inside the union of theirs. Returns the pairs and None, or
-    a stop reason (``"max_seconds"`` past ``deadline``, ``"max_semiflows"`` past ``limit`` pairs).
-    """
-    pairs: list[tuple[int, int]] = []
-    if not (len(pos) and len(neg)):
-        return pairs, None
-    pi, ni = np.meshgrid(pos, neg, indexing="ij")
-    pi, ni = pi.ravel(), ni.ravel()
-    supp_f = supp.astype(np.float32)
-    block = max(1, 2_000_000 // max(1, supp.shape[0]))
-    for lo in range(0, len(pi), block):
-        if deadline is not None and time.perf_counter() > deadline:
-            return pairs, "max_seconds"
-        bp, bn = pi[lo:lo + block], ni[lo:lo + block]
-        union = supp[bp] | supp[bn]
-        outside = (~union).astype(np.float32)
-        # count[r, q] = number of places of row r's support outside pair q's union
-        count = supp_f @ outside.T
-        inside = (count < 0.5).sum(axis=0)
-        ok = np.flatnonzero(inside == 2)
-        pairs.extend(zip(bp[ok].tolist(), bn[ok].tolist(), strict=True))
-        if limit is not None and len(pairs) > limit:
-            return pairs, "max_semiflows"
-    return pairs, None
-
-
-def _combine(full: np.ndarray, col: np.ndarray, pairs: list[tuple[int, int]]) -> np.ndarray:
-    """The rows ``cn * full[p] + cp * full[q]`` cancelling ``col`` for each pair, normalised.
-
-    Switches to Python integers (object arrays) when int64 could overflow.
-    """
-    p_idx = np.array([p for p, _ in pairs])
-    n_idx = np.array([q for _, q in pairs])
+def _combine_batch(full: np.ndarray, col: np.ndarray, p_idx: np.ndarray, n_idx: np.ndarray) -> np.ndarray:
     cp = col[p_idx]
     cn = -col[n_idx]
     if full.dtype != object:
         g = np.gcd(cp, cn)
         cp, cn = cp // g, cn // g
-        bound = (np.abs(full).max(initial=0)) * (int(np.abs(cp).max()) + int(np.abs(cn).max()))
-        if bound >= _SMALL:
-            full = full.astype(object)
-    if full.dtype == object:
-        cp = np.array([int(v) for v in cp], dtype=object)
-        cn = np.array([int(v) for v in cn], dtype=object)
-        gg = np.array([math.gcd(int(u), int(v)) for u, v in zip(cp, cn, strict=True)], dtype=object)
-        cp, cn = cp // gg, cn // gg
+        rows_p, rows_n = full[p_idx], full[n_idx]
+        top = max(int(np.abs(rows_p).max(initial=0)), int(np.abs(rows_n).max(initial=0)))
+        if top * (int(np.abs(cp).max()) + int(np.abs(cn).max())) < _SMALL:
+            return _normalise(cn[:, None] * rows_p + cp[:, None] * rows_n)
+        full = full.astype(object)
+    cp = np.array([int(v) for v in cp], dtype=object)
+    cn = np.array([int(v) for v in cn], dtype=object)
+    gg = np.array([math.gcd(int(u), int(v)) for u, v in zip(cp, cn, strict=True)], dtype=object)
+    cp, cn = cp // gg, cn // gg
     return _normalise(cn[:, None] * full[p_idx] + cp[:, None] * full[n_idx])
 
 
-def _finished_rows(y: np.ndarray, rem: np.ndarray) -> np.ndarray:
-    done = ~(rem != 0).any(axis=1) if rem.shape[1] else np.ones(y.shape[0], dtype=bool)
-    return y[done]
-
-
 def _semiflows(
-    a: np.ndarray, ids: tuple[str, ...], kind: str, max_semiflows: int | None, max_seconds: float | None
+    a: np.ndarray, ids: tuple[str, ...], kind: str, max_semiflows: int | None, max_seconds: float | None,
+    max_bytes: int | None,
 ) -> SemiflowResult:
     if max_semiflows is not None and max_semiflows < 1:
         raise AnalysisError(f"max_semiflows must be at least 1, got {max_semiflows}")
+    if max_bytes is not None and max_bytes < 1:
+        raise AnalysisError(f"max_bytes must be positive, got {max_bytes}")
     t0 = time.perf_counter()
-    y, complete, reason = _farkas(a, max_rows=max_semiflows, max_seconds=max_seconds)
-    flows = []
+    y, complete, reason, detail = _farkas(a, max_rows=max_semiflows, max_seconds=max_seconds, max_bytes=max_bytes)
+    keyed = []
     for row in y:
-        vec = {ids[i]: int(v) for i, v in enumerate(row) if v != 0}
-        if vec:
-            flows.append(Semiflow(vec, kind))
-    flows.sort(key=lambda s: sorted(ids.index(k) for k in s.vector))
-    return SemiflowResult(tuple(flows), kind, complete, reason, time.perf_counter() - t0)
+        nz = np.flatnonzero(row)
+        if len(nz):
+            keyed.append((nz.tolist(), Semiflow({ids[i]: int(row[i]) for i in nz}, kind)))
+    keyed.sort(key=lambda pair: pair[0])  # by support, in node order
+    flows = tuple(flow for _, flow in keyed)
+    return SemiflowResult(flows, kind, complete, reason, time.perf_counter() - t0, detail)
 
 
 def p_semiflows(
-    net: PetriNet, *, max_semiflows: int | None = 10_000, max_seconds: float | None = 30.0
+    net: PetriNet, *, max_semiflows: int | None = 10_000, max_seconds: float | None = 30.0,
+    max_bytes: int | None = DEFAULT_MAX_BYTES,
 ) -> SemiflowResult:
     """The minimal-support P-semiflows of ``net``: ``y >= 0``, ``y != 0``, ``C y = 0`` (C is T x P).
 
@@ -269,7 +426,12 @@ def p_semiflows(
     max_semiflows : int or None
         Stop when an intermediate step would keep more rows than this.
     max_seconds : float or None
-        Stop after about this much wall-clock time.
+        Stop after about this much wall-clock time (checked between elimination steps and
+        inside each, per batch of row pairs: a few milliseconds of work).
+    max_bytes : int or None
+        Stop when the elimination tableau (rows x (places + transitions), int64) would need
+        more working memory than this, about 24 bytes a cell (80 once entries outgrow int64);
+        default 512 MiB. Rows can grow combinatorially: this bounds the memory however they do.
 
     Returns
     -------
@@ -289,11 +451,12 @@ def p_semiflows(
     J. M. Colom, M. Silva, "Convex geometry and semiflows in P/T nets", Advances in
     Petri Nets 1990, LNCS 483 (1991).
     """
-    return _semiflows(net.incidence_matrix.T, net.place_ids, "P", max_semiflows, max_seconds)
+    return _semiflows(net.incidence_matrix.T, net.place_ids, "P", max_semiflows, max_seconds, max_bytes)
 
 
 def t_semiflows(
-    net: PetriNet, *, max_semiflows: int | None = 10_000, max_seconds: float | None = 30.0
+    net: PetriNet, *, max_semiflows: int | None = 10_000, max_seconds: float | None = 30.0,
+    max_bytes: int | None = DEFAULT_MAX_BYTES,
 ) -> SemiflowResult:
     """The minimal-support T-semiflows of ``net``: ``x >= 0``, ``x != 0``, ``C^T x = 0``.
 
@@ -309,7 +472,7 @@ def t_semiflows(
     >>> [s.vector for s in t_semiflows(net)]
     [{'go': 1, 'back': 1}]
     """
-    return _semiflows(net.incidence_matrix, net.transition_ids, "T", max_semiflows, max_seconds)
+    return _semiflows(net.incidence_matrix, net.transition_ids, "T", max_semiflows, max_seconds, max_bytes)
 
 
 # ---------------------------------------------------------------------- LP helpers
