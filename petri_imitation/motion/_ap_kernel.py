@@ -3,15 +3,16 @@
 Every element is computed with the IEEE operations scikit-learn's numpy updates apply, in
 the same order (numba's default ``fastmath=False`` keeps LLVM from contracting ``a * b + c``
 into a fused multiply-add or from reordering sums), so the messages are bit-identical to its
-dense ones. The column sums of ``max(R, 0)`` are accumulated row after row, from zeros, as
-numpy's sum over the rows of an (n, n) matrix does. ``max(x, 0)`` is written ``x if x > 0
-else 0`` and ``clip(x, 0, inf)`` ``0 if x < 0 else x``, numpy's choices for signed zeros.
-argmax keeps the first maximum. The loops allocate nothing: every array comes from the
+dense ones. (:func:`base_row` alone uses explicit fused multiply-adds, on purpose: it only
+has to be deterministic and close to the BLAS product.) The column sums of ``max(R, 0)``
+are accumulated row after row, from zeros, as numpy's sum over the rows of a matrix does.
+``max(x, 0)`` is written ``x if x > 0 else 0`` and ``clip(x, 0, inf)`` ``0 if x < 0 else x``,
+numpy's choices for signed zeros. argmax keeps the first maximum. The loops allocate nothing: every array comes from the
 caller (numpy), so ``tracemalloc`` sees all the memory of a run.
 
-One call of :func:`step_dense` / :func:`step_implicit` does the availability update of one
-iteration and the responsibility update of the next, row after row, so each row of R and A
-is read and written once per iteration.
+One :func:`step` does the availability update of one iteration and the responsibility update
+of the next, row after row, so each row of R and A is read and written once per iteration;
+:func:`run` iterates to convergence without returning to Python.
 
 Shapes: S, R, A (n, n) float64; X (n, d), XT (d, n) float64; ``diff`` (n, n) int8;
 ``colsum``, ``row`` (n,) float64; ``decisions`` (n,) bool.
@@ -19,15 +20,36 @@ Shapes: S, R, A (n, n) float64; X (n, d), XT (d, n) float64; ``diff`` (n, n) int
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, cast
+
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+
+def _fma_intrinsic(typingctx: Any, a: Any, b: Any, c: Any) -> Any:
+    """``a * b + c`` rounded once (LLVM's ``llvm.fma.f64``: exact by definition, on any machine)."""
+    signature = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        function_type = ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * 3)
+        return builder.call(cgutils.get_or_insert_function(builder.module, function_type, "llvm.fma.f64"), args)
+
+    return signature, codegen
+
+
+_fma = cast(Callable[[float, float, float], float], intrinsic(_fma_intrinsic))
 
 
 @njit(cache=True, nogil=True)
 def base_row(X: np.ndarray, XT: np.ndarray, norms: np.ndarray, i: int, out: np.ndarray) -> None:
     """``-max((-2 x_i . x_j + |x_i|^2) + |x_j|^2, 0)`` for all j into ``out`` (n,): the recomputable
-    part of row ``i`` of S. Deterministic (the same bits every time; IEEE order, no FMA); it need
-    not equal the BLAS-based S, the stored ulp differences make up for that."""
+    part of row ``i`` of S. Deterministic (the same bits every time). The dot products are fused
+    multiply-adds over the features in order, as OpenBLAS's kernels form ``X @ X.T``, so this
+    mostly equals the BLAS-based S; the stored ulp differences make up for the rest."""
     n, d = XT.shape[1], XT.shape[0]
     xi = X[i]
     for j in range(n):
@@ -37,12 +59,12 @@ def base_row(X: np.ndarray, XT: np.ndarray, norms: np.ndarray, i: int, out: np.n
         x0, x1, x2, x3 = xi[k], xi[k + 1], xi[k + 2], xi[k + 3]
         t0, t1, t2, t3 = XT[k], XT[k + 1], XT[k + 2], XT[k + 3]
         for j in range(n):
-            out[j] = (((out[j] + x0 * t0[j]) + x1 * t1[j]) + x2 * t2[j]) + x3 * t3[j]
+            out[j] = _fma(x3, t3[j], _fma(x2, t2[j], _fma(x1, t1[j], _fma(x0, t0[j], out[j]))))
         k += 4
     while k < d:
         x0, t0 = xi[k], XT[k]
         for j in range(n):
-            out[j] += x0 * t0[j]
+            out[j] = _fma(x0, t0[j], out[j])
         k += 1
     ni = norms[i]
     for j in range(n):
@@ -178,37 +200,8 @@ def responsibility_row(
 
 
 @njit(cache=True, nogil=True)
-def _decide_and_availability(
-    R: np.ndarray, A: np.ndarray, colsum: np.ndarray, i: int, damping: float, keep: float, decisions: np.ndarray
-) -> None:
-    availability_row(R[i], A[i], colsum, i, damping, keep)
-    decisions[i] = (A[i, i] + R[i, i]) > 0.0
-
-
-@njit(cache=True, nogil=True)
-def step_dense(
+def step(
     S: np.ndarray,
-    R: np.ndarray,
-    A: np.ndarray,
-    colsum_old: np.ndarray,
-    colsum_new: np.ndarray,
-    decisions: np.ndarray,
-    damping: float,
-    keep: float,
-    do_a: bool,
-    do_r: bool,
-) -> None:
-    """Availabilities from ``colsum_old`` (if ``do_a``; exemplar decisions into ``decisions``), then
-    the next responsibilities (if ``do_r``; their column sums into ``colsum_new``), row by row."""
-    for i in range(S.shape[0]):
-        if do_a:
-            _decide_and_availability(R, A, colsum_old, i, damping, keep, decisions)
-        if do_r:
-            responsibility_row(S[i], R[i], A[i], colsum_new, i, damping, keep)
-
-
-@njit(cache=True, nogil=True)
-def step_implicit(
     X: np.ndarray,
     XT: np.ndarray,
     norms: np.ndarray,
@@ -228,10 +221,76 @@ def step_implicit(
     do_a: bool,
     do_r: bool,
 ) -> None:
-    """:func:`step_dense` with each row of S rebuilt by :func:`noisy_row` into ``row`` (n,)."""
+    """Availabilities from ``colsum_old`` (if ``do_a``; exemplar decisions into ``decisions``), then the
+    next responsibilities (if ``do_r``; their column sums into ``colsum_new``), row after row.
+
+    S is the stored noisy matrix (n, n), or, when it has no rows, each row is rebuilt from the
+    codes (X .. exc_val) by :func:`noisy_row` into ``row`` (n,)."""
+    implicit = S.shape[0] == 0
     for i in range(R.shape[0]):
         if do_a:
-            _decide_and_availability(R, A, colsum_old, i, damping, keep, decisions)
+            availability_row(R[i], A[i], colsum_old, i, damping, keep)
+            decisions[i] = (A[i, i] + R[i, i]) > 0.0
         if do_r:
-            noisy_row(X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, i, row)
-            responsibility_row(row, R[i], A[i], colsum_new, i, damping, keep)
+            if implicit:
+                noisy_row(X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, i, row)
+                responsibility_row(row, R[i], A[i], colsum_new, i, damping, keep)
+            else:
+                responsibility_row(S[i], R[i], A[i], colsum_new, i, damping, keep)
+
+
+@njit(cache=True, nogil=True)
+def _held(decisions: np.ndarray, history: np.ndarray, counts: np.ndarray, slot: int) -> tuple[bool, int]:
+    """Store the decisions in ``history[slot]`` (window (c, n)); whether every point's decision held
+    (or never came) over the window, and the number of exemplars."""
+    window, n = history.shape
+    exemplars, held = 0, True
+    for i in range(n):
+        new, old = decisions[i], history[slot, i]
+        if new != old:
+            counts[i] += 1 if new else -1
+        history[slot, i] = new
+        if new:
+            exemplars += 1
+        held = held and (counts[i] == window or counts[i] == 0)
+    return held, exemplars
+
+
+@njit(cache=True, nogil=True)
+def run(
+    S: np.ndarray,
+    X: np.ndarray,
+    XT: np.ndarray,
+    norms: np.ndarray,
+    diff: np.ndarray,
+    diagonal: np.ndarray,
+    exc_ptr: np.ndarray,
+    exc_col: np.ndarray,
+    exc_val: np.ndarray,
+    row: np.ndarray,
+    R: np.ndarray,
+    A: np.ndarray,
+    colsum: np.ndarray,
+    colsum_next: np.ndarray,
+    decisions: np.ndarray,
+    history: np.ndarray,
+    counts: np.ndarray,
+    damping: float,
+    keep: float,
+    max_iter: int,
+) -> tuple[int, bool]:
+    """Iterate (from R = A = 0) until the decisions held for ``history.shape[0]`` iterations with an
+    exemplar (scikit-learn's test), at most ``max_iter``; returns (iterations, converged). The last
+    decisions are left in ``decisions``; ``history`` (c, n) bool and ``counts`` (n,) int64 start at 0."""
+    step(S, X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, row, R, A, colsum, colsum_next, decisions,
+         damping, keep, False, True)
+    colsum, colsum_next = colsum_next, colsum
+    window = history.shape[0]
+    for it in range(max_iter):
+        step(S, X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, row, R, A, colsum, colsum_next, decisions,
+             damping, keep, True, it < max_iter - 1)
+        colsum, colsum_next = colsum_next, colsum
+        held, exemplars = _held(decisions, history, counts, it % window)
+        if it >= window and held and exemplars > 0:
+            return it + 1, True
+    return max_iter, False

@@ -162,24 +162,43 @@ class _Messages:
 class _KernelMessages:
     """R and A (both (n, n)) updated by the compiled loops of ``_ap_kernel``, one pass per row.
 
-    One :meth:`_step` does the availabilities of one iteration and the responsibilities of the
-    next (the first call only the responsibilities), so :meth:`iterate` reads and writes each
-    row of R and A once. Bit-identical to :class:`_Messages`.
+    One kernel step does the availabilities of one iteration and the responsibilities of the
+    next (the first only the responsibilities), so each row of R and A is read and written once
+    per iteration; :meth:`run` iterates to convergence in compiled code, :meth:`iterate` one
+    iteration at a time (for checks). Bit-identical to :class:`_Messages`. S comes either stored
+    (:meth:`dense`, peak about ``3 n^2`` float64) or rebuilt row by row from the features and
+    codes (:meth:`implicit`, ``_ap_storage``: R, A and n^2 int8, about ``2.1 n^2``).
     """
 
-    def __init__(self, n: int, damping: float, kernel: ModuleType) -> None:
-        self.kernel, self.damping, self.keep = kernel, damping, 1.0 - damping
+    def __init__(self, source: tuple[np.ndarray, ...], n: int, damping: float, kernel: ModuleType) -> None:
+        self.source, self.kernel = source, kernel
+        self.damping, self.keep = damping, 1.0 - damping
         self.R = np.zeros((n, n))
         self.A = np.zeros((n, n))
         self.colsum, self.next_colsum = np.zeros(n), np.zeros(n)
         self.decisions = np.zeros(n, dtype=bool)
+        self.encoded: EncodedSimilarity | None = None
         self.started = False
 
-    def _step(self, do_a: bool, do_r: bool) -> None:
-        raise NotImplementedError
+    @classmethod
+    def dense(cls, S: np.ndarray, damping: float, kernel: ModuleType) -> _KernelMessages:
+        """Over the stored noisy S (n, n)."""
+        none2, none1 = np.zeros((0, 0)), np.zeros(0)
+        source = (S, none2, none2, none1, np.zeros((0, 0), np.int8), none1, np.zeros(1, np.int64),
+                  np.zeros(0, np.int32), none1, none1)
+        return cls(source, S.shape[0], damping, kernel)
+
+    @classmethod
+    def implicit(cls, encoded: EncodedSimilarity, damping: float, kernel: ModuleType) -> _KernelMessages:
+        """Over S rebuilt from ``encoded`` row by row."""
+        n = encoded.X.shape[0]
+        messages = cls((np.zeros((0, 0)), *encoded.arrays(), np.empty(n)), n, damping, kernel)
+        messages.encoded = encoded
+        return messages
 
     def _advance(self, do_a: bool, do_r: bool) -> None:
-        self._step(do_a, do_r)
+        self.kernel.step(*self.source, self.R, self.A, self.colsum, self.next_colsum, self.decisions,
+                         self.damping, self.keep, do_a, do_r)
         if do_r:
             self.colsum, self.next_colsum = self.next_colsum, self.colsum
 
@@ -191,44 +210,26 @@ class _KernelMessages:
         self._advance(True, not last)
         return self.decisions.copy()
 
-
-class _DenseKernelMessages(_KernelMessages):
-    """Compiled updates over a stored noisy S (n, n): peak about ``3 n^2`` float64."""
-
-    def __init__(self, S: np.ndarray, damping: float, kernel: ModuleType) -> None:
-        super().__init__(S.shape[0], damping, kernel)
-        self.S = S
-
-    def _step(self, do_a: bool, do_r: bool) -> None:
-        self.kernel.step_dense(self.S, self.R, self.A, self.colsum, self.next_colsum, self.decisions,
-                               self.damping, self.keep, do_a, do_r)
+    def run(self, max_iter: int, convergence_iter: int) -> tuple[np.ndarray, int, bool]:
+        """All iterations from R = A = 0: (last decisions (n,), iterations, converged)."""
+        n = self.decisions.size
+        history = np.zeros((convergence_iter, n), dtype=bool)
+        counts = np.zeros(n, dtype=np.int64)
+        n_iter, converged = self.kernel.run(*self.source, self.R, self.A, self.colsum, self.next_colsum,
+                                            self.decisions, history, counts, self.damping, self.keep, max_iter)
+        return self.decisions.copy(), int(n_iter), bool(converged)
 
     def release(self) -> np.ndarray:
-        """Drop R and A; return the noisy S (n, n)."""
+        """Drop R and A; return the noisy S (n, n) (rebuilt bit for bit when implicit)."""
         del self.R, self.A
-        return self.S
+        if self.encoded is None:
+            return self.source[0]
+        S = self.encoded.decode(self.kernel)
+        del self.source, self.encoded
+        return S
 
 
-class _ImplicitKernelMessages(_KernelMessages):
-    """Compiled updates with each row of S rebuilt from the features (``_ap_storage``): peak about
-    ``2.1 n^2`` float64 (R, A, and the int8 ulp differences)."""
-
-    def __init__(self, encoded: EncodedSimilarity, damping: float, kernel: ModuleType) -> None:
-        super().__init__(encoded.X.shape[0], damping, kernel)
-        self.encoded = encoded
-        self.row = np.empty(encoded.X.shape[0])
-
-    def _step(self, do_a: bool, do_r: bool) -> None:
-        self.kernel.step_implicit(*self.encoded.arrays(), self.row, self.R, self.A, self.colsum, self.next_colsum,
-                                  self.decisions, self.damping, self.keep, do_a, do_r)
-
-    def release(self) -> np.ndarray:
-        """Drop R and A; return the noisy S (n, n), rebuilt bit for bit."""
-        del self.R, self.A
-        return self.encoded.decode(self.kernel)
-
-
-_Engine = _Messages | _DenseKernelMessages | _ImplicitKernelMessages
+_Engine = _Messages | _KernelMessages
 ENGINES = ("auto", "compiled", "numpy")
 IMPLICIT_MAX_FEATURES = 16
 """Most features for which S is recomputed per iteration instead of stored (beyond, storing is faster)."""
@@ -271,30 +272,38 @@ def _assign(S: np.ndarray, exemplars: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return centres, np.searchsorted(centres, labels)
 
 
-def _run(messages: _Engine, n: int, max_iter: int, convergence_iter: int) -> tuple[APResult, np.ndarray]:
-    """Iterate until the decisions hold ``convergence_iter`` iterations; returns the result and the noisy S."""
+def _iterate_numpy(messages: _Messages, n: int, max_iter: int, convergence_iter: int) -> tuple[np.ndarray, int, bool]:
+    """Iterate until the decisions hold ``convergence_iter`` iterations: (last decisions, iterations, converged)."""
     history = np.zeros((n, convergence_iter), dtype=bool)
-    converged, iteration = False, 0
+    iteration = 0
     decisions = np.zeros(n, dtype=bool)
     for iteration in range(max_iter):  # noqa: B007 - the count is reported
-        decisions = messages.iterate(last=iteration == max_iter - 1)
+        decisions = messages.iterate()
         history[:, iteration % convergence_iter] = decisions
         if iteration >= convergence_iter:
             held = history.sum(axis=1)
             if np.all((held == convergence_iter) | (held == 0)) and decisions.any():
-                converged = True
-                break
+                return decisions, iteration + 1, True
+    return decisions, iteration + 1, False
+
+
+def _run(messages: _Engine, n: int, max_iter: int, convergence_iter: int) -> tuple[APResult, np.ndarray]:
+    """Pass the messages to convergence; returns the result and the noisy S (n, n)."""
+    if isinstance(messages, _Messages):
+        decisions, n_iter, converged = _iterate_numpy(messages, n, max_iter, convergence_iter)
+    else:
+        decisions, n_iter, converged = messages.run(max_iter, convergence_iter)
     S = messages.release()
     del messages
     exemplars = np.flatnonzero(decisions)
     if exemplars.size == 0:
-        return APResult(np.array([], dtype=np.intp), np.full(n, -1, dtype=np.intp), iteration + 1, False), S
+        return APResult(np.array([], dtype=np.intp), np.full(n, -1, dtype=np.intp), n_iter, False), S
     centres, labels = _assign(S, exemplars)
-    return APResult(centres, labels, iteration + 1, converged), S
+    return APResult(centres, labels, n_iter, converged), S
 
 
 def _dense_messages(S: np.ndarray, damping: float, block: int, kernel: ModuleType | None) -> _Engine:
-    return _DenseKernelMessages(S, damping, kernel) if kernel is not None else _Messages(S, damping, block)
+    return _KernelMessages.dense(S, damping, kernel) if kernel is not None else _Messages(S, damping, block)
 
 
 def _default_block(n: int) -> int:
@@ -383,7 +392,7 @@ def cluster_features(
     messages: _Engine
     if encoded is not None and kernel is not None:
         del S
-        messages = _ImplicitKernelMessages(encoded, float(damping), kernel)
+        messages = _KernelMessages.implicit(encoded, float(damping), kernel)
     else:
         messages = _dense_messages(S, float(damping), block, kernel)
         del S
