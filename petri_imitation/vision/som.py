@@ -27,7 +27,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from threadpoolctl import threadpool_limits
 
+from ._som_refine import Refinement, batch_step, quantise, refine
 from .errors import VisionError
 
 __all__ = ["SelfOrganizingMap"]
@@ -36,6 +38,7 @@ _TOPOLOGIES = ("rectangular", "hexagonal")
 _TRAININGS = ("batch", "online")
 _INITS = ("pca", "random")
 _TINY = 1e-12
+_REFINE_RADIUS = 2.0  # grid units: a dead unit may split a live unit this near on the grid
 
 
 class SelfOrganizingMap:
@@ -55,6 +58,15 @@ class SelfOrganizingMap:
     final_learning_rate, final_sigma : end values used when a decay is ``None``.
     init : ``"pca"`` (grid spread over the first two principal components) or ``"random"``
         (weights copied from randomly chosen samples).
+    refine : after :meth:`fit`, a convergence phase at the last epoch's neighbourhood (default on).
+        A unit that wins no sample is put on the worst-quantised sample of the live unit within
+        2 grid units that has the largest distortion, then ``refine_steps`` batch steps run; the
+        move is kept only when the quantisation error on the training data falls (so it never
+        rises) and the topographic error does not rise by more than the relative QE gain. It
+        lets the batch map leave the k-means-like local minimum where one unit holds several
+        clusters while a dead neighbour sits between them (see ``_som_refine``).
+    refine_trials : at most this many moves are tried (each costs about ``refine_steps`` epochs).
+    refine_steps : batch steps after each move, >= 1.
     random_state : seed (int), ``numpy.random.Generator`` or None.
 
     Attributes
@@ -64,6 +76,7 @@ class SelfOrganizingMap:
     n_features_in_ : number of features seen in :meth:`fit`.
     learning_rate_, sigma_ : current values (after the last epoch).
     n_epochs_ : epochs trained so far (``partial_fit`` counts one per call).
+    n_refined_ : moves the convergence phase kept in the last :meth:`fit` (0 without ``refine``).
 
     Examples
     --------
@@ -73,6 +86,8 @@ class SelfOrganizingMap:
     >>> bool(som.predict(X[:1])[0] != som.predict(X[-1:])[0])
     True
     """
+
+    weights_: NDArray[np.float64]
 
     def __init__(
         self,
@@ -88,6 +103,9 @@ class SelfOrganizingMap:
         final_learning_rate: float = 0.01,
         final_sigma: float = 0.5,
         init: str = "pca",
+        refine: bool = True,
+        refine_trials: int = 60,
+        refine_steps: int = 1,
         random_state: Any = None,
     ) -> None:
         self.rows = rows
@@ -101,6 +119,9 @@ class SelfOrganizingMap:
         self.final_learning_rate = final_learning_rate
         self.final_sigma = final_sigma
         self.init = init
+        self.refine = refine
+        self.refine_trials = refine_trials
+        self.refine_steps = refine_steps
         self.random_state = random_state
 
     # ------------------------------------------------------------------ learning
@@ -110,17 +131,31 @@ class SelfOrganizingMap:
         if not isinstance(epochs, int | np.integer) or epochs < 1:
             raise VisionError(f"SelfOrganizingMap.fit: epochs must be a positive integer, got {epochs!r}")
         data = _as_samples(X, "fit")
+        # The map's matrix products are small (N x D by D x U): on one BLAS thread they take
+        # a fraction of the CPU time that spinning up a thread pool for each costs.
+        with threadpool_limits(limits=1, user_api="blas"):
+            self._train(data, epochs)
+        return self
+
+    def _train(self, data: NDArray[np.float64], epochs: int) -> None:
         rng = np.random.default_rng(self.random_state)
         self._start(data, rng)
         alpha_decay = _decay(self.learning_rate_decay, self.learning_rate, self.final_learning_rate, epochs)
         sigma_decay = _decay(self.sigma_decay, self._sigma0(), self.final_sigma, epochs)
         for _ in range(int(epochs)):
+            spread = self._neighbourhood()
             if self.training == "batch":
-                self._batch_epoch(data)
+                self._batch_epoch(data, spread)
             else:
-                self._online_epoch(data[rng.permutation(len(data))])
+                self._online_epoch(data[rng.permutation(len(data))], spread)
             self._end_epoch(alpha_decay, sigma_decay)
-        return self
+        self.n_refined_ = 0
+        if self.refine and self.rows * self.cols > 1:
+            setting = Refinement(
+                self._grid_d2, self._adjacent, spread, _REFINE_RADIUS, int(self.refine_trials), int(self.refine_steps)
+            )
+            refined, self.n_refined_ = refine(data, self.weights_, setting)
+            self.weights_ = refined
 
     def partial_fit(self, X: ArrayLike) -> SelfOrganizingMap:
         """Learn online from ``X`` (shape (n_samples, n_features)) in the given order, one epoch.
@@ -134,7 +169,7 @@ class SelfOrganizingMap:
             self._start(data, np.random.default_rng(self.random_state))
         else:
             self._check_features(data, "partial_fit")
-        self._online_epoch(data)
+        self._online_epoch(data, self._neighbourhood())
         self._end_epoch(self.learning_rate_decay or 1.0, self.sigma_decay or 1.0)
         return self
 
@@ -176,10 +211,11 @@ class SelfOrganizingMap:
 
     # ------------------------------------------------------------------ internals
     def _check_params(self) -> None:
-        for name in ("rows", "cols"):
+        for name, least in (("rows", 1), ("cols", 1), ("refine_trials", 0), ("refine_steps", 1)):
             value = getattr(self, name)
-            if not isinstance(value, int | np.integer) or value < 1:
-                raise VisionError(f"SelfOrganizingMap: {name} must be a positive integer, got {value!r}")
+            if not isinstance(value, int | np.integer) or value < least:
+                word = "a positive integer" if least == 1 else f"an integer >= {least}"
+                raise VisionError(f"SelfOrganizingMap: {name} must be {word}, got {value!r}")
         for name, allowed in (("topology", _TOPOLOGIES), ("training", _TRAININGS), ("init", _INITS)):
             if getattr(self, name) not in allowed:
                 raise VisionError(
@@ -202,6 +238,8 @@ class SelfOrganizingMap:
     def _start(self, data: NDArray[np.float64], rng: np.random.Generator) -> None:
         self.grid_ = _grid(self.rows, self.cols, self.topology)
         self._grid_d2 = np.sum((self.grid_[:, None, :] - self.grid_[None, :, :]) ** 2, axis=2)
+        limit = np.sqrt(2.0) if self.topology == "rectangular" else 1.0
+        self._adjacent = self._grid_d2 <= limit**2 + 1e-9
         self.n_features_in_ = data.shape[1]
         use_pca = self.init == "pca" and len(data) >= 2
         units = self.rows * self.cols
@@ -220,20 +258,11 @@ class SelfOrganizingMap:
         spread[self._grid_d2 > (3.0 * self.sigma_) ** 2] = 0.0
         return spread
 
-    def _batch_epoch(self, data: NDArray[np.float64]) -> None:
-        winners = np.argmin(_squared_distances(data, self.weights_), axis=1)
-        units = self.weights_.shape[0]
-        counts = np.bincount(winners, minlength=units).astype(float)
-        sums = np.zeros_like(self.weights_)
-        np.add.at(sums, winners, data)
-        spread = self._neighbourhood()
-        numerator = spread @ sums
-        denominator = spread @ counts
-        reached = denominator > _TINY
-        self.weights_[reached] = numerator[reached] / denominator[reached, None]
+    def _batch_epoch(self, data: NDArray[np.float64], spread: NDArray[np.float64]) -> None:
+        winners = quantise(data, np.einsum("ij,ij->i", data, data), self.weights_).winners
+        self.weights_ = batch_step(data, winners, spread, self.weights_)
 
-    def _online_epoch(self, data: NDArray[np.float64]) -> None:
-        spread = self._neighbourhood()
+    def _online_epoch(self, data: NDArray[np.float64], spread: NDArray[np.float64]) -> None:
         weights = self.weights_
         for sample in data:
             winner = int(np.argmin(np.sum((weights - sample) ** 2, axis=1)))

@@ -50,7 +50,7 @@ def test_online_step_is_equation_3_18() -> None:
 
 def test_batch_epoch_is_the_neighbourhood_weighted_mean() -> None:
     X = _blobs(3)
-    som = SelfOrganizingMap(3, 3, training="batch", sigma=1.5, sigma_decay=1.0, random_state=0).fit(X, epochs=1)
+    som = SelfOrganizingMap(3, 3, training="batch", sigma=1.5, sigma_decay=1.0, refine=False).fit(X, epochs=1)
     start = _pca_weights(X, 3, 3)
     winners = np.argmin(np.linalg.norm(X[:, None, :] - start[None, :, :], axis=2), axis=1)
     d2 = np.sum((som.grid_[winners][:, None, :] - som.grid_[None, :, :]) ** 2, axis=2)
@@ -125,6 +125,40 @@ def test_partial_fit_learns_incrementally_from_new_data() -> None:
     assert fresh.weights_.shape == (4, 3) and fresh.n_epochs_ == 1
 
 
+def _point_clusters(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """600 samples of up to 30 corners of the 8-cube, noise sd 0.01: nearly discrete, like the block features."""
+    rng = np.random.default_rng(seed)
+    corners = np.unique(rng.integers(0, 2, size=(30, 8)).astype(float), axis=0)
+    labels = rng.integers(0, len(corners), size=600)
+    return corners[labels] + rng.normal(scale=0.01, size=(600, 8)), labels
+
+
+def test_refine_splits_units_that_hold_several_clusters_into_their_dead_neighbours() -> None:
+    X, labels = _point_clusters(1)
+    plain = SelfOrganizingMap(8, 8, "hexagonal", final_sigma=0.3, refine=False).fit(X)
+    refined = SelfOrganizingMap(8, 8, "hexagonal", final_sigma=0.3).fit(X)
+    assert homogeneity_score(labels, plain.predict(X)) < 0.97, "the batch map alone leaves units holding 2+ clusters"
+    assert homogeneity_score(labels, refined.predict(X)) == pytest.approx(1.0), "after refining no unit mixes two"
+    kmeans = KMeans(n_clusters=len(np.unique(labels)), n_init=4, random_state=0).fit(X)
+    kmeans_qe = np.mean(np.linalg.norm(X - kmeans.cluster_centers_[kmeans.labels_], axis=1))
+    assert refined.quantization_error(X) < 0.25 * plain.quantization_error(X)
+    assert refined.quantization_error(X) < 1.1 * kmeans_qe, "as good as k-means with one centre per cluster"
+    assert refined.topographic_error(X) <= plain.topographic_error(X) + 0.02, "the topology is kept"
+    assert refined.n_refined_ > 0 and plain.n_refined_ == 0
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(2, 6), st.integers(2, 6), st.sampled_from(["rectangular", "hexagonal"]), st.integers(0, 1000))
+def test_refine_never_raises_the_quantisation_error(rows: int, cols: int, topology: str, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    X = rng.integers(0, 3, size=(80, 4)).astype(float) + rng.normal(scale=0.05, size=(80, 4))
+    plain = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine=False).fit(X, epochs=8)
+    refined = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine_trials=20).fit(X, epochs=8)
+    assert refined.quantization_error(X) <= plain.quantization_error(X) + 1e-12
+    if refined.n_refined_ == 0:
+        np.testing.assert_array_equal(refined.weights_, plain.weights_)
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.integers(1, 4), st.integers(1, 4), st.integers(0, 1000))
 def test_predict_is_the_nearest_unit(rows: int, cols: int, seed: int) -> None:
@@ -143,6 +177,8 @@ def test_predict_is_the_nearest_unit(rows: int, cols: int, seed: int) -> None:
         ({"rows": 2, "cols": 2, "training": "mini"}, "training must be one of"),
         ({"rows": 2, "cols": 2, "learning_rate": 1.5}, "learning_rate must lie in"),
         ({"rows": 2, "cols": 2, "sigma_decay": 0.0}, "sigma_decay must lie in"),
+        ({"rows": 2, "cols": 2, "refine_trials": -1}, "refine_trials must be an integer >= 0"),
+        ({"rows": 2, "cols": 2, "refine_steps": 0}, "refine_steps must be a positive integer"),
     ],
 )
 def test_bad_parameters_are_named(kwargs: dict, words: str) -> None:
