@@ -151,29 +151,98 @@ class _Budget:
         return room, reason
 
 
-@dataclass
 class _Tableau:
-    """The Farkas tableau ``[Y | A Y]``: shape (rows, n + k), the first n columns the combinations ``Y``.
+    """The Farkas tableau ``[Y | A Y]`` in a row buffer: the live rows are ``buf[:m]``, shape (m, n + k).
 
-    ``active`` marks the columns of ``A Y`` not yet eliminated (an eliminated column is all zero).
+    The first n columns are the combinations ``Y``; ``active`` marks the columns of ``A Y``
+    not yet eliminated (an eliminated column is zero in every live row). A step removes the
+    rows it combined and adds the combinations in place, so it costs the rows it touches, not
+    the whole tableau; the per-column sign counts (``npos``, ``nneg``) and the supports of ``Y``
+    (``supp``, float32 0/1, for the adjacency test) are kept up to date alongside.
     """
 
-    full: np.ndarray
-    n: int
-    active: np.ndarray
+    def __init__(self, full: np.ndarray, n: int) -> None:
+        self.buf = full
+        self.m = full.shape[0]
+        self.n = n
+        self.active = np.ones(full.shape[1] - n, dtype=bool)
+        self.npos = (full[:, n:] > 0).sum(axis=0)
+        self.nneg = (full[:, n:] < 0).sum(axis=0)
+        self.supp = (full[:, :n] != 0).astype(np.float32)
+
+    @property
+    def rows(self) -> np.ndarray:
+        return self.buf[:self.m]
 
     def finished_rows(self) -> np.ndarray:
         """Rows of ``Y`` that are zero on every column not yet eliminated: semiflows of the whole system."""
-        rem = self.full[:, self.n:][:, self.active]
-        done = ~(rem != 0).any(axis=1) if rem.shape[1] else np.ones(self.full.shape[0], dtype=bool)
-        return self.full[done, :self.n]
+        rows = self.rows
+        rem = rows[:, self.n:][:, self.active]
+        done = ~(rem != 0).any(axis=1) if rem.shape[1] else np.ones(self.m, dtype=bool)
+        return rows[done, :self.n]
 
-    def compact(self) -> None:
-        """Drop the eliminated columns once they are as many as the active ones."""
+    def pick_column(self) -> int:
+        """The active column whose elimination adds the fewest rows (``npos * nneg - npos - nneg``)."""
+        score = self.npos * self.nneg - self.npos - self.nneg
+        score[~self.active] = np.iinfo(np.int64).max
+        return int(np.argmin(score))
+
+    def replace(self, dead: np.ndarray, new: np.ndarray) -> None:
+        """Remove the live rows ``dead`` (indices) and add the rows ``new``."""
+        self._count(self.buf[dead], -1)
+        self._count(new, 1)
+        if new.dtype.kind == "O" and self.buf.dtype.kind != "O":
+            self.buf = self.buf.astype(object)
+        fill = min(len(dead), len(new))
+        self._put(dead[:fill], new[:fill])
+        if len(new) > fill:
+            self._append(new[fill:])
+        elif len(dead) > fill:
+            self._drop(dead[fill:])
+
+    def _count(self, rows: np.ndarray, sign: int) -> None:
+        rem = rows[:, self.n:]
+        self.npos += sign * (rem > 0).sum(axis=0)
+        self.nneg += sign * (rem < 0).sum(axis=0)
+
+    def _put(self, slots: np.ndarray, rows: np.ndarray) -> None:
+        self.buf[slots] = rows
+        self.supp[slots] = rows[:, :self.n] != 0
+
+    def _append(self, rows: np.ndarray) -> None:
+        need = self.m + len(rows)
+        if need > self.buf.shape[0]:
+            capacity = max(need, self.buf.shape[0] * 3 // 2)
+            buf = np.empty((capacity, self.buf.shape[1]), dtype=self.buf.dtype)
+            buf[:self.m] = self.buf[:self.m]
+            supp = np.empty((capacity, self.n), dtype=np.float32)
+            supp[:self.m] = self.supp[:self.m]
+            self.buf, self.supp = buf, supp
+        self.buf[self.m:need] = rows
+        self.supp[self.m:need] = rows[:, :self.n] != 0
+        self.m = need
+
+    def _drop(self, holes: np.ndarray) -> None:
+        """Remove the live rows ``holes``: the last live rows move into those before the new end."""
+        end = self.m - len(holes)
+        tail = np.arange(end, self.m)
+        movers = tail[~np.isin(tail, holes)]
+        front = holes[holes < end]
+        self.buf[front] = self.buf[movers]
+        self.supp[front] = self.supp[movers]
+        self.m = end
+
+    def settle(self) -> None:
+        """After a step: back to int64 when entries allow; drop eliminated columns once they are half."""
+        if self.buf.dtype.kind == "O" and np.abs(self.rows).max(initial=0) < _SMALL:
+            self.buf = self.rows.astype(np.int64)
+            self.supp = self.supp[:self.m]
         inactive = int((~self.active).sum())
         if inactive >= max(64, int(self.active.sum())):
             keep = np.concatenate([np.arange(self.n), self.n + np.flatnonzero(self.active)])
-            self.full = self.full[:, keep]
+            self.buf = self.rows[:, keep]
+            self.supp = self.supp[:self.m]
+            self.npos, self.nneg = self.npos[self.active], self.nneg[self.active]
             self.active = np.ones(len(keep) - self.n, dtype=bool)
 
 
@@ -201,14 +270,13 @@ def _farkas(
         return np.zeros((0, n), dtype=np.int64), False, "max_bytes", (
             f"not computed: the Farkas tableau of {n:,} x {n + rem.shape[1]:,} cells needs about "
             f"{need / 2**20:,.0f} MB of working memory, over max_bytes = {_mb(max_bytes)}")
-    tab = _Tableau(np.concatenate([np.eye(n, dtype=np.int64), rem], axis=1), n, np.ones(rem.shape[1], dtype=bool))
+    tab = _Tableau(np.concatenate([np.eye(n, dtype=np.int64), rem], axis=1), n)
     columns = rem.shape[1]
     while tab.active.any():
         stop = "max_seconds" if budget.late() else _eliminate_one(tab, budget)
         if stop is not None:
             return tab.finished_rows(), False, stop, _stop_detail(stop, tab, columns, budget, t0)
-        tab.compact()
-    return tab.full[:, :n], True, None, None
+    return tab.rows[:, :n], True, None, None
 
 
 def _mb(max_bytes: int | None) -> str:
@@ -218,7 +286,7 @@ def _mb(max_bytes: int | None) -> str:
 def _stop_detail(reason: str, tab: _Tableau, columns: int, budget: _Budget, t0: float) -> str:
     """The words for a stop: which limit, after how much of the elimination."""
     done = columns - int(tab.active.sum())
-    where = f"after {done:,} of {columns:,} elimination steps, with {tab.full.shape[0]:,} rows"
+    where = f"after {done:,} of {columns:,} elimination steps, with {tab.m:,} rows"
     if reason == "max_seconds":
         return f"stopped by the time limit after {time.perf_counter() - t0:.2f} s, {where}"
     if reason == "max_semiflows":
@@ -227,37 +295,24 @@ def _stop_detail(reason: str, tab: _Tableau, columns: int, budget: _Budget, t0: 
             f"max_bytes = {_mb(budget.max_bytes)}")
 
 
-def _pick_column(tab: _Tableau) -> int:
-    """The active column whose elimination adds the fewest rows (``npos * nneg - npos - nneg``)."""
-    rem = tab.full[:, tab.n:]
-    npos = (rem > 0).sum(axis=0)
-    nneg = (rem < 0).sum(axis=0)
-    score = npos * nneg - npos - nneg
-    score[~tab.active] = np.iinfo(np.int64).max
-    return int(np.argmin(score))
-
-
 def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
     """Eliminate one column of ``tab`` in place; a stop reason (``tab`` unchanged) when a limit is hit."""
-    n, full = tab.n, tab.full
-    j = _pick_column(tab)
-    col = full[:, n + j].copy()
-    pos, neg, zero = np.flatnonzero(col > 0), np.flatnonzero(col < 0), np.flatnonzero(col == 0)
-    room, reason = budget.room(len(zero), full.shape[1], full.dtype)
+    j = tab.pick_column()
+    rows = tab.rows
+    col = rows[:, tab.n + j].copy()
+    pos, neg = np.flatnonzero(col > 0), np.flatnonzero(col < 0)
+    room, reason = budget.room(tab.m - len(pos) - len(neg), rows.shape[1], rows.dtype)
     if budget.late():
         return "max_seconds"
-    pairs, stop = _adjacent_pairs(full[:, :n] != 0, pos, neg, budget, room, reason)
+    pairs, stop = _adjacent_pairs(tab.supp[:tab.m], pos, neg, budget, room, reason)
     if stop is not None:
         return stop
-    new = _combine(full, col, pairs, budget) if len(pairs[0]) else full[:0]
+    new = _combine(rows, col, pairs, budget) if len(pairs[0]) else rows[:0]
     if new is None:
         return "max_seconds"
-    out = np.concatenate([full[zero], new], axis=0) if len(new) else full[zero]
-    if out.dtype == object and np.abs(out).max(initial=0) < _SMALL:
-        out = out.astype(np.int64)
-    tab.full = out
-    tab.active = tab.active.copy()
+    tab.replace(np.concatenate([pos, neg]), new)
     tab.active[j] = False
+    tab.settle()
     return None
 
 
@@ -277,7 +332,7 @@ def _distinct_columns(a: np.ndarray) -> np.ndarray:
     gcds = np.gcd.reduceat(np.abs(values), starts)
     signs = np.where(values[starts] > 0, 1, -1)
     normal = values // np.repeat(gcds * signs, np.diff(np.r_[starts, len(cols)]))
-    weights = np.random.default_rng(0).random(size=n)
+    weights = np.asarray(np.random.default_rng(0).random(size=n), dtype=np.float64)
     hashes: list[float] = np.add.reduceat(weights[rows] * normal, starts).tolist()
     ends = np.r_[starts[1:], len(cols)].tolist()
     seen: dict[float, list[tuple[int, int]]] = {}
@@ -311,7 +366,7 @@ def _adjacent_pairs(
 ) -> tuple[_Pairs, str | None]:
     """Pairs (row of ``pos``, row of ``neg``) whose combination has a minimal support.
 
-    ``supp`` is the support matrix (rows x variables, bool). A pair qualifies when no
+    ``supp`` is the support matrix (rows x variables, float32 0/1). A pair qualifies when no
     other row's support lies inside the union of theirs. Returns the pairs (two index
     arrays) and None, or a stop reason: ``"max_seconds"`` (checked before every batch of
     pairs) or ``reason`` once more than ``room`` pairs qualify.
@@ -321,7 +376,6 @@ def _adjacent_pairs(
         return (empty, empty), None
     if room is not None and room < 1:
         return (empty, empty), reason
-    supp_f = supp.astype(np.float32)
     block = max(1, _PAIR_WORK // max(1, supp.size))
     found_p: list[np.ndarray] = []
     found_n: list[np.ndarray] = []
@@ -329,9 +383,9 @@ def _adjacent_pairs(
     for bp, bn in _pair_blocks(pos, neg, block):
         if budget.late():
             return (empty, empty), "max_seconds"
-        union = supp[bp] | supp[bn]
+        outside_union = 1.0 - np.maximum(supp[bp], supp[bn])
         # outside[r, q] = number of variables of row r's support outside pair q's union
-        outside = supp_f @ (~union).astype(np.float32).T
+        outside = supp @ outside_union.T
         ok = np.flatnonzero((outside < 0.5).sum(axis=0) == 2)
         found_p.append(bp[ok])
         found_n.append(bn[ok])
