@@ -16,15 +16,17 @@ Usage::
    without illumination normalisation (its own SOM), to show what the normalisation buys.
 2. Frames per second of perception on full-mix frames: features alone, features plus the SOM's
    states, and the camera's rendering for scale (median over ``--repeat`` passes).
-3. Our :class:`SelfOrganizingMap` (batch, PCA initialisation) against MiniSom (online, PCA
-   initialisation, the same number of sample presentations: epochs x samples) on the same data:
-   the perception experiment's block feature vectors, and scikit-learn's digits (standardised).
-   Time of training only, wall-clock and CPU, the two timed interleaved (median of ``--repeat``;
-   MiniSom's run i uses seed + i, its QE is the median over those seeds and their spread is
-   reported), quantisation and topographic error (each library's own, and ours on MiniSom's
-   weights as a cross-check). MiniSom is run at its default
-   sigma 1.0 and at a quarter of the map, learning rate 0.5, its default asymptotic decay (which
-   ends at sigma / 3); ours starts at half the map and ends at the same sigma / 3.
+3. Our :class:`SelfOrganizingMap` (batch, PCA initialisation, its default convergence phase
+   ``refine=True``) against MiniSom (online, PCA initialisation, the same number of sample
+   presentations: epochs x samples) on the same data: the perception experiment's block feature
+   vectors, and scikit-learn's digits (standardised). Time of training only, wall-clock and CPU,
+   the two timed interleaved (median of ``--repeat``; MiniSom's run i uses seed + i, its QE is the
+   median over those seeds and their spread is reported), quantisation and topographic error
+   (each library's own, ours also without the convergence phase, and ours on MiniSom's weights as
+   a cross-check). MiniSom is run at its default sigma 1.0 and at a quarter of the map, learning
+   rate 0.5, its default asymptotic decay (which ends at sigma / 3); ours starts at half the map
+   and ends at the same sigma / 3. Both train with BLAS limited to one thread (ours does so
+   itself; MiniSom's per-sample updates do not use BLAS, the limit can only help it).
    Target: our quantisation error within 5 % of MiniSom's, in at most a third of its CPU time.
 
 Needs ``pip install minisom`` (the ``bench`` extra).
@@ -166,10 +168,12 @@ def _timed(job: Any) -> tuple[Any, float, float]:
 
 def _minisom_run(X: np.ndarray, side: int, sigma: float, seed: int, epochs: int) -> tuple[Any, float, float]:
     from minisom import MiniSom
+    from threadpoolctl import threadpool_limits
 
     som = MiniSom(side, side, X.shape[1], sigma=sigma, learning_rate=0.5, random_seed=seed)
     som.pca_weights_init(X)
-    _, wall, cpu = _timed(lambda: som.train(X, epochs * len(X), random_order=True))
+    with threadpool_limits(limits=1, user_api="blas"):
+        _, wall, cpu = _timed(lambda: som.train(X, epochs * len(X), random_order=True))
     return som, wall, cpu
 
 
@@ -188,6 +192,7 @@ def _compare(name: str, X: np.ndarray, side: int, sigma: float, seed: int, repea
             _timed(lambda: SelfOrganizingMap(side, side, final_sigma=final, random_state=seed).fit(X, epochs=epochs))
         )
     ours = ours_runs[-1][0]
+    plain = SelfOrganizingMap(side, side, final_sigma=final, refine=False, random_state=seed).fit(X, epochs=epochs)
     peer_qes = [float(p.quantization_error(X)) for p, _, _ in peers]
     peer_qe = statistics.median(peer_qes)
     peer = peers[peer_qes.index(sorted(peer_qes)[(len(peer_qes) - 1) // 2])][0]
@@ -210,6 +215,9 @@ def _compare(name: str, X: np.ndarray, side: int, sigma: float, seed: int, repea
         "ours_cpu_seconds": ours_cpu,
         "ours_qe": ours_qe,
         "ours_te": ours.topographic_error(X),
+        "ours_refine_moves": int(ours.n_refined_),
+        "ours_qe_without_refine": plain.quantization_error(X),
+        "ours_te_without_refine": plain.topographic_error(X),
         "minisom_seconds": peer_s,
         "minisom_cpu_seconds": peer_cpu,
         "minisom_qe": peer_qe,
@@ -247,8 +255,9 @@ def _markdown(accuracy: list[dict[str, Any]], fps: dict[str, float], soms: list[
     lines += [
         "",
         "| data | map | MiniSom sigma | ours CPU s | MiniSom CPU s | CPU ratio | wall ratio | ours QE "
-        "| MiniSom QE (median) | QE ratio | MiniSom seeds / median | ours TE | MiniSom TE | target met |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| MiniSom QE (median) | QE ratio | MiniSom seeds / median | ours TE | MiniSom TE "
+        "| ours QE / TE without refine | target met |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in soms:
         low, high = r["minisom_qe_ratio_range"]
@@ -256,7 +265,8 @@ def _markdown(accuracy: list[dict[str, Any]], fps: dict[str, float], soms: list[
             f"| {r['data']} ({r['samples']} x {r['features']}) | {r['map']} | {r['minisom_sigma']:g} | "
             f"{r['ours_cpu_seconds']:.3f} | {r['minisom_cpu_seconds']:.3f} | {r['cpu_ratio']:.3f} | "
             f"{r['time_ratio']:.3f} | {r['ours_qe']:.4f} | {r['minisom_qe']:.4f} | {r['qe_ratio']:.3f} | "
-            f"{low:.2f}-{high:.2f} | {r['ours_te']:.3f} | {r['minisom_te']:.3f} | {'yes' if r['met'] else 'no'} |"
+            f"{low:.2f}-{high:.2f} | {r['ours_te']:.3f} | {r['minisom_te']:.3f} | "
+            f"{r['ours_qe_without_refine']:.4f} / {r['ours_te_without_refine']:.3f} | {'yes' if r['met'] else 'no'} |"
         )
     return "\n".join(lines) + "\n"
 
