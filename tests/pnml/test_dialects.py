@@ -189,8 +189,8 @@ def test_messages_name_real_flags():
     assert "pass " not in str(info.value) and "size limit of 10 bytes" in str(info.value)
 
 
-def test_reference_chains_resolve_in_linear_work(monkeypatch):
-    n = 2000
+@pytest.mark.parametrize("n", [2000, 5000])
+def test_reference_chains_resolve_in_linear_work(monkeypatch, n):
     refs = "".join(f'<referencePlace id="r{i}" ref="{"p" if i == 0 else f"r{i - 1}"}"/>' for i in range(n))
     arcs_text = "".join(f'<arc id="a{i}" source="r{i}" target="t"/>' for i in range(0, n, 100))
     text = ISO_HEAD + '<place id="p"><initialMarking><text>1</text></initialMarking></place>' \
