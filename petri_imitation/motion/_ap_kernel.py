@@ -44,32 +44,91 @@ def _fma_intrinsic(typingctx: Any, a: Any, b: Any, c: Any) -> Any:
 _fma = cast(Callable[[float, float, float], float], intrinsic(_fma_intrinsic))
 
 
+def _bits_intrinsic(typingctx: Any, x: Any) -> Any:
+    """The bit pattern of float64 ``x`` as int64."""
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        return builder.bitcast(args[0], ir.IntType(64))
+
+    return types.int64(types.float64), codegen
+
+
+def _float_intrinsic(typingctx: Any, b: Any) -> Any:
+    """The float64 whose bit pattern is int64 ``b``."""
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return types.float64(types.int64), codegen
+
+
+_bits = cast(Callable[[float], int], intrinsic(_bits_intrinsic))
+_float = cast(Callable[[int], float], intrinsic(_float_intrinsic))
+
+
 @njit(cache=True, nogil=True)
-def base_row(X: np.ndarray, XT: np.ndarray, norms: np.ndarray, i: int, out: np.ndarray) -> None:
-    """``-max((-2 x_i . x_j + |x_i|^2) + |x_j|^2, 0)`` for all j into ``out`` (n,): the recomputable
-    part of row ``i`` of S. Deterministic (the same bits every time). The dot products are fused
-    multiply-adds over the features in order, as OpenBLAS's kernels form ``X @ X.T``, so this
-    mostly equals the BLAS-based S; the stored ulp differences make up for the rest."""
+def _dot_first(xi: np.ndarray, XT: np.ndarray, out: np.ndarray) -> int:
+    """The first up to four features of :func:`_dot_row` (from 0); returns how many."""
+    n, d = XT.shape[1], XT.shape[0]
+    if d >= 4:
+        x0, x1, x2, x3 = xi[0], xi[1], xi[2], xi[3]
+        t0, t1, t2, t3 = XT[0], XT[1], XT[2], XT[3]
+        for j in range(n):
+            out[j] = _fma(x3, t3[j], _fma(x2, t2[j], _fma(x1, t1[j], _fma(x0, t0[j], 0.0))))
+        k = 4
+    elif d >= 2:
+        x0, x1, t0, t1 = xi[0], xi[1], XT[0], XT[1]
+        for j in range(n):
+            out[j] = _fma(x1, t1[j], _fma(x0, t0[j], 0.0))
+        k = 2
+    else:
+        x0, t0 = xi[0], XT[0]
+        for j in range(n):
+            out[j] = _fma(x0, t0[j], 0.0)
+        k = 1
+    return k
+
+
+@njit(cache=True, nogil=True)
+def _dot_row(X: np.ndarray, XT: np.ndarray, i: int, out: np.ndarray) -> None:
+    """``x_i . x_j`` for all j into ``out`` (n,): fused multiply-adds over the features in order, from 0,
+    as OpenBLAS's kernels form ``X @ X.T`` (so the result mostly equals it); up to four features a pass."""
     n, d = XT.shape[1], XT.shape[0]
     xi = X[i]
-    for j in range(n):
-        out[j] = 0.0
-    k = 0
-    while k + 4 <= d:  # four features per pass over the row: fewer loads and stores
+    k = _dot_first(xi, XT, out)
+    while k + 4 <= d:
         x0, x1, x2, x3 = xi[k], xi[k + 1], xi[k + 2], xi[k + 3]
         t0, t1, t2, t3 = XT[k], XT[k + 1], XT[k + 2], XT[k + 3]
         for j in range(n):
             out[j] = _fma(x3, t3[j], _fma(x2, t2[j], _fma(x1, t1[j], _fma(x0, t0[j], out[j]))))
         k += 4
-    while k < d:
+    while k + 2 <= d:
+        x0, x1, t0, t1 = xi[k], xi[k + 1], XT[k], XT[k + 1]
+        for j in range(n):
+            out[j] = _fma(x1, t1[j], _fma(x0, t0[j], out[j]))
+        k += 2
+    if k < d:
         x0, t0 = xi[k], XT[k]
         for j in range(n):
             out[j] = _fma(x0, t0[j], out[j])
-        k += 1
+
+
+@njit(cache=True, nogil=True)
+def _base_value(dot: float, norm_i: float, norm_j: float) -> float:
+    """``-max((-2 dot + |x_i|^2) + |x_j|^2, 0)``, numpy's order for the negative squared distance."""
+    v = (-2.0 * dot + norm_i) + norm_j
+    return -(v if v > 0.0 else 0.0)
+
+
+@njit(cache=True, nogil=True)
+def base_row(X: np.ndarray, XT: np.ndarray, norms: np.ndarray, i: int, out: np.ndarray) -> None:
+    """The recomputable part of row ``i`` of S, ``-|x_i - x_j|^2`` (numpy's formula) for all j, into ``out``
+    (n,). Deterministic (the same bits every time); it need not equal the BLAS-based S exactly,
+    the stored ulp differences make up for the rest."""
+    _dot_row(X, XT, i, out)
     ni = norms[i]
-    for j in range(n):
-        v = (-2.0 * out[j] + ni) + norms[j]
-        out[j] = -(v if v > 0.0 else 0.0)
+    for j in range(out.shape[0]):
+        out[j] = _base_value(out[j], ni, norms[j])
 
 
 @njit(cache=True, nogil=True)
@@ -118,11 +177,10 @@ def noisy_row(
 ) -> None:
     """Row ``i`` of the noisy S into ``out`` (n,): :func:`base_row`, plus ``diff[i]`` ulps (a difference
     of the float64 bit patterns), the exact exceptions of the row, and the diagonal entry."""
-    base_row(X, XT, norms, i, out)
-    bits = out.view(np.int64)
-    d_row = diff[i]
+    _dot_row(X, XT, i, out)
+    ni, d_row = norms[i], diff[i]
     for j in range(out.shape[0]):
-        bits[j] += d_row[j]
+        out[j] = _float(_bits(_base_value(out[j], ni, norms[j])) + d_row[j])
     for e in range(exc_ptr[i], exc_ptr[i + 1]):
         out[exc_col[e]] = exc_val[e]
     out[i] = diagonal[i]
