@@ -9,8 +9,9 @@ puts the dead unit on that neighbour's worst-quantised sample (the LBG splitting
 restricted to grid neighbours so that the topology is kept), runs ``steps`` batch steps at the
 final neighbourhood and keeps the result only when the quantisation error (QE) on the training
 data falls and ``QE / QE_start + TE`` falls too (TE: the topographic error), so a move that buys
-a small QE gain with many topographic errors is refused. A pair once tried is not tried again.
-The QE therefore never rises.
+a small QE gain with many topographic errors is refused. A pair once tried is not tried again;
+the phase ends after ``trials`` moves, or after ``trials // 2`` failed ones in a row. The QE
+therefore never rises.
 
 Reference: Y. Linde, A. Buzo, R. M. Gray, "An algorithm for vector quantizer design",
 IEEE Trans. Communications 28 (1980) (splitting); T. Kohonen, "Essentials of the
@@ -92,7 +93,8 @@ class Refinement:
 
     ``grid_d2`` (U, U): squared grid distances; ``adjacent`` (U, U): grid neighbours as the
     topographic error counts them; ``spread`` (U, U): the final neighbourhood; ``radius``: how
-    far on the grid (grid units) a donor may be; ``trials``: moves tried at most; ``steps``:
+    far on the grid (grid units) a donor may be; ``trials``: moves tried at most (and half as
+    many failures in a row end the phase); ``steps``:
     batch steps per move (>= 1).
     """
 
@@ -113,17 +115,19 @@ def refine(
     tried = np.zeros_like(near)
     now = quantise(data, sq_norms, weights, setting.adjacent)
     scale = max(now.qe, _TINY)
-    kept = 0
+    kept, failed = 0, 0
     for _ in range(setting.trials):
         pair = _next_pair(now, near & ~tried, len(weights))
-        if pair is None:
+        if pair is None or failed >= max(1, setting.trials // 2):
             break
         dead, donor = pair
         tried[dead, donor] = True
         trial = _split(data, sq_norms, weights, now, dead, donor, setting)
         if trial[1].qe < now.qe and trial[1].qe / scale + trial[1].te < now.qe / scale + now.te:
             weights, now = trial
-            kept += 1
+            kept, failed = kept + 1, 0
+        else:
+            failed += 1
     return weights, kept
 
 

@@ -65,7 +65,8 @@ class SelfOrganizingMap:
         rises) and the topographic error does not rise by more than the relative QE gain. It
         lets the batch map leave the k-means-like local minimum where one unit holds several
         clusters while a dead neighbour sits between them (see ``_som_refine``).
-    refine_trials : at most this many moves are tried (each costs about ``refine_steps`` epochs).
+    refine_trials : at most this many moves are tried (each costs about ``refine_steps`` epochs);
+        ``refine_trials // 2`` failed moves in a row end the phase early.
     refine_steps : batch steps after each move, >= 1.
     random_state : seed (int), ``numpy.random.Generator`` or None.
 
