@@ -93,6 +93,15 @@ def _pair(el: etree._Element, positive: bool) -> tuple[float, float]:
     return float(x), float(y)
 
 
+def _lone_position(only: etree._Element) -> dict[str, Any] | None:
+    """``{"position": (x, y)}`` when ``only``, the one child of a node's graphics, is a position; else None."""
+    if not (isinstance(only.tag, str) and only.tag.rpartition("}")[2] == "position"):
+        return None
+    if only.tail and not only.tail.isspace():
+        raise GraphicsError("<graphics> holds text")
+    return {"position": _pair(only, positive=False)}
+
+
 def parse_graphics(el: etree._Element, kind: str) -> dict[str, Any]:
     """The dict of a ``<graphics>`` element of ``kind`` "node", "edge" or "annotation".
 
@@ -103,6 +112,19 @@ def parse_graphics(el: etree._Element, kind: str) -> dict[str, Any]:
         raise GraphicsError("<graphics> takes no attributes")
     if (el.text or "").strip():
         raise GraphicsError("<graphics> holds text")
+    if kind == "node" and len(el) == 1:  # the common <graphics><position x=".." y=".."/></graphics>
+        lone = _lone_position(el[0])
+        if lone is not None:
+            return lone
+    out, positions = _graphics_children(el, kind)
+    if kind == "edge" and positions:
+        out["positions"] = positions
+    _require_anchor(kind, out, "<position>", "<offset>")
+    return out
+
+
+def _graphics_children(el: etree._Element, kind: str) -> tuple[dict[str, Any], list[tuple[float, float]]]:
+    """The children of ``<graphics>``: by name, and an edge's positions in order."""
     out: dict[str, Any] = {}
     positions: list[tuple[float, float]] = []
     for child in el:
@@ -120,10 +142,7 @@ def parse_graphics(el: etree._Element, kind: str) -> dict[str, Any]:
         if name in out:
             raise GraphicsError(f"<graphics> has two <{name}> elements")
         out[name] = _graphics_value(child, name)
-    if kind == "edge" and positions:
-        out["positions"] = positions
-    _require_anchor(kind, out, "<position>", "<offset>")
-    return out
+    return out, positions
 
 
 def _require_anchor(kind: str, graphics: dict[str, Any], position: str, offset: str) -> None:

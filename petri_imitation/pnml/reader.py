@@ -417,7 +417,12 @@ class _Reader:
             item = _Item(tag, el, xml_id, page)
         ours: dict[str, Any] = {}
         seen: dict[str, etree._Element] = {}
-        for name, child in self.children(el):
+        names = self.names
+        for child in el:  # self.children(el), inlined: this loop runs for every element of a file
+            child_tag = child.tag
+            name = names[child_tag] if child_tag in names else self.local(child)
+            if name is None:
+                continue
             if name in _SINGLE_LABELS:
                 self.once(name, child, seen, what)
             if not self.item_child(tag, name, child, item, ours, what):
