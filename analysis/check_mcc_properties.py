@@ -2,12 +2,17 @@
 
 Usage::
 
-    python analysis/check_mcc_properties.py [--nets NAME ...] [--max-states N] [--deadlock mcc|stutter|maximal]
+    python analysis/check_mcc_properties.py [--nets NAME ...] [--max-states N]
+        [--deadlock mcc|stutter|maximal] [--categories CAT ...] [--json FILE]
 
 For each net of ``../shared/models/mcc`` (or ``$PETRI_IMITATION_SHARED/models/mcc``) the
 reachability graph is explored once, then the 112 formulas of the seven categories are
-checked and compared with ``properties.json``. Prints one line per net and category, and
-every mismatch; exits 1 when any verdict differs.
+checked on it, in the order of ``CATEGORIES`` (labels of subformulas, atoms and enabling
+columns are shared by all of a net's formulas), and compared with ``properties.json``.
+Prints one line per net with the wall-clock and CPU seconds of each category and the
+process's peak memory, and every mismatch; exits 1 when any verdict differs or is missing.
+The script uses only the public API, so it also times older versions of the package
+(``PYTHONPATH=<old checkout> python analysis/check_mcc_properties.py ...``).
 """
 
 from __future__ import annotations
@@ -15,10 +20,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
+from petri_imitation.files import write_json_atomic
 from petri_imitation.logic import Checker, LogicError, read_mcc_properties
 from petri_imitation.pnml import load
 
@@ -34,62 +42,87 @@ def mcc_dir() -> Path:
     return base / "models" / "mcc"
 
 
-def check_net(folder: Path, max_states: int | None, deadlock: str, categories=CATEGORIES) -> dict:
+def peak_mb() -> float:
+    """Peak resident memory of this process so far, in MB (Linux reports KiB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def check_category(checker: Checker, folder: Path, category: str, oracle: dict, out: dict) -> dict[str, Any]:
+    """Check one property file; mismatches and unanswered formulas are added to ``out``."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    props = read_mcc_properties(folder / f"{category}.xml")
+    agree = 0
+    for prop in props:
+        want = oracle[category][prop.id]
+        try:
+            result = checker.check(prop.formula)
+        except (MemoryError, LogicError) as error:  # report, go on with the next formula
+            out["unknown"] += 1
+            out["mismatches"].append((prop.id, want, f"not answered: {type(error).__name__} {error}"))
+            continue
+        if result.verdict is None:
+            out["unknown"] += 1
+            out["mismatches"].append((prop.id, want, f"undecided ({result.stop_reason})"))
+        elif result.verdict == want and type(result.verdict) is type(want):
+            agree += 1
+        else:
+            out["mismatches"].append((prop.id, want, result.verdict))
+    return {"agree": agree, "formulas": len(props), "wall_s": time.perf_counter() - wall,
+            "cpu_s": time.process_time() - cpu, "peak_mb_after": peak_mb()}
+
+
+def check_net(folder: Path, max_states: int | None, deadlock: str,
+              categories: tuple[str, ...] | list[str] = CATEGORIES) -> dict[str, Any]:
     """Check one net's formulas; returns counts, mismatches and timings."""
     net = load(folder / "model.pnml")
     oracle = json.loads((folder / "properties.json").read_text())["verdicts"]
-    t0 = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     checker = Checker(net, max_states=max_states, deadlock=deadlock, on_the_fly=False)
     graph = checker.graph
-    explore_s = time.perf_counter() - t0
-    out = {"net": folder.name, "states": graph.n_states, "complete": graph.complete,
-           "explore_s": explore_s, "categories": {}, "mismatches": [], "unknown": 0}
+    out: dict[str, Any] = {
+        "net": folder.name, "states": graph.n_states, "complete": graph.complete,
+        "explore_s": time.perf_counter() - wall, "explore_cpu_s": time.process_time() - cpu,
+        "categories": {}, "mismatches": [], "unknown": 0,
+    }
     for cat in categories:
-        t1 = time.perf_counter()
-        props = read_mcc_properties(folder / f"{cat}.xml")
-        agree = 0
-        for prop in props:
-            want = oracle[cat][prop.id]
-            try:
-                result = checker.check(prop.formula)
-            except (MemoryError, LogicError) as error:  # report, go on with the next formula
-                out["unknown"] += 1
-                out["mismatches"].append((prop.id, want, f"not answered: {type(error).__name__} {error}"))
-                continue
-            if result.verdict is None:
-                out["unknown"] += 1
-            elif result.verdict == want and type(result.verdict) is type(want):
-                agree += 1
-            else:
-                out["mismatches"].append((prop.id, want, result.verdict))
-        out["categories"][cat] = (agree, len(props), time.perf_counter() - t1)
+        out["categories"][cat] = check_category(checker, folder, cat, oracle, out)
+    out["peak_mb"] = peak_mb()
+    out["load_average"] = os.getloadavg()
     return out
 
 
+def report_line(r: dict[str, Any]) -> str:
+    cats = "  ".join(f"{c}:{v['agree']}/{v['formulas']}({v['wall_s']:.1f}s wall, {v['cpu_s']:.1f}s cpu)"
+                     for c, v in r["categories"].items())
+    return (f"{r['net']}: {r['states']} states (explored in {r['explore_s']:.1f}s) {cats} "
+            f"[process peak {r['peak_mb']:.0f} MB, load {r['load_average'][0]:.1f}]")
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--nets", nargs="*", help="net folder names (default: all)")
     parser.add_argument("--max-states", type=int, default=3_000_000)
     parser.add_argument("--deadlock", default="mcc", choices=("mcc", "stutter", "maximal"))
     parser.add_argument("--categories", nargs="*", default=list(CATEGORIES))
+    parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     root = mcc_dir()
     folders = sorted(p for p in root.iterdir() if (p / "model.pnml").exists())
     if args.nets:
         folders = [f for f in folders if f.name in set(args.nets)]
-    bad = 0
-    total = agree_all = 0
+    results = []
     for folder in folders:
         r = check_net(folder, args.max_states, args.deadlock, args.categories)
-        cats = "  ".join(f"{c}:{a}/{n}({s:.1f}s)" for c, (a, n, s) in r["categories"].items())
-        print(f"{r['net']}: {r['states']} states (explored in {r['explore_s']:.1f}s) {cats}", flush=True)
+        results.append(r)
+        print(report_line(r), flush=True)
         for pid, want, got in r["mismatches"]:
             print(f"   MISMATCH {pid}: oracle {want}, got {got}", flush=True)
-        bad += len(r["mismatches"]) + r["unknown"]
-        total += sum(n for _, n, _ in r["categories"].values())
-        agree_all += sum(a for a, _, _ in r["categories"].values())
-    print(f"total: {agree_all}/{total} verdicts match")
-    return 1 if bad else 0
+    total = sum(v["formulas"] for r in results for v in r["categories"].values())
+    agree = sum(v["agree"] for r in results for v in r["categories"].values())
+    print(f"total: {agree}/{total} verdicts match")
+    if args.json:
+        write_json_atomic(args.json, json.loads(json.dumps(results, default=str)))
+    return 1 if any(r["mismatches"] or r["unknown"] for r in results) else 0
 
 
 if __name__ == "__main__":

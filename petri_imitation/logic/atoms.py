@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterable, Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -45,6 +45,10 @@ from .formulas import (
     UpperBound,
     format_fact,
 )
+from .masks import MaskCache
+
+if TYPE_CHECKING:  # the analysis layer is imported by the checker, not by the atoms
+    from ..analysis import ReachabilityGraph
 
 __all__ = ["normalize_fact", "place_facts", "bind", "MarkingEvaluator", "PlaceColumns", "goal_formula"]
 
@@ -231,46 +235,77 @@ _OPS = {
 
 
 class PlaceColumns:
-    """Per-place columns of a marking matrix, extracted on demand and cached.
+    """Per-place columns of the markings, extracted on demand and cached.
 
     A wide matrix (e.g. 3.4 M states x 244 places) is read a column at a time
     badly (every row is touched for each column), so the columns a formula needs
-    are extracted together, in one pass over blocks of rows.
+    are extracted together, in one pass over blocks of rows. A reachability graph
+    that keeps its markings packed (``markings_packed``) is read through its own
+    accessors (``place_column``, ``marking_blocks``), never decoded as a whole.
 
     Parameters
     ----------
-    markings : ndarray, shape (k, n_places), integer
+    source : ndarray, shape (k, n_places), integer; or a ReachabilityGraph
     max_bytes : int
         Cache budget; the columns used longest ago are dropped past it.
     """
 
     #: Rows per block of the extraction pass (a block of a wide net stays in cache).
     BLOCK = 1 << 15
+    #: A packed graph gives up to this many columns one by one, more in one decoding pass.
+    FEW = 8
 
-    def __init__(self, markings: np.ndarray, max_bytes: int = 512 << 20) -> None:
-        self.markings = markings
-        self.k = int(markings.shape[0])
+    def __init__(self, source: np.ndarray | ReachabilityGraph, max_bytes: int = 512 << 20) -> None:
+        self._matrix = source if isinstance(source, np.ndarray) else None
+        self._graph = None if isinstance(source, np.ndarray) else source
+        self.k = int(source.shape[0]) if isinstance(source, np.ndarray) else int(source.n_states)
         self.max_bytes = max_bytes
         self._cache: dict[int, np.ndarray] = {}
+
+    def _dense(self) -> np.ndarray | None:
+        """The marking matrix, unless the graph holds its markings packed (then None)."""
+        if self._matrix is None and self._graph is not None and not getattr(self._graph, "markings_packed", False):
+            self._matrix = self._graph.markings
+        return self._matrix
 
     def fetch(self, places: Iterable[int]) -> None:
         """Extract the missing columns of ``places`` in one pass (they are then cached)."""
         missing = sorted({int(p) for p in places} - self._cache.keys())
         if not missing:
             return
-        m = self.markings
-        if self.k <= self.BLOCK or len(missing) == 1:
-            block = np.ascontiguousarray(m[:, missing].T)
+        m = self._dense()
+        block: np.ndarray | list[np.ndarray]
+        if m is not None:
+            block = self._from_matrix(m, missing)
+        elif len(missing) <= self.FEW:
+            graph: Any = self._graph
+            block = [_narrowed(graph.place_column(p)) for p in missing]
         else:
-            block = np.empty((len(missing), self.k), dtype=m.dtype)
-            for lo in range(0, self.k, self.BLOCK):
-                block[:, lo:lo + self.BLOCK] = m[lo:lo + self.BLOCK][:, missing].T
+            block = self._from_blocks(missing)
         for row, p in zip(block, missing, strict=True):
             self._cache[p] = row
         self._trim()
 
+    def _from_matrix(self, m: np.ndarray, missing: list[int]) -> np.ndarray:
+        if self.k <= self.BLOCK or len(missing) == 1:
+            return np.ascontiguousarray(m[:, missing].T)
+        out = np.empty((len(missing), self.k), dtype=m.dtype)
+        for lo in range(0, self.k, self.BLOCK):
+            out[:, lo:lo + self.BLOCK] = m[lo:lo + self.BLOCK][:, missing].T
+        return out
+
+    def _from_blocks(self, missing: list[int]) -> np.ndarray:
+        """Columns of a packed graph: each block of markings decoded once, the columns taken from it."""
+        graph: Any = self._graph
+        out: np.ndarray | None = None
+        for lo, rows in graph.marking_blocks(self.BLOCK):
+            if out is None:
+                out = np.empty((len(missing), self.k), dtype=rows.dtype)
+            out[:, lo:lo + rows.shape[0]] = rows[:, missing].T
+        return out if out is not None else np.empty((len(missing), 0), dtype=np.int8)
+
     def column(self, p: int) -> np.ndarray:
-        """The tokens of place index ``p`` in every marking, shape (k,), the matrix's dtype."""
+        """The tokens of place index ``p`` in every marking, shape (k,), a signed integer dtype."""
         col = self._cache.pop(p, None)
         if col is None:
             self.fetch([p])
@@ -285,6 +320,18 @@ class PlaceColumns:
             size -= self._cache.pop(oldest).nbytes
 
 
+def _narrowed(values: np.ndarray) -> np.ndarray:
+    """``values`` in the smallest of int8/int16/int32/int64 that holds them."""
+    if values.size == 0:
+        return values.astype(np.int8)
+    low, high = int(values.min()), int(values.max())
+    for dtype in (np.int8, np.int16, np.int32):
+        info = np.iinfo(dtype)
+        if info.min <= low and high <= info.max:
+            return values.astype(dtype)
+    return values.astype(np.int64)
+
+
 class MarkingEvaluator:
     """Evaluates bound propositional formulas on a block of markings, with caches.
 
@@ -294,16 +341,16 @@ class MarkingEvaluator:
     Parameters
     ----------
     net : PetriNet
-    markings : ndarray, shape (k, n_places), integer
+    markings : ndarray, shape (k, n_places), integer; or a ReachabilityGraph of ``net``
+        (read column by column, see :class:`PlaceColumns`)
     """
 
-    def __init__(self, net: PetriNet, markings: np.ndarray) -> None:
+    def __init__(self, net: PetriNet, markings: np.ndarray | ReachabilityGraph) -> None:
         self.net = net
-        self.markings = markings
-        self.k = int(markings.shape[0])
         self.columns = PlaceColumns(markings)
-        self._enabled: dict[int, np.ndarray] = {}
-        self._cache: dict[Formula, np.ndarray] = {}
+        self.k = self.columns.k
+        self._enabled = MaskCache()  # by transition index
+        self._cache = MaskCache()  # by formula
         self._dead: np.ndarray | None = None
         self._presets: list[np.ndarray] | None = None
 
@@ -354,27 +401,12 @@ class MarkingEvaluator:
         """Integer vector, shape (k,): the expression's value in each marking (int32 or int64)."""
         if not isinstance(expr, Tokens):
             raise LogicError(f"{expr} names a fact: bind the formula to the net first (bind)")
-        values = self._sum([self.net.place_index(p) for p in expr.places], expr.constant)
-        return values.astype(self._wide_dtype(len(expr.places), expr.constant), copy=False)
+        cols = self._columns([self.net.place_index(p) for p in expr.places])
+        return _sum(cols, self.k, expr.constant, widen=True)
 
-    def _wide_dtype(self, n_terms: int, constant: int) -> type[np.signedinteger]:
-        """int32 when ``n_terms`` columns plus ``constant`` cannot overflow it, else int64."""
-        top = int(np.iinfo(self.markings.dtype).max) if self.markings.dtype.kind in "iu" else 2**62
-        return np.int32 if n_terms * top + abs(constant) < 2**31 else np.int64
-
-    def _sum(self, idx: list[int], constant: int = 0) -> np.ndarray:
-        """Sum of the columns ``idx`` (with repeats) plus ``constant``; one column alone is returned as is."""
-        if not idx:
-            return np.full(self.k, constant, dtype=np.int64)
+    def _columns(self, idx: list[int]) -> list[np.ndarray]:
         self.columns.fetch(idx)
-        if len(idx) == 1 and not constant:
-            return self.columns.column(idx[0])
-        values = self.columns.column(idx[0]).astype(self._wide_dtype(len(idx), constant))
-        for i in idx[1:]:
-            values += self.columns.column(i)
-        if constant:
-            values += constant
-        return values
+        return [self.columns.column(i) for i in idx]
 
     def _compare(self, f: Compare) -> np.ndarray:
         """``left op right`` with the constants moved right: a column sum against a number when possible."""
@@ -382,17 +414,17 @@ class MarkingEvaluator:
         if not (isinstance(left, Tokens) and isinstance(right, Tokens)):
             raise LogicError(f"{f} names a fact: bind the formula to the net first (bind)")
         bound = right.constant - left.constant
-        lhs = [self.net.place_index(p) for p in left.places]
-        rhs = [self.net.place_index(p) for p in right.places]
+        lhs = self._columns([self.net.place_index(p) for p in left.places])
+        rhs = self._columns([self.net.place_index(p) for p in right.places])
         op = _OPS[f.op]
         if not lhs and not rhs:
             return np.full(self.k, bool(op(0, bound)), dtype=bool)
         if not rhs:
-            return op(self._sum(lhs), bound)
+            return op(_sum(lhs, self.k), bound)
         if not lhs:
-            return op(-bound, self._sum(rhs))
-        dtype = self._wide_dtype(len(lhs) + len(rhs), bound)
-        return op(self._sum(lhs).astype(dtype) - self._sum(rhs).astype(dtype), bound)
+            return op(-bound, _sum(rhs, self.k))
+        dtype = _wide_dtype(lhs + rhs, bound)
+        return op(_sum(lhs, self.k).astype(dtype) - _sum(rhs, self.k).astype(dtype), bound)
 
     def places_of(self, formula: Formula) -> set[int]:
         """Place indices whose columns ``formula``'s atoms read."""
@@ -458,6 +490,26 @@ class MarkingEvaluator:
         if isinstance(f, Iff):
             return self(f.left) == self(f.right)
         raise LogicError(f"{f} is not a propositional formula")
+
+
+def _wide_dtype(cols: list[np.ndarray], constant: int) -> type[np.signedinteger]:
+    """int32 when the sum of ``cols`` plus ``constant`` cannot overflow it (by their dtypes), else int64."""
+    top = sum(int(np.iinfo(c.dtype).max) for c in cols)
+    return np.int32 if top + abs(constant) < 2**31 else np.int64
+
+
+def _sum(cols: list[np.ndarray], k: int, constant: int = 0, widen: bool = False) -> np.ndarray:
+    """Sum of the columns plus ``constant``, shape (k,); one column alone is returned as is unless ``widen``."""
+    if not cols:
+        return np.full(k, constant, dtype=np.int64)
+    if len(cols) == 1 and not constant and not widen:
+        return cols[0]
+    values = cols[0].astype(_wide_dtype(cols, constant))
+    for c in cols[1:]:
+        values += c
+    if constant:
+        values += constant
+    return values
 
 
 def is_propositional(formula: Formula) -> bool:

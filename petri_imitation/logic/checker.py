@@ -51,6 +51,7 @@ from .formulas import (
     is_state_formula,
 )
 from .ltl import Lasso, Product, nnf, reduce, translate
+from .masks import MaskCache
 from .parser import parse
 
 __all__ = ["check", "check_all", "Checker", "CheckResult", "Witness"]
@@ -219,7 +220,7 @@ class Checker:
         self._graph = graph
         self._view: ctl.GraphView | None = None
         self._eval: MarkingEvaluator | None = None
-        self._sat: dict[Formula, np.ndarray] = {}
+        self._sat = MaskCache(hot=32)  # labels by state formula, bit-packed
         self._parent: tuple[np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ graph
@@ -241,7 +242,7 @@ class Checker:
     @property
     def evaluator(self) -> MarkingEvaluator:
         if self._eval is None:
-            self._eval = MarkingEvaluator(self.net, self.graph.markings)
+            self._eval = MarkingEvaluator(self.net, self.graph)
         return self._eval
 
     # ------------------------------------------------------------------ public
@@ -487,7 +488,7 @@ class Checker:
         return seq[::-1]
 
     def _marking(self, state: int) -> list[int]:
-        return [int(x) for x in self.graph.markings[state]]
+        return list(self.graph.marking(state).tokens)
 
     def explain(self, f: Formula, state: int, truth: bool, depth: int = 0) -> Witness | None:
         """Evidence that bound formula ``f`` has value ``truth`` in ``state`` (paths start there)."""

@@ -22,6 +22,8 @@ in LTL; ``"stutter"`` stutters in both; ``"maximal"`` ends paths in both.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..analysis import ReachabilityGraph
@@ -68,10 +70,11 @@ class GraphView:
         self.in_degree = np.bincount(self.edge_target, minlength=self.n)
         self.rindptr = np.zeros(self.n + 1, dtype=np.int64)
         np.cumsum(self.in_degree, out=self.rindptr[1:])
-        #: a backward step over frontier states with more in-edges than this scans all edges instead
-        self.dense_edges = max(1, self.edge_target.size // 8)
+        #: a backward step over frontier states with more in-edges than this takes all edges at once
+        self.dense_edges = max(1, self.edge_target.size // 32)
         self.dead = (self.out_degree == 0) & np.asarray(graph.expanded, dtype=bool)
         self._stamp: np.ndarray | None = None
+        self._forward: Any = None  # the forward CSR as a scipy matrix, built on first use
         self.ctl_stutter = deadlock == "stutter"
         self.ltl_stutter = deadlock in ("stutter", "mcc")
 
@@ -107,12 +110,18 @@ class GraphView:
         return gather_rows(self.rindptr, self.rsource, states)
 
     def successor_counts(self, sat: np.ndarray) -> np.ndarray:
-        """Int vector, shape (n,): edges of each state leading into ``sat`` (a prefix sum over the CSR)."""
-        dtype = np.int32 if self.edge_target.size < 2**31 else np.int64
-        prefix: np.ndarray = np.zeros(self.edge_target.size + 1, dtype=dtype)
-        np.cumsum(sat[self.edge_target], dtype=dtype, out=prefix[1:])
-        counts: np.ndarray = prefix[self.indptr[1:]] - prefix[self.indptr[:-1]]
-        return counts.astype(np.int64, copy=False)
+        """Int vector, shape (n,): edges of each state leading into ``sat`` (a sparse product, in C)."""
+        if self._forward is None:
+            from scipy.sparse import csr_matrix
+
+            # float32 counts are exact: a state has at most one edge per transition
+            target: np.ndarray = self.edge_target
+            self._forward = csr_matrix(
+                (np.ones(target.size, dtype=np.float32), target, self.indptr),
+                shape=(self.n, self.n),
+            )
+        counts: np.ndarray = self._forward @ sat.astype(np.float32)
+        return counts.astype(np.int64)
 
     def successors_any(self, sat: np.ndarray) -> np.ndarray:
         """Bool vector: some edge leads to a state in ``sat``."""

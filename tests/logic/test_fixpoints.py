@@ -10,6 +10,7 @@ import pytest
 from petri_imitation.logic import ctl
 from petri_imitation.logic.atoms import MarkingEvaluator, PlaceColumns
 from petri_imitation.logic.formulas import Compare, Deadlock, Fireable, Tokens
+from petri_imitation.logic.masks import MaskCache
 from petri_imitation.petrinet import PetriNet
 
 
@@ -154,3 +155,58 @@ def test_column_cache_stays_within_budget():
     cols.fetch(range(12))
     assert sum(c.nbytes for c in cols._cache.values()) <= 3 * 40 * 2
     np.testing.assert_array_equal(cols.column(0), markings[:, 0])
+
+
+class _PackedGraph:
+    """A graph that keeps its markings packed: read only through its column and block accessors."""
+
+    markings_packed = True
+
+    def __init__(self, rows: np.ndarray) -> None:
+        self._rows = rows
+        self.n_states = rows.shape[0]
+        self.reads: list[str] = []
+
+    @property
+    def markings(self) -> np.ndarray:  # pragma: no cover - must not be used
+        raise AssertionError("the dense matrix was decoded")
+
+    def place_column(self, p: int) -> np.ndarray:
+        self.reads.append("column")
+        return self._rows[:, p].astype(np.int64)
+
+    def marking_blocks(self, block_states: int):
+        self.reads.append("blocks")
+        for lo in range(0, self.n_states, block_states):
+            yield lo, self._rows[lo:lo + block_states]
+
+
+def test_packed_graph_read_by_columns_and_blocks(monkeypatch):
+    monkeypatch.setattr(PlaceColumns, "BLOCK", 16)
+    rng = np.random.default_rng(5)
+    rows = rng.integers(0, 3, size=(100, 20)).astype(np.int8)
+    graph = _PackedGraph(rows)
+    cols = PlaceColumns(graph)  # type: ignore[arg-type]
+    cols.fetch([2, 5])
+    assert graph.reads == ["column", "column"]
+    cols.fetch(range(20))  # many at once: one pass over the blocks
+    assert graph.reads == ["column", "column", "blocks"]
+    for p in range(20):
+        np.testing.assert_array_equal(cols.column(p), rows[:, p])
+    assert cols.column(2).dtype == np.int8  # narrowed from the accessor's int64
+
+
+def test_mask_cache_round_trips_packed_vectors():
+    rng = np.random.default_rng(2)
+    cache = MaskCache(hot=2)
+    masks = {i: rng.random(int(rng.integers(0, 50))) < 0.5 for i in range(6)}
+    for key, mask in masks.items():
+        cache[key] = mask
+    assert len(cache) == 6 and 3 in cache and 9 not in cache and cache.get(9) is None
+    for key, mask in masks.items():  # most of them read back from their packed bits
+        got = cache[key]
+        np.testing.assert_array_equal(got, mask)
+        assert got.dtype == bool and not got.flags.writeable
+    assert cache.nbytes < sum(m.nbytes for m in masks.values()) + 2 * 50
+    with pytest.raises(ValueError, match="one-dimensional"):
+        cache["x"] = np.zeros((2, 2), dtype=bool)
