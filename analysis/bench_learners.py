@@ -11,8 +11,12 @@ Affinity propagation at N = 500 and 2000 points (10-D blobs, 8 centres, the same
 preference: the median of the similarities, as scikit-learn's default, and the same
 ``random_state``): ours against ``sklearn.cluster.AffinityPropagation``. Time: median of
 ``--runs`` fits (at most 3 at N = 2000); peak memory: ``tracemalloc`` peak of one more fit;
-labels compared. The runs of all libraries are interleaved, and both wall-clock and CPU
-time (``process_time``) are reported, since the machine is shared.
+labels compared. One untimed warm-up fit of each library first (our first fit in a process
+imports numba and loads the compiled loops: ``ap_first_call_s``, reported apart). The runs of
+all libraries are interleaved, and both wall-clock and CPU time (``process_time``) are
+reported, since the machine is shared. ``--blas-threads 1`` limits BLAS for both libraries (the
+one BLAS call of each, the Gram matrix of X, gains nothing from threads at this size, and
+OpenBLAS's idle threads spin for a while after it, which adds CPU time to both).
 
     python analysis/bench_learners.py            # 5 runs (3 for AP at N = 2000)
     python analysis/bench_learners.py --runs 3
@@ -24,6 +28,7 @@ movement-primitives; movement_primitives also imports pytransform3d).
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
 import sys
@@ -142,27 +147,71 @@ def _fit_ap(cls: Any, X: np.ndarray, preference: float) -> Any:
     return cls(preference=preference, random_state=0).fit(X)
 
 
-def bench_ap(runs: int, sizes: tuple[int, ...]) -> list[dict[str, Any]]:
-    from sklearn.cluster import AffinityPropagation as PeerAP
+def ap_first_call_s() -> float:
+    """Seconds of our first AP fit in this process (numba import and compiled-code loading, or compiling
+    when its cache is cold); later fits skip it. Call before anything else has fitted."""
+    X, _ = _blobs(50)
+    start = time.perf_counter()
+    _fit_ap(AffinityPropagation, X, -100.0)
+    return time.perf_counter() - start
+
+
+def _blobs(n: int) -> tuple[np.ndarray, np.ndarray]:
     from sklearn.datasets import make_blobs
 
+    X, y = make_blobs(n, centers=8, n_features=10, cluster_std=2.0, random_state=0)
+    return np.asarray(X), np.asarray(y)
+
+
+def _blas_limit(threads: int | None) -> Any:
+    """A context limiting the BLAS threads (threadpoolctl), or none when ``threads`` is None."""
+    from contextlib import nullcontext
+
+    if threads is None:
+        return nullcontext()
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=threads, user_api="blas")
+
+
+def bench_ap(runs: int, sizes: tuple[int, ...], blas_threads: int | None = None) -> list[dict[str, Any]]:
+    """Our AP against scikit-learn's at each N: medians of ``runs`` interleaved fits (at most 3 above
+    N = 500), after one untimed warm-up fit of each; ``blas_threads`` limits BLAS (both libraries)."""
+    from sklearn.cluster import AffinityPropagation as PeerAP
+
     rows = []
-    for n in sizes:
-        X, _ = make_blobs(n, centers=8, n_features=10, cluster_std=2.0, random_state=0)
-        preference = float(np.median(negative_squared_euclidean(X)))
-        fits: dict[str, Callable[[], Any]] = {
-            "ours": partial(_fit_ap, AffinityPropagation, X, preference),
-            "scikit-learn": partial(_fit_ap, PeerAP, X, preference),
-        }
-        reps = runs if n <= 500 else max(1, min(runs, 3))
-        timings = interleaved(fits, reps)
-        same = bool(np.array_equal(timings["ours"][2].labels_, timings["scikit-learn"][2].labels_))
-        for name, (wall, cpu, model) in timings.items():
-            peak = _peak(fits[name]) / 2**20
-            rows.append({"n": n, "library": name, "fit_s": wall, "fit_cpu_s": cpu, "peak_mib": peak,
-                         "clusters": int(len(model.cluster_centers_indices_)), "n_iter": int(model.n_iter_),
-                         "labels_identical": same})
+    with _blas_limit(blas_threads):
+        for n in sizes:
+            X, _ = _blobs(n)
+            preference = float(np.median(negative_squared_euclidean(X)))
+            fits: dict[str, Callable[[], Any]] = {
+                "ours": partial(_fit_ap, AffinityPropagation, X, preference),
+                "scikit-learn": partial(_fit_ap, PeerAP, X, preference),
+            }
+            warm = _blobs(60)[0]
+            for cls in (AffinityPropagation, PeerAP):
+                _fit_ap(cls, warm, -100.0)  # imports and compiled code loaded, not timed
+            reps = runs if n <= 500 else max(1, min(runs, 3))
+            timings = interleaved(fits, reps)
+            same = bool(np.array_equal(timings["ours"][2].labels_, timings["scikit-learn"][2].labels_))
+            for name, (wall, cpu, model) in timings.items():
+                peak = _peak(fits[name]) / 2**20
+                rows.append({"n": n, "library": name, "fit_s": wall, "fit_cpu_s": cpu, "peak_mib": peak,
+                             "clusters": int(len(model.cluster_centers_indices_)), "n_iter": int(model.n_iter_),
+                             "labels_identical": same, "blas_threads": blas_threads or "default"})
     return rows
+
+
+def ap_ratios(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per N: scikit-learn's time over ours (wall, CPU) and our peak memory over theirs."""
+    out = []
+    for n in sorted({r["n"] for r in rows}):
+        ours = next(r for r in rows if r["n"] == n and r["library"] == "ours")
+        peer = next(r for r in rows if r["n"] == n and r["library"] == "scikit-learn")
+        out.append({"n": n, "speedup_wall": peer["fit_s"] / ours["fit_s"],
+                    "speedup_cpu": peer["fit_cpu_s"] / ours["fit_cpu_s"],
+                    "peak_ratio": ours["peak_mib"] / peer["peak_mib"], "labels_identical": ours["labels_identical"]})
+    return out
 
 
 def _markdown(dmp_rows: list[dict[str, Any]], ap_rows: list[dict[str, Any]], meta: dict[str, Any]) -> str:
@@ -174,10 +223,14 @@ def _markdown(dmp_rows: list[dict[str, Any]], ap_rows: list[dict[str, Any]], met
                            [[r["condition"], r["library"], f"{1e3 * r['fit_s']:.2f}", f"{1e3 * r['fit_cpu_s']:.2f}",
                              f"{r['max_mm']:.2f}", f"{r['rms_mm']:.2f}"] for r in dmp_rows])
     text += "\n## Affinity propagation (10-D blobs, equal preference and random_state)\n\n"
+    text += f"Our first fit in the process (numba import, compiled code loaded): {meta['ap_first_call_s']:.2f} s.\n\n"
     text += markdown_table(["N", "library", "fit (s)", "fit CPU (s)", "peak memory (MiB)", "clusters", "iterations",
                             "labels identical"],
                            [[r["n"], r["library"], f"{r['fit_s']:.3f}", f"{r['fit_cpu_s']:.3f}", f"{r['peak_mib']:.1f}",
                              r["clusters"], r["n_iter"], r["labels_identical"]] for r in ap_rows])
+    text += "\n" + markdown_table(["N", "scikit-learn / ours (wall)", "(CPU)", "our peak / theirs", "labels identical"],
+                                  [[r["n"], f"{r['speedup_wall']:.2f}", f"{r['speedup_cpu']:.2f}",
+                                    f"{r['peak_ratio']:.3f}", r["labels_identical"]] for r in ap_ratios(ap_rows)])
     return text
 
 
@@ -186,6 +239,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=5, help="timed runs per measurement (median)")
     parser.add_argument("--sizes", type=int, nargs="+", default=[500, 2000], help="AP problem sizes")
     parser.add_argument("--out", type=Path, default=HERE / "out", help="output folder")
+    parser.add_argument("--blas-threads", type=int, default=None,
+                        help="limit BLAS threads for both AP libraries (default: as the machine has)")
     args = parser.parse_args(argv)
     import pydmps
     import sklearn
@@ -193,9 +248,11 @@ def main(argv: list[str] | None = None) -> int:
     meta = {"machine": f"{platform.processor() or platform.machine()}, {platform.python_version()}",
             "numpy": np.__version__, "scikit-learn": sklearn.__version__,
             "pydmps": getattr(pydmps, "__version__", "0.2"), "runs": args.runs,
-            "started": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
+            "started": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+            "load_average": " ".join(f"{v:.2f}" for v in os.getloadavg()), "cpus": os.cpu_count()}
+    meta["ap_first_call_s"] = ap_first_call_s()
     dmp_rows = bench_dmp(args.runs)
-    ap_rows = bench_ap(args.runs, tuple(args.sizes))
+    ap_rows = bench_ap(args.runs, tuple(args.sizes), args.blas_threads)
     text = _markdown(dmp_rows, ap_rows, meta)
     write_text_atomic(args.out / "bench_learners.md", text)
     write_json_atomic(args.out / "bench_learners.json", {"meta": meta, "dmp": dmp_rows, "ap": ap_rows})

@@ -9,9 +9,18 @@ seeded noise to the similarities (Frey and Dueck's degeneracy removal, as scikit
 with the same random stream, so the labels agree at equal settings).
 
 The messages are computed element by element with scikit-learn's floating-point operations
-in its order (see ``_Messages``): AP's decisions can turn on one-ulp differences, so anything
-less makes the labels differ on near-ties. The updates run over blocks of rows with a small
-scratch block, so the peak is about ``3 n^2`` float64 (S, R, A; scikit-learn's is 5 to 6 ``n^2``).
+in its order: AP's decisions can turn on one-ulp differences, so anything less makes the
+labels differ on near-ties. Three engines give the same bits:
+
+- compiled (numba, ``_ap_kernel``; the default when numba imports): one pass over each row
+  of R and A per iteration, the whole run in one compiled call. For features
+  (``affinity="euclidean"``, at most ``IMPLICIT_MAX_FEATURES`` of them) S is not stored: each
+  row is rebuilt from X and int8 ulp codes (``_ap_storage``), so the peak is about
+  ``2.1 n^2`` float64 (R, A, the codes); over a precomputed S, about ``3 n^2`` (S, R, A);
+- numpy (``_Messages``, when numba is missing or ``engine="numpy"``): numpy operations over
+  blocks of rows with a small scratch block, about ``3 n^2``.
+
+scikit-learn's peak is about ``6 n^2``.
 """
 
 from __future__ import annotations
@@ -67,6 +76,8 @@ def _degenerate(S: np.ndarray, preference: np.ndarray | float) -> APResult | Non
     if not np.all(pref == pref.flat[0]):
         return None
     value = S[0, 1]
+    if not np.all(S[0, 1:] == value):  # the usual case, decided by the first row
+        return None
     equal = (value == S) | np.eye(n, dtype=bool)
     if not equal.all():
         return None
@@ -433,7 +444,9 @@ class AffinityPropagation:
     ``converged_``, ``preference_`` (the value used). As in scikit-learn, ``affinity_matrix_``
     holds the preference on its diagonal and the tie-breaking noise after ``fit`` when the
     package computed it (euclidean) or when ``copy=False``; a user's precomputed matrix is
-    copied unless ``copy=False``. Peak memory: S, R and A, about 3 n^2 float64.
+    copied unless ``copy=False``. Peak memory (compiled engine): about ``2.1 n^2`` float64 for
+    euclidean with at most ``IMPLICIT_MAX_FEATURES`` features (S rebuilt per row from X; the
+    noisy S is rebuilt whole at the end, for ``affinity_matrix_``), else about ``3 n^2``.
     """
 
     def __init__(
