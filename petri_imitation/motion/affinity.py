@@ -155,7 +155,8 @@ class _Messages:
         A -= tmp
 
     def iterate(self, last: bool = False) -> np.ndarray:
-        """One AP iteration (responsibilities, then availabilities); returns its exemplar decisions (n,) bool."""
+        """One AP iteration (responsibilities, then availabilities); returns its exemplar decisions (n,) bool.
+        (``last`` is for the compiled engine's interface; here every iteration is whole.)"""
         n = self.n
         self.colsum.fill(0.0)
         for r0 in range(0, n, self.block):

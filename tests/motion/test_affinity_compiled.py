@@ -40,7 +40,7 @@ def _encoded(X: np.ndarray, preference: float, seed: int, block: int) -> _ap_sto
 def _sklearn(X: np.ndarray, **settings: object) -> SklearnAP:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return SklearnAP(**settings).fit(X)  # type: ignore[arg-type]
+        return SklearnAP(**settings).fit(X)
 
 
 def _data(kind: str, seed: int) -> np.ndarray:
