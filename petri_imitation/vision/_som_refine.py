@@ -135,7 +135,7 @@ def _next_pair(now: Quantised, allowed: NDArray[np.bool_], units: int) -> tuple[
     """(dead unit, live donor) with the donor of largest distortion among allowed grid pairs, or None."""
     counts = np.bincount(now.winners, minlength=units)
     distortion = np.bincount(now.winners, weights=np.sqrt(now.d2), minlength=units)
-    live = counts > 1
+    live = (counts > 1) & (distortion > 0.0)
     candidates = allowed & (counts == 0)[:, None] & live[None, :]
     if not candidates.any():
         return None

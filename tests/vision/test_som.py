@@ -13,6 +13,7 @@ from sklearn.metrics import adjusted_rand_score, homogeneity_score
 
 from petri_imitation import PetriNetError
 from petri_imitation.vision import SelfOrganizingMap, VisionError
+from petri_imitation.vision._som_refine import Refinement, refine
 from petri_imitation.vision.som import _pca_weights
 
 
@@ -145,6 +146,25 @@ def test_refine_splits_units_that_hold_several_clusters_into_their_dead_neighbou
     assert refined.quantization_error(X) < 1.1 * kmeans_qe, "as good as k-means with one centre per cluster"
     assert refined.topographic_error(X) <= plain.topographic_error(X) + 0.02, "the topology is kept"
     assert refined.n_refined_ > 0 and plain.n_refined_ == 0
+
+
+def _line_setting(units: int) -> Refinement:
+    """A 1 x ``units`` rectangular grid with a neighbourhood that reaches no neighbour (a Lloyd step)."""
+    grid_d2 = (np.arange(units)[:, None] - np.arange(units)[None, :]) ** 2.0
+    return Refinement(grid_d2, grid_d2 <= 2.0, np.eye(units), radius=2.0, trials=10, steps=1)
+
+
+def test_a_dead_unit_splits_only_a_unit_within_two_grid_steps() -> None:
+    X = np.repeat([[0.0], [1.0], [10.0]], 20, axis=0)  # clusters A, B, C
+    start = np.array([[0.5], [100.0], [100.0], [100.0], [100.0], [10.0]])  # unit 0 holds A and B
+    weights, kept = refine(X, start.copy(), _line_setting(6))
+    assert kept == 1 and np.allclose(np.sort(weights[:2, 0]), [0.0, 1.0]), "unit 1 (next to 0) took A or B"
+    np.testing.assert_array_equal(weights[2:], start[2:])
+    far = np.array([[0.5], [20.0], [30.0], [100.0], [100.0], [10.0]])  # the dead units 3, 4 are 3+ steps from 0
+    X_far = np.r_[X, np.full((20, 1), 20.0), np.full((20, 1), 30.0)]
+    weights, kept = refine(X_far, far.copy(), _line_setting(6))
+    assert kept == 0
+    np.testing.assert_array_equal(weights, far)
 
 
 @settings(max_examples=20, deadline=None)
