@@ -243,11 +243,16 @@ class PlaceColumns:
     that keeps its markings packed (``markings_packed``) is read through its own
     accessors (``place_column``, ``marking_blocks``), never decoded as a whole.
 
+    Columns of 0/1 counts (every place of a safe net) are stored bit-packed, one bit
+    a state, and unpacked when read; the columns read last stay unpacked.
+
     Parameters
     ----------
     source : ndarray, shape (k, n_places), integer; or a ReachabilityGraph
     max_bytes : int
-        Cache budget; the columns used longest ago are dropped past it.
+        Budget of the stored columns; the columns used longest ago are dropped past it.
+    hot_bytes : int
+        Budget of the unpacked copies of 0/1 columns kept for the next reads.
     """
 
     #: Rows per block of the extraction pass (a block of a wide net stays in cache).
@@ -255,12 +260,21 @@ class PlaceColumns:
     #: A packed graph gives up to this many columns one by one, more in one decoding pass.
     FEW = 8
 
-    def __init__(self, source: np.ndarray | ReachabilityGraph, max_bytes: int = 512 << 20) -> None:
+    def __init__(self, source: np.ndarray | ReachabilityGraph, max_bytes: int = 512 << 20,
+                 hot_bytes: int = 128 << 20) -> None:
         self._matrix = source if isinstance(source, np.ndarray) else None
         self._graph = None if isinstance(source, np.ndarray) else source
         self.k = int(source.shape[0]) if isinstance(source, np.ndarray) else int(source.n_states)
         self.max_bytes = max_bytes
-        self._cache: dict[int, np.ndarray] = {}
+        self.hot_bytes = hot_bytes
+        self._cache: dict[int, np.ndarray] = {}  # stored columns, bit-packed where 0/1
+        self._bits: set[int] = set()  # the places whose stored column is bit-packed
+        self._hot: dict[int, np.ndarray] = {}  # unpacked 0/1 columns, most recently read last
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the stored columns and the unpacked copies."""
+        return sum(c.nbytes for c in self._cache.values()) + sum(c.nbytes for c in self._hot.values())
 
     def _dense(self) -> np.ndarray | None:
         """The marking matrix, unless the graph holds its markings packed (then None)."""
@@ -283,8 +297,16 @@ class PlaceColumns:
         else:
             block = self._from_blocks(missing)
         for row, p in zip(block, missing, strict=True):
-            self._cache[p] = row
+            self._store(p, row)
         self._trim()
+
+    def _store(self, p: int, col: np.ndarray) -> None:
+        if col.size and col.dtype.itemsize == 1 and int(col.min()) >= 0 and int(col.max()) <= 1:
+            self._cache[p] = np.packbits(col.view(np.uint8))
+            self._bits.add(p)
+        else:
+            self._cache[p] = np.ascontiguousarray(col)
+            self._bits.discard(p)
 
     def _from_matrix(self, m: np.ndarray, missing: list[int]) -> np.ndarray:
         if self.k <= self.BLOCK or len(missing) == 1:
@@ -306,18 +328,29 @@ class PlaceColumns:
 
     def column(self, p: int) -> np.ndarray:
         """The tokens of place index ``p`` in every marking, shape (k,), a signed integer dtype."""
-        col = self._cache.pop(p, None)
-        if col is None:
+        hot = self._hot.pop(p, None)
+        stored = self._cache.pop(p, None)
+        if stored is None:
             self.fetch([p])
-            col = self._cache.pop(p)
-        self._cache[p] = col  # most recently used last
-        return col
+            stored = self._cache.pop(p)
+        self._cache[p] = stored  # most recently used last
+        if p not in self._bits:
+            return stored
+        if hot is None:
+            hot = np.unpackbits(stored, count=self.k).view(np.int8)
+        self._hot[p] = hot
+        size = sum(c.nbytes for c in self._hot.values())
+        while size > self.hot_bytes and len(self._hot) > 1:
+            size -= self._hot.pop(next(iter(self._hot))).nbytes
+        return hot
 
     def _trim(self) -> None:
         size = sum(c.nbytes for c in self._cache.values())
         while size > self.max_bytes and len(self._cache) > 1:
             oldest = next(iter(self._cache))
             size -= self._cache.pop(oldest).nbytes
+            self._hot.pop(oldest, None)
+            self._bits.discard(oldest)
 
 
 def _narrowed(values: np.ndarray) -> np.ndarray:

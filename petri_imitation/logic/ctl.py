@@ -62,19 +62,20 @@ class GraphView:
         ids = np.int32 if self.n < 2**31 else np.int64  # state ids: 32 bits halve the memory
         self.indptr = np.asarray(graph.indptr, dtype=np.int64)
         self.edge_target = np.asarray(graph.edge_target, dtype=ids)
+        self._forward: Any = None  # the forward CSR as a scipy matrix (see forward)
         self.out_degree = np.diff(self.indptr)
         self.edge_source = np.repeat(np.arange(self.n, dtype=ids), self.out_degree)
-        order = np.argsort(self.edge_target, kind="stable")
-        self.rsource = self.edge_source[order]
-        del order
-        self.in_degree = np.bincount(self.edge_target, minlength=self.n)
-        self.rindptr = np.zeros(self.n + 1, dtype=np.int64)
-        np.cumsum(self.in_degree, out=self.rindptr[1:])
+        # the backward CSR is the forward one's transpose (scipy's linear-time csr -> csc):
+        # predecessors of each state in increasing order, parallel edges kept
+        backward = self.forward().tocsc()
+        self.rsource = np.asarray(backward.indices, dtype=ids)
+        self.rindptr = np.asarray(backward.indptr, dtype=np.int64)
+        del backward
+        self.in_degree = np.diff(self.rindptr)
         #: a backward step over frontier states with more in-edges than this takes all edges at once
         self.dense_edges = max(1, self.edge_target.size // 32)
         self.dead = (self.out_degree == 0) & np.asarray(graph.expanded, dtype=bool)
         self._stamp: np.ndarray | None = None
-        self._forward: Any = None  # the forward CSR as a scipy matrix, built on first use
         self.ctl_stutter = deadlock == "stutter"
         self.ltl_stutter = deadlock in ("stutter", "mcc")
 
@@ -109,18 +110,24 @@ class GraphView:
         """Predecessors of the given states, concatenated (with repeats)."""
         return gather_rows(self.rindptr, self.rsource, states)
 
-    def successor_counts(self, sat: np.ndarray) -> np.ndarray:
-        """Int vector, shape (n,): edges of each state leading into ``sat`` (a sparse product, in C)."""
+    def forward(self) -> Any:
+        """The forward CSR as a scipy sparse matrix with float32 ones (built once)."""
         if self._forward is None:
             from scipy.sparse import csr_matrix
 
-            # float32 counts are exact: a state has at most one edge per transition
             target: np.ndarray = self.edge_target
             self._forward = csr_matrix(
                 (np.ones(target.size, dtype=np.float32), target, self.indptr),
                 shape=(self.n, self.n),
             )
-        counts: np.ndarray = self._forward @ sat.astype(np.float32)
+        return self._forward
+
+    def successor_counts(self, sat: np.ndarray) -> np.ndarray:
+        """Int vector, shape (n,): edges of each state leading into ``sat`` (a sparse product, in C).
+
+        float32 sums are exact here: a state has at most one edge per transition.
+        """
+        counts: np.ndarray = self.forward() @ sat.astype(np.float32)
         return counts.astype(np.int64)
 
     def successors_any(self, sat: np.ndarray) -> np.ndarray:

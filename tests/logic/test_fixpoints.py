@@ -153,7 +153,7 @@ def test_column_cache_stays_within_budget():
     for p in range(12):
         np.testing.assert_array_equal(cols.column(p), markings[:, p])
     cols.fetch(range(12))
-    assert sum(c.nbytes for c in cols._cache.values()) <= 3 * 40 * 2
+    assert cols.nbytes <= 3 * 40 * 2
     np.testing.assert_array_equal(cols.column(0), markings[:, 0])
 
 
@@ -210,3 +210,18 @@ def test_mask_cache_round_trips_packed_vectors():
     assert cache.nbytes < sum(m.nbytes for m in masks.values()) + 2 * 50
     with pytest.raises(ValueError, match="one-dimensional"):
         cache["x"] = np.zeros((2, 2), dtype=bool)
+
+
+def test_binary_columns_stored_bit_packed():
+    rng = np.random.default_rng(4)
+    rows = (rng.random((1000, 30)) < 0.3).astype(np.int8)
+    rows[:, 7] = 2 * rows[:, 7]  # one place that is not 0/1
+    cols = PlaceColumns(rows, hot_bytes=3 * 1000)
+    cols.fetch(range(30))
+    assert cols.nbytes < 29 * 125 + 1000 + 1  # 1 bit a state, except place 7
+    for _ in range(2):
+        for p in range(30):
+            got = cols.column(p)
+            np.testing.assert_array_equal(got, rows[:, p])
+            assert got.dtype == np.int8
+    assert cols.nbytes <= 29 * 125 + 1000 + 3 * 1000
