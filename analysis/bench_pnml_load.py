@@ -120,12 +120,13 @@ def measure(sizes: list[int], repeats: int, folder: Path) -> list[dict[str, Any]
 
 def table(rows: list[dict[str, Any]]) -> str:
     lines = ["| shape | arcs | MB | load s | lxml parse s | load / parse | load us per arc "
-             "| load CPU s | parse CPU s |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             "| load CPU s | parse CPU s | load CPU us per arc |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         lines.append(f"| {r['shape']} | {r['arcs']:,} | {r['bytes'] / 1e6:.1f} | {r['load_s']:.3f} | "
                      f"{r['lxml_parse_s']:.3f} | {r['ratio_to_parse']:.1f} | {r['load_us_per_arc']:.1f} | "
-                     f"{r['load_cpu_s']:.3f} | {r['lxml_parse_cpu_s']:.3f} |")
+                     f"{r['load_cpu_s']:.3f} | {r['lxml_parse_cpu_s']:.3f} | "
+                     f"{1e6 * r['load_cpu_s'] / r['arcs']:.1f} |")
     return "\n".join(lines)
 
 
@@ -154,7 +155,7 @@ def main() -> None:
     text = table(rows)
     machine = f"{platform.processor() or platform.machine()}, Python {platform.python_version()}"
     print(text)
-    print(f"\nmedian of {args.repeats}; {machine}")
+    print(f"\nmedian of {args.repeats}, wall-clock and CPU (process) seconds; {machine}")
     out = Path(__file__).parent / "out"
     out.mkdir(exist_ok=True)
     (out / "bench_pnml_load.md").write_text(text + f"\n\nmedian of {args.repeats}; {machine}\n", encoding="utf-8")

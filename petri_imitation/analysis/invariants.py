@@ -112,8 +112,9 @@ _SMALL = 1 << 40  # int64 rows are combined as a*r + b*s; keep |entries| below t
 
 #: Default limit on the Farkas tableau's working memory, bytes (see :func:`p_semiflows`).
 DEFAULT_MAX_BYTES = 512 * 2**20
-#: Working bytes per tableau cell: the tableau and the next step's (int64), supports (bool, float32), temporaries.
-_BYTES_PER_CELL = 24
+#: Working bytes per tableau cell: the int64 tableau with room to grow (and its copy while it grows), the
+#: supports (float32), the step's new rows. Measured: 17 on a 2,000-place chain, 19 on an exploding net.
+_BYTES_PER_CELL = 32
 _BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
 #: Multiply-adds of one batch of the adjacency test (a few milliseconds): the deadline is checked between batches.
 _PAIR_WORK = 10_000_000
@@ -187,18 +188,22 @@ class _Tableau:
         score[~self.active] = np.iinfo(np.int64).max
         return int(np.argmin(score))
 
-    def replace(self, dead: np.ndarray, new: np.ndarray) -> None:
-        """Remove the live rows ``dead`` (indices) and add the rows ``new``."""
+    def replace(self, dead: np.ndarray, parts: list[np.ndarray]) -> None:
+        """Remove the live rows ``dead`` (indices) and add the rows of ``parts`` (the new rows, in batches)."""
         self._count(self.buf[dead], -1)
-        self._count(new, 1)
-        if new.dtype.kind == "O" and self.buf.dtype.kind != "O":
+        for part in parts:
+            self._count(part, 1)
+        if any(part.dtype.kind == "O" for part in parts) and self.buf.dtype.kind != "O":
             self.buf = self.buf.astype(object)
-        fill = min(len(dead), len(new))
-        self._put(dead[:fill], new[:fill])
-        if len(new) > fill:
-            self._append(new[fill:])
-        elif len(dead) > fill:
-            self._drop(dead[fill:])
+        slots = dead
+        for part in parts:
+            fill = min(len(slots), len(part))
+            self._put(slots[:fill], part[:fill])
+            slots = slots[fill:]
+            if len(part) > fill:
+                self._append(part[fill:])
+        if len(slots):
+            self._drop(slots)
 
     def _count(self, rows: np.ndarray, sign: int) -> None:
         rem = rows[:, self.n:]
@@ -307,7 +312,7 @@ def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
     pairs, stop = _adjacent_pairs(tab.supp[:tab.m], pos, neg, budget, room, reason)
     if stop is not None:
         return stop
-    new = _combine(rows, col, pairs, budget) if len(pairs[0]) else rows[:0]
+    new = _combine(rows, col, pairs, budget, budget.max_cells(rows.dtype))
     if new is None:
         return "max_seconds"
     tab.replace(np.concatenate([pos, neg]), new)
@@ -395,22 +400,23 @@ def _adjacent_pairs(
     return (np.concatenate(found_p), np.concatenate(found_n)), None
 
 
-def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget) -> np.ndarray | None:
+def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget,
+             max_cells: int | None) -> list[np.ndarray] | None:
     """The rows ``cn * full[p] + cp * full[q]`` cancelling ``col`` for each pair, normalised.
 
-    Built in batches of about ``_COMBINE_CELLS`` cells; None when the deadline passes between two.
+    Built in batches of about ``_COMBINE_CELLS`` cells (at most a sixteenth of ``max_cells``), returned
+    as the list of batches; None when the deadline passes between two.
     Switches to Python integers (object arrays) when int64 could overflow.
     """
     p_idx, n_idx = pairs
-    batch = max(1, _COMBINE_CELLS // max(1, full.shape[1]))
+    cells = _COMBINE_CELLS if max_cells is None else min(_COMBINE_CELLS, max_cells // 16)
+    batch = max(1, cells // max(1, full.shape[1]))
     parts = []
     for lo in range(0, len(p_idx), batch):
         if budget.late():
             return None
         parts.append(_combine_batch(full, col, p_idx[lo:lo + batch], n_idx[lo:lo + batch]))
-    if any(part.dtype == object for part in parts):
-        parts = [part.astype(object) for part in parts]
-    return np.concatenate(parts, axis=0)
+    return parts
 
 
 def _normalise(rows: np.ndarray) -> np.ndarray:
@@ -484,7 +490,7 @@ def p_semiflows(
         inside each, per batch of row pairs: a few milliseconds of work).
     max_bytes : int or None
         Stop when the elimination tableau (rows x (places + transitions), int64) would need
-        more working memory than this, about 24 bytes a cell (80 once entries outgrow int64);
+        more working memory than this, about 32 bytes a cell (80 once entries outgrow int64);
         default 512 MiB. Rows can grow combinatorially: this bounds the memory however they do.
 
     Returns

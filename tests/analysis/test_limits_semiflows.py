@@ -78,7 +78,7 @@ def test_row_and_memory_limits_are_named():
 
 
 def test_a_tableau_past_the_memory_limit_is_refused_at_once():
-    net = chain(600)  # 600 x 1200 cells: about 17 MB of working memory
+    net = chain(600)  # 600 x 1,200 cells: about 22 MB of working memory
     res = p_semiflows(net, max_bytes=4 * 2**20)
     assert res.stop_reason == "max_bytes" and len(res) == 0
     assert "not computed" in (res.detail or "") and "600 x 1,200" in (res.detail or "")
