@@ -92,9 +92,10 @@ def test_bad_limits_are_refused():
 
 
 def test_analyze_names_the_semiflow_stage_when_it_stops():
-    net = parallel_stages(14, 3)  # bounded, 14 reachable markings: only the semiflows take long
+    net = chain(1500)  # 1,500 reachable markings; its semiflows take seconds (1,500 dense elimination steps)
     t0 = time.perf_counter()
-    report = analysis_report(net, max_seconds=1.0)
-    assert time.perf_counter() - t0 < 15  # generous
-    assert report["states"] == 14 and report["p_semiflows"] is None
+    report = analysis_report(net, max_seconds=60.0, semiflow_seconds=0.3)
+    assert time.perf_counter() - t0 < 30  # generous
+    assert report["states"] == 1500 and report["p_semiflows"] is None
     assert report["stopped_in"] == "semiflows"
+    assert report["stage_seconds"]["semiflows"] < 10  # the stage kept to its share (0.3 s), generously
