@@ -560,13 +560,38 @@ def _integer_certificate(x: np.ndarray | None, check: Callable[[list[int]], bool
     return None
 
 
-def _exact_ct(c: np.ndarray, y: list[int]) -> list[int]:
-    """``C y`` exactly (C is T x P, y indexed by places): int64 when no sum can overflow, else Python ints."""
-    top_c = int(np.abs(c).max(initial=0))
-    top_y = max((abs(v) for v in y), default=0)
-    if top_c * top_y * max(len(y), 1) < 2**62:
-        return np.asarray(c, dtype=np.int64).dot(np.asarray(y, dtype=np.int64)).tolist()
-    return [sum(int(c[t, p]) * y[p] for p in range(len(y)) if c[t, p]) for t in range(c.shape[0])]
+def _sparse_incidence(net: PetriNet) -> Any:
+    """``C`` (T x P, ``O - I``) as a scipy CSR matrix of int64, built from the arcs (no dense T x P array)."""
+    from scipy.sparse import csr_matrix
+
+    t_index = {t: i for i, t in enumerate(net.transition_ids)}
+    p_index = {p: i for i, p in enumerate(net.place_ids)}
+    rows, cols, values = [], [], []
+    for arc in net.arcs:
+        if net.is_place(arc.source):
+            rows.append(t_index[arc.target])
+            cols.append(p_index[arc.source])
+            values.append(-arc.weight)
+        else:
+            rows.append(t_index[arc.source])
+            cols.append(p_index[arc.target])
+            values.append(arc.weight)
+    shape = (net.n_transitions, net.n_places)
+    m = csr_matrix((np.array(values, dtype=np.int64), (rows, cols)), shape=shape)  # a self-loop's two arcs add up
+    m.eliminate_zeros()
+    return m
+
+
+def _exact_product(m: Any, v: list[int]) -> list[int]:
+    """``m @ v`` exactly for a CSR matrix ``m`` of int64 and Python ints ``v``: int64 when no sum can
+    overflow, Python ints otherwise."""
+    top_m = int(np.abs(m.data).max(initial=0)) if m.nnz else 0
+    top_v = max((abs(x) for x in v), default=0)
+    widest = int(np.diff(m.indptr).max(initial=0)) if m.shape[0] else 0
+    if top_m * top_v * max(widest, 1) < 2**62:
+        return (m @ np.asarray(v, dtype=np.int64)).tolist()
+    data, indices, indptr = m.data.tolist(), m.indices.tolist(), m.indptr.tolist()
+    return [sum(data[k] * v[indices[k]] for k in range(indptr[r], indptr[r + 1])) for r in range(m.shape[0])]
 
 
 @dataclass(frozen=True)
@@ -595,7 +620,7 @@ def is_conservative(net: PetriNet) -> ConservativeResult:
     """
     from scipy.optimize import linprog
 
-    c = net.incidence_matrix
+    c = _sparse_incidence(net)
     n_p = net.n_places
     if n_p == 0:
         return ConservativeResult(True, {})
@@ -608,7 +633,7 @@ def is_conservative(net: PetriNet) -> ConservativeResult:
         raise AnalysisError(f"LP solver failed on the conservativeness test: {res.message}")
 
     def ok(y: list[int]) -> bool:
-        return all(v > 0 for v in y) and not any(_exact_ct(c, y))
+        return all(v > 0 for v in y) and not any(_exact_product(c, y))
 
     y = _integer_certificate(res.x, ok)
     if y is None:  # an exact answer from the semiflows instead
@@ -665,12 +690,12 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
     """
     from scipy.optimize import linprog
 
-    c = net.incidence_matrix
     n_p, n_t = net.n_places, net.n_transitions
     if n_p == 0:
         return StructuralBoundednessResult(True, {})
     if n_t == 0:
         return StructuralBoundednessResult(True, {p: 1 for p in net.place_ids})
+    c = _sparse_incidence(net)  # sparse: no dense T x P copy to build or convert, whatever the net's size
     opts: Any = None if max_seconds is None else {"time_limit": max(0.01, max_seconds)}
     res = linprog(np.ones(n_p), A_ub=c.astype(float), b_ub=np.zeros(n_t),
                   bounds=[(1, None)] * n_p, method="highs", options=opts)
@@ -678,7 +703,7 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
         return StructuralBoundednessResult(None, None)
     if res.status == 0:
         def ok(y: list[int]) -> bool:
-            return all(v > 0 for v in y) and all(v <= 0 for v in _exact_ct(c, y))
+            return all(v > 0 for v in y) and all(v <= 0 for v in _exact_product(c, y))
 
         y = _integer_certificate(res.x, ok)
         if y is not None:
@@ -686,25 +711,31 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
         raise AnalysisError("could not turn the LP's boundedness certificate into integers")
     if res.status != 2:
         raise AnalysisError(f"LP solver failed on the structural boundedness test: {res.message}")
-    return StructuralBoundednessResult(False, None, _increasing_vector(net, opts))
+    return StructuralBoundednessResult(False, None, _increasing_vector(net, c, opts))
 
 
-def _increasing_vector(net: PetriNet, opts: Any) -> dict[str, int] | None:
-    """The Farkas alternative: an integer ``x >= 0`` with ``C^T x >= 0``, ``C^T x != 0`` (checked exactly)."""
+def _increasing_vector(net: PetriNet, c: Any, opts: Any) -> dict[str, int] | None:
+    """The Farkas alternative: an integer ``x >= 0`` with ``C^T x >= 0``, ``C^T x != 0`` (checked exactly).
+
+    ``c`` is the sparse incidence matrix (T x P, int64) of :func:`_sparse_incidence`.
+    """
     from scipy.optimize import linprog
+    from scipy.sparse import csr_matrix
+    from scipy.sparse import vstack as sparse_vstack
 
-    c = net.incidence_matrix
     n_p, n_t = net.n_places, net.n_transitions
     # alternative: x >= 0, C^T x >= 0, sum(C^T x) >= 1
-    ct = c.T.astype(float)
-    alt = linprog(np.ones(n_t), A_ub=np.vstack([-ct, -ct.sum(axis=0, keepdims=True)]),
+    ct_int = c.T.tocsr()
+    ct = ct_int.astype(float)
+    total = csr_matrix(np.asarray(ct.sum(axis=0)).reshape(1, n_t))
+    alt = linprog(np.ones(n_t), A_ub=sparse_vstack([-ct, -total], format="csr"),
                   b_ub=np.concatenate([np.zeros(n_p), [-1.0]]), bounds=[(0, None)] * n_t,
                   method="highs", options=opts)
     if alt.status != 0:
         return None
 
     def ok_x(x: list[int]) -> bool:
-        delta = [sum(int(c[t, p]) * x[t] for t in range(n_t)) for p in range(n_p)]
+        delta = _exact_product(ct_int, x)
         return all(v >= 0 for v in x) and all(d >= 0 for d in delta) and any(delta)
 
     x = _integer_certificate(alt.x, ok_x)
