@@ -20,6 +20,7 @@ OpenBLAS's idle threads spin for a while after it, which adds CPU time to both).
 
     python analysis/bench_learners.py            # 5 runs (3 for AP at N = 2000)
     python analysis/bench_learners.py --runs 3
+    python analysis/bench_learners.py --cross-check 60   # AP labels vs scikit-learn, random inputs, 60 s
 
 Writes ``analysis/out/bench_learners.{md,json}``. Needs the ``bench`` extra (pydmps,
 movement-primitives; movement_primitives also imports pytransform3d).
@@ -214,6 +215,44 @@ def ap_ratios(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+def _random_features(rng: np.random.Generator) -> np.ndarray:
+    """A random feature set (n, d): Gaussian, integer grid (ties), far from the origin, duplicates, any scale."""
+    n, d = int(rng.integers(2, 300)), int(rng.integers(1, 22))
+    kind = int(rng.integers(0, 5))
+    if kind == 1:
+        return rng.integers(0, 3, size=(n, d)).astype(float)
+    if kind == 2:
+        return 10.0 ** rng.uniform(-3, 6) + rng.normal(size=(n, d))
+    if kind == 3:
+        return rng.normal(size=(max(1, n // 4), d))[rng.integers(0, max(1, n // 4), n)]
+    return rng.normal(size=(n, d)) * (10.0 ** rng.uniform(-8, 8) if kind == 4 else 1.0)
+
+
+def cross_check_ap(seconds: float, seed: int = 0) -> dict[str, Any]:
+    """Random settings (preference quantile, damping, seed, max_iter, convergence_iter) on random features
+    for ``seconds``: how many fits gave scikit-learn's labels, exemplars and iteration count."""
+    import warnings
+
+    from sklearn.cluster import AffinityPropagation as PeerAP
+
+    rng = np.random.default_rng(seed)
+    start, runs, mismatches = time.perf_counter(), 0, []
+    while time.perf_counter() - start < seconds:
+        X = _random_features(rng)
+        settings: dict[str, Any] = {"preference": float(np.quantile(negative_squared_euclidean(X), rng.uniform(0, 1))),
+                    "damping": float(rng.choice([0.5, 0.6, 0.75, 0.9, 0.95])), "random_state": int(rng.integers(1000)),
+                    "max_iter": int(rng.choice([5, 50, 200])), "convergence_iter": int(rng.choice([3, 15]))}
+        ours = AffinityPropagation(**settings).fit(X)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            peer = PeerAP(**settings).fit(X)
+        runs += 1
+        if not (np.array_equal(ours.labels_, peer.labels_) and ours.n_iter_ == peer.n_iter_
+                and np.array_equal(ours.cluster_centers_indices_, peer.cluster_centers_indices_)):
+            mismatches.append({"shape": list(X.shape), **settings})
+    return {"runs": runs, "mismatches": mismatches, "seed": seed}
+
+
 def _markdown(dmp_rows: list[dict[str, Any]], ap_rows: list[dict[str, Any]], meta: dict[str, Any]) -> str:
     from petri_imitation.motion.plots import markdown_table
 
@@ -239,9 +278,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=5, help="timed runs per measurement (median)")
     parser.add_argument("--sizes", type=int, nargs="+", default=[500, 2000], help="AP problem sizes")
     parser.add_argument("--out", type=Path, default=HERE / "out", help="output folder")
+    parser.add_argument("--cross-check", type=float, default=0.0, metavar="SECONDS",
+                        help="only compare AP labels with scikit-learn on random inputs for SECONDS")
     parser.add_argument("--blas-threads", type=int, default=None,
                         help="limit BLAS threads for both AP libraries (default: as the machine has)")
     args = parser.parse_args(argv)
+    if args.cross_check > 0:
+        result = cross_check_ap(args.cross_check)
+        sys.stdout.write(f"AP cross-check: {result['runs']} random fits, {len(result['mismatches'])} differ from "
+                         f"scikit-learn {result['mismatches']}\n")
+        return 0 if not result["mismatches"] else 1
     import pydmps
     import sklearn
 
