@@ -80,7 +80,11 @@ def resolve_preference(S: np.ndarray, spec: Any) -> np.ndarray | float:
     if quantile is not None:
         if not 0.0 <= quantile <= 1.0:
             raise MotionError(f"preference quantile must lie in [0, 1], got {quantile}")
-        return 0.0 if n == 1 else float(np.quantile(off_diagonal(S), quantile))
+        if n == 1:
+            return 0.0
+        off = off_diagonal(S)
+        own = not np.shares_memory(off, S)  # a copy of ours: let the quantile sort it in place
+        return float(np.quantile(off, quantile, overwrite_input=own))
     value = np.asarray(spec, dtype=np.float64)
     if value.ndim == 0:
         if not np.isfinite(value):
