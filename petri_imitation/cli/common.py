@@ -87,11 +87,37 @@ def add_memory_argument(parser: argparse.ArgumentParser) -> None:
                         help=f"stop with an error past MB megabytes of memory (default {default}, 3/4 of the RAM)")
 
 
+def _address_space_for(resident_bytes: int) -> int:
+    """The address-space limit (bytes) that lets the process grow to about ``resident_bytes`` resident.
+
+    ``RLIMIT_AS`` counts reserved address space, and the libraries loaded at start reserve
+    far more than they touch (hundreds of MB): the limit is the address space now plus what
+    may still become resident (``resident_bytes`` minus the resident set now), read from
+    ``/proc/self/statm``; without it, ``resident_bytes`` itself.
+    """
+    import os
+
+    try:
+        with open("/proc/self/statm") as statm:
+            size_pages, resident_pages = (int(v) for v in statm.read().split()[:2])
+    except (OSError, ValueError):
+        return resident_bytes
+    page = os.sysconf("SC_PAGE_SIZE")
+    size, resident = size_pages * page, resident_pages * page
+    if resident_bytes <= resident:
+        from ..analysis.errors import AnalysisError
+
+        raise AnalysisError(f"--max-memory {resident_bytes >> 20} MB is below the {resident >> 20} MB "
+                            "the program holds already")
+    return size + resident_bytes - resident
+
+
 class memory_limit:  # noqa: N801 - used as a context manager, like contextlib's
     """Within the block, allocations past ``--max-memory`` raise a clean error naming the limit.
 
-    The limit is the process's address space (``RLIMIT_AS``), restored on exit; a
-    ``MemoryError`` inside becomes an ``AnalysisError``.
+    The limit is set on the process's address space (``RLIMIT_AS``, see
+    :func:`_address_space_for`) so that the resident memory may grow to about ``--max-memory``;
+    it is restored on exit, and a ``MemoryError`` inside becomes an ``AnalysisError``.
     """
 
     def __init__(self, args: argparse.Namespace) -> None:
@@ -109,7 +135,7 @@ class memory_limit:  # noqa: N801 - used as a context manager, like contextlib's
 
         self.saved = resource.getrlimit(resource.RLIMIT_AS)
         hard = self.saved[1]
-        want = self.mb << 20
+        want = _address_space_for(self.mb << 20)
         if hard != resource.RLIM_INFINITY:
             want = min(want, hard)
         resource.setrlimit(resource.RLIMIT_AS, (want, hard))

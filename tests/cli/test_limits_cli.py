@@ -80,6 +80,25 @@ def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
         net.add_arc(f"t{i}", f"b{i}")
     path = str(tmp_path / "wide.pnml")
     dump(net, path)
-    assert main(["analyze", path, "--max-memory", "100", "--max-states", "50000000"]) != 0
+    limit = _resident_mb() + 150  # the test process holds pytest's imports already
+    assert main(["analyze", path, "--max-memory", str(limit), "--max-states", "50000000"]) != 0
     err = capsys.readouterr().err
-    assert "the limit of 100 MB (--max-memory) was reached" in err and "Traceback" not in err
+    assert f"the limit of {limit} MB (--max-memory) was reached" in err and "Traceback" not in err
+    assert _resident_mb() < limit + 100  # the limit is on resident memory, not on reserved address space
+
+
+def _resident_mb() -> int:
+    import os
+
+    with open("/proc/self/statm") as statm:
+        return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") >> 20
+
+
+def test_max_memory_below_what_the_program_holds_is_refused(tmp_path, capsys):
+    path = str(tmp_path / "one.pnml")
+    net = PetriNet("one")
+    net.add_place("p", tokens=1)
+    dump(net, path)
+    assert main(["analyze", path, "--max-memory", "64"]) != 0
+    err = capsys.readouterr().err
+    assert "is below the" in err and "the program holds already" in err and "Traceback" not in err
