@@ -16,12 +16,7 @@ from ..drawing.render import Engine
 from ..report import Report
 from .context import DEFAULT_TASK, TASKS, WORLDS, DemoContext
 from .errors import DemoError, StageFailed
-from .motion_stages import MOTION_STAGES
-from .net_stages import NET_STAGES, engine_stage
 from .pipeline import DemoRun, ProgressCallback, ProgressEvent, Stage, StageResult, StageTiming, run_pipeline
-from .recovery_stages import RECOVERY_STAGES
-from .vision_stages import VISION_STAGES
-from .world_stages import imitate_stage, learn_stage, watch_stage
 
 __all__ = [
     "DEFAULT_TASK", "DemoContext", "DemoError", "DemoRun", "ProgressCallback", "ProgressEvent", "Stage",
@@ -42,6 +37,14 @@ def default_stages(task: str = DEFAULT_TASK) -> tuple[Stage, ...]:
     """
     if task not in TASKS:
         raise DemoError(f"unknown task {task!r}; the demo knows {', '.join(TASKS)}")
+    # The stages import the whole pipeline (motion, vision, world): only when a demo runs,
+    # so that the command line starts fast.
+    from .motion_stages import MOTION_STAGES
+    from .net_stages import NET_STAGES, engine_stage
+    from .recovery_stages import RECOVERY_STAGES
+    from .vision_stages import VISION_STAGES
+    from .world_stages import imitate_stage, learn_stage, watch_stage
+
     return (engine_stage, watch_stage, *VISION_STAGES, *MOTION_STAGES, learn_stage, *NET_STAGES, imitate_stage,
             *RECOVERY_STAGES)
 
