@@ -434,9 +434,12 @@ class Product:
         # graph lie on no cycle, so they are not stored (the tree gives the prefix)
         scc = view.scc() if early_stop else None
         self.stores_all_edges = scc is None
+        # dedupe of new nodes in linear time (np.empty: only the pages of nodes met are touched)
+        stamp = np.empty(seen.size, dtype=np.int64)
         while frontier.size:
             fq = frontier % nq
-            order = np.argsort(fq, kind="stable")
+            # a stable sort of small integers is a radix sort in numpy: linear
+            order = np.argsort(fq.astype(np.int16) if nq < 2**15 else fq, kind="stable")
             fq_sorted = fq[order]
             fs_sorted = frontier[order] // nq
             bounds = np.flatnonzero(np.diff(fq_sorted)) + 1
@@ -474,9 +477,11 @@ class Product:
                             cols.append(b[inner].astype(idtype, copy=False))
                     new = ~seen[b]
                     if new.any():
-                        fresh, first = np.unique(b[new], return_index=True)
+                        met, via = b[new], a[new]
+                        first = _one_each(met, stamp)
+                        fresh = met[first]
                         seen[fresh] = True
-                        parent[fresh] = a[new][first] + 1
+                        parent[fresh] = via[first] + 1
                         new_parts.append(fresh)
                         count += int(fresh.size)
             if count > max_nodes:
@@ -645,6 +650,16 @@ class Product:
             else:  # pragma: no cover
                 raise LogicError(f"internal error: no edge {a} -> {b}")
         return out
+
+
+def _one_each(values: np.ndarray, stamp: np.ndarray) -> np.ndarray:
+    """Bool mask over ``values``: true at one position of each distinct value (linear time).
+
+    ``stamp`` is scratch space indexed by value (its contents need not be initialised).
+    """
+    pos = np.arange(values.size, dtype=np.int64)
+    stamp[values] = pos
+    return stamp[values] == pos
 
 
 def _path_back(pred: np.ndarray, node: int, root: int) -> list[int]:
