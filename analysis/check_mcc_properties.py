@@ -3,7 +3,7 @@
 Usage::
 
     python analysis/check_mcc_properties.py [--nets NAME ...] [--max-states N]
-        [--deadlock mcc|stutter|maximal] [--categories CAT ...] [--json FILE]
+        [--deadlock mcc|stutter|maximal] [--categories CAT ...] [--json FILE] [--verbose]
 
 For each net of ``../shared/models/mcc`` (or ``$PETRI_IMITATION_SHARED/models/mcc``) the
 reachability graph is explored once, then the 112 formulas of the seven categories are
@@ -72,7 +72,7 @@ def check_category(checker: Checker, folder: Path, category: str, oracle: dict, 
 
 
 def check_net(folder: Path, max_states: int | None, deadlock: str,
-              categories: tuple[str, ...] | list[str] = CATEGORIES) -> dict[str, Any]:
+              categories: tuple[str, ...] | list[str] = CATEGORIES, verbose: bool = False) -> dict[str, Any]:
     """Check one net's formulas; returns counts, mismatches and timings."""
     net = load(folder / "model.pnml")
     oracle = json.loads((folder / "properties.json").read_text())["verdicts"]
@@ -84,8 +84,13 @@ def check_net(folder: Path, max_states: int | None, deadlock: str,
         "explore_s": time.perf_counter() - wall, "explore_cpu_s": time.process_time() - cpu,
         "categories": {}, "mismatches": [], "unknown": 0,
     }
+    if verbose:
+        print(f"  {folder.name}: {graph.n_states} states explored in {out['explore_s']:.1f}s", flush=True)
     for cat in categories:
-        out["categories"][cat] = check_category(checker, folder, cat, oracle, out)
+        v = out["categories"][cat] = check_category(checker, folder, cat, oracle, out)
+        if verbose:
+            print(f"  {cat}: {v['agree']}/{v['formulas']} in {v['wall_s']:.1f}s wall, {v['cpu_s']:.1f}s cpu, "
+                  f"peak {v['peak_mb_after']:.0f} MB", flush=True)
     out["peak_mb"] = peak_mb()
     out["load_average"] = os.getloadavg()
     return out
@@ -105,6 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--deadlock", default="mcc", choices=("mcc", "stutter", "maximal"))
     parser.add_argument("--categories", nargs="*", default=list(CATEGORIES))
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
+    parser.add_argument("--verbose", action="store_true", help="a line per category as it ends")
     args = parser.parse_args(argv)
     root = mcc_dir()
     folders = sorted(p for p in root.iterdir() if (p / "model.pnml").exists())
@@ -112,7 +118,7 @@ def main(argv: list[str] | None = None) -> int:
         folders = [f for f in folders if f.name in set(args.nets)]
     results = []
     for folder in folders:
-        r = check_net(folder, args.max_states, args.deadlock, args.categories)
+        r = check_net(folder, args.max_states, args.deadlock, args.categories, args.verbose)
         results.append(r)
         print(report_line(r), flush=True)
         for pid, want, got in r["mismatches"]:

@@ -82,11 +82,14 @@ def _ref_au(succ: list[list[int]], a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("seed", range(12))
 @pytest.mark.parametrize("deadlock", ["mcc", "stutter"])
-def test_fixpoints_equal_references(seed, deadlock):
+@pytest.mark.parametrize("steps", ["mixed", "lists", "whole"])
+def test_fixpoints_equal_references(seed, deadlock, steps):
     rng = np.random.default_rng(seed)
     n = int(rng.integers(1, 120))
     graph, succ = _random_graph(rng, n)
     view = ctl.GraphView(graph, deadlock)  # type: ignore[arg-type]
+    # backward steps over predecessor lists only, over all edges only, or switching by size
+    view.dense_edges = {"mixed": view.dense_edges, "lists": 10**9, "whole": -1}[steps]
     stutter = deadlock == "stutter"
     for _ in range(4):
         a = rng.random(n) < rng.random()
