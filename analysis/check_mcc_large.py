@@ -53,7 +53,8 @@ def one(model: str, markings_only: bool) -> dict:
 
 def _run(model: str, markings_only: bool) -> dict:
     cmd = [sys.executable, __file__, "--one", model] + (["--markings-only"] if markings_only else [])
-    done = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
+    done = subprocess.run(cmd, capture_output=True, text=True, check=True, env=env)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 

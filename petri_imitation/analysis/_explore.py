@@ -25,61 +25,190 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ..petrinet.net import PetriNet
 from ._explore_scalar import ScalarResult, explore_scalar
-from ._packing import Codec, known_bounds, make_codec, recode
+from ._memory import release_freed_memory
+from ._packing import Codec, WordsCodec, known_bounds, make_codec, recode
 
 #: Enabled-matrix cells per chunk (chunk states x transitions).
 CHUNK_CELLS = 1 << 22
+
+#: Freed parts at least this large are given back to the system at once (:mod:`._memory`).
+TRIM_BYTES = 1 << 22
+
+#: Candidates checked on their keys at a time (bounds the temporaries of the exact check).
+CHECK_BLOCK = 1 << 17
 
 #: States after which the packed fields are resized from the state-equation LP bounds.
 LP_AFTER_STATES = 20_000
 
 
-class _Store:
-    """Set of keys with a state id each: sorted runs, merged when sizes come close."""
+class _KeyLog:
+    """The key of every state, in id order, in chunks of ``CHUNK`` states (gathered by id)."""
+
+    SHIFT = 18
+    CHUNK = 1 << SHIFT
 
     def __init__(self, key_dtype: np.dtype) -> None:
-        self.runs: list[tuple[np.ndarray, np.ndarray]] = []
         self.key_dtype = key_dtype
+        self.chunks: list[np.ndarray] = []
+        self.n = 0
 
-    def lookup(self, keys: np.ndarray) -> np.ndarray:
-        """State id of each key (sorted, unique), -1 where unseen."""
-        out = np.full(keys.shape[0], -1, dtype=np.int64)
-        for run_keys, run_ids in self.runs:
-            if keys.shape[0] == 0:
-                break
-            pos = np.searchsorted(run_keys, keys)
-            np.minimum(pos, run_keys.shape[0] - 1, out=pos)
-            hit = run_keys[pos] == keys
-            out[hit] = run_ids[pos[hit]]
+    def append(self, keys: np.ndarray) -> None:
+        at = 0
+        while at < keys.shape[0]:
+            fill = self.n % self.CHUNK
+            if fill == 0:  # pages of an empty chunk cost nothing until written
+                self.chunks.append(np.empty(self.CHUNK, dtype=self.key_dtype))
+            take = min(self.CHUNK - fill, keys.shape[0] - at)
+            self.chunks[-1][fill:fill + take] = keys[at:at + take]
+            at += take
+            self.n += take
+
+    def gather(self, ids: np.ndarray) -> np.ndarray:
+        """Keys of states ``ids``."""
+        if len(self.chunks) == 1:
+            return self.chunks[0][ids]
+        which = ids >> self.SHIFT
+        out = np.empty(ids.shape[0], dtype=self.key_dtype)
+        for c in np.unique(which).tolist():
+            sel = which == c
+            out[sel] = self.chunks[c][ids[sel] & (self.CHUNK - 1)]
         return out
 
-    def add(self, keys: np.ndarray, ids: np.ndarray) -> None:
-        """Add unseen ``keys`` (sorted) with their ids."""
-        if keys.shape[0] == 0:
+    def parts(self) -> list[np.ndarray]:
+        """The filled part of every chunk, in id order."""
+        last = self.n - (len(self.chunks) - 1) * self.CHUNK
+        return [c if i < len(self.chunks) - 1 else c[:last] for i, c in enumerate(self.chunks)]
+
+    def take(self) -> list[np.ndarray]:
+        """:meth:`parts`, dropping the log's own references (the caller frees them as it goes)."""
+        parts = self.parts() if self.chunks else []
+        self.chunks = []
+        return parts
+
+    def recode(self, old: Codec, new: Codec) -> None:
+        parts = self.take()
+        self.key_dtype = new.key_dtype
+        self.n = 0
+        while parts:
+            self.append(recode(parts.pop(0), old, new))
+
+
+class _Runs:
+    """Sorted runs of (hash, state id), merged when sizes come close (a log-structured merge)."""
+
+    def __init__(self) -> None:
+        self.runs: list[tuple[np.ndarray, np.ndarray]] = []
+
+    def add(self, hashes: np.ndarray, ids: np.ndarray) -> None:
+        if hashes.shape[0] == 0:
             return
-        self.runs.append((keys, ids))
+        self.runs.append((hashes, ids))
         while len(self.runs) > 1 and self.runs[-2][0].shape[0] <= 2 * self.runs[-1][0].shape[0]:
             (ka, ia), (kb, ib) = self.runs[-2], self.runs[-1]
             self.runs[-2:] = [_merge(ka, ia, kb, ib)]
 
-    def recode(self, old: Codec, new: Codec) -> None:
-        runs = []
-        for keys, ids in self.runs:
-            k = recode(keys, old, new)
-            order = np.argsort(k, kind="stable")
-            runs.append((k[order], ids[order]))
-        self.runs = runs
-        self.key_dtype = new.key_dtype
-        # re-merge into one run: orders differ between codecs only in the RowCodec case
-        self.compact()
 
-    def compact(self) -> None:
-        while len(self.runs) > 1:
-            (ka, ia), (kb, ib) = self.runs[-2], self.runs[-1]
-            self.runs[-2:] = [_merge(ka, ia, kb, ib)]
+class _Store:
+    """Set of states as (64-bit hash, state id) pairs, in ``BUCKETS`` buckets of sorted runs.
+
+    A hash hit is checked on the state's key (gathered from the :class:`_KeyLog`) unless
+    the codec's hash is the key itself, so answers are exact; the keys are held once.
+    Buckets (by the hash's top bits) keep each merge, and so the peak memory of merging,
+    to a small part of the store.
+    """
+
+    BUCKETS = 16
+
+    def __init__(self, exact: bool) -> None:
+        self.buckets = [_Runs() for _ in range(self.BUCKETS)]
+        self.exact = exact
+        self._edges = (np.arange(1, self.BUCKETS, dtype=np.uint64) << np.uint64(64 - 4))
+
+    @property
+    def runs(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Every run of every bucket."""
+        return [r for b in self.buckets for r in b.runs]
+
+    def clear(self) -> None:
+        for b in self.buckets:
+            b.runs = []
+
+    def widen_ids(self) -> None:
+        """Hold the ids as int64 (past 2**31 states)."""
+        for b in self.buckets:
+            b.runs = [(h, i.astype(np.int64)) for h, i in b.runs]
+
+    def _cuts(self, sorted_hashes: np.ndarray) -> list[int]:
+        return [0, *np.searchsorted(sorted_hashes, self._edges).tolist(), sorted_hashes.shape[0]]
+
+    def lookup(self, hashes: np.ndarray, keys: np.ndarray, log: _KeyLog) -> np.ndarray:
+        """State id of each key (``hashes[i]`` its hash), -1 where unseen."""
+        order = None if bool(np.all(hashes[1:] >= hashes[:-1])) else np.argsort(hashes, kind="stable")
+        h = hashes if order is None else hashes[order]
+        k = keys if order is None else keys[order]
+        found = np.full(h.shape[0], -1, dtype=np.int64)
+        cuts = self._cuts(h)
+        for bucket, lo, hi in zip(self.buckets, cuts[:-1], cuts[1:], strict=True):
+            if hi > lo and bucket.runs:
+                found[lo:hi] = self._lookup_runs(bucket.runs, h[lo:hi], k[lo:hi], log)
+        if order is None:
+            return found
+        out = np.empty_like(found)
+        out[order] = found
+        return out
+
+    def _lookup_runs(self, runs: list[tuple[np.ndarray, np.ndarray]], hashes: np.ndarray, keys: np.ndarray,
+                     log: _KeyLog) -> np.ndarray:
+        out = np.full(hashes.shape[0], -1, dtype=np.int64)
+        pending = np.arange(hashes.shape[0])
+        for run_h, run_ids in runs:
+            if pending.shape[0] == 0:
+                break
+            q = hashes[pending]
+            pos = np.searchsorted(run_h, q)
+            np.minimum(pos, run_h.shape[0] - 1, out=pos)
+            hit = np.flatnonzero(run_h[pos] == q)
+            got = run_ids[pos[hit]].astype(np.int64)
+            who = pending[hit]
+            if not self.exact and hit.shape[0]:
+                same = log.gather(got) == keys[who]
+                for i in np.flatnonzero(~same).tolist():  # a hash collision: scan the equal hashes
+                    match = self._scan(run_h, run_ids, int(pos[hit[i]]), keys[who[i]], log)
+                    if match >= 0:
+                        same[i], got[i] = True, match
+                who, got = who[same], got[same]
+            out[who] = got
+            pending = pending[out[pending] < 0]
+        return out
+
+    @staticmethod
+    def _scan(run_h: np.ndarray, run_ids: np.ndarray, at: int, key: np.ndarray, log: _KeyLog) -> int:
+        end = int(np.searchsorted(run_h, run_h[at], side="right"))
+        for j in range(at, end):
+            if log.gather(run_ids[j:j + 1].astype(np.int64))[0] == key:
+                return int(run_ids[j])
+        return -1
+
+    def add(self, hashes: np.ndarray, ids: np.ndarray) -> None:
+        """Add unseen states, ``hashes`` sorted, with their ids."""
+        cuts = self._cuts(hashes)
+        for bucket, lo, hi in zip(self.buckets, cuts[:-1], cuts[1:], strict=True):
+            if hi > lo:
+                bucket.add(hashes[lo:hi].copy(), ids[lo:hi].copy())
+
+    def rebuild(self, log: _KeyLog, codec: Codec, id_dtype: npt.DTypeLike) -> None:
+        """Every logged state, hashed with ``codec``."""
+        self.clear()
+        self.exact = bool(codec.exact_hash)
+        if log.n == 0:
+            return
+        hashes = np.concatenate([codec.hash(part) for part in log.parts()])
+        order = np.argsort(hashes, kind="stable")
+        self.add(hashes[order], order.astype(id_dtype))
 
 
 def _merge(ka: np.ndarray, ia: np.ndarray, kb: np.ndarray, ib: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -97,13 +226,109 @@ def _merge(ka: np.ndarray, ia: np.ndarray, kb: np.ndarray, ib: np.ndarray) -> tu
     return keys, ids
 
 
+def concat_consuming(parts: list[np.ndarray], dtype: npt.DTypeLike, total: int | None = None) -> np.ndarray:
+    """``np.concatenate(parts)`` that empties ``parts`` as it copies, so the peak stays near one copy.
+
+    ``total`` is the length of the result (the sum of the parts' lengths when None). The
+    result's pages are touched as the parts are freed, so resident memory grows by the
+    largest part only, not by the whole array.
+    """
+    n = sum(int(a.shape[0]) for a in parts) if total is None else int(total)
+    out = np.empty(n, dtype=dtype)
+    at = 0
+    while parts:
+        part = parts.pop(0)
+        out[at:at + part.shape[0]] = part
+        at += part.shape[0]
+        big = part.nbytes >= TRIM_BYTES
+        del part
+        if big:  # a freed heap block stays resident until trimmed
+            release_freed_memory()
+    if at != n:  # pragma: no cover - the engine's own bookkeeping
+        raise AssertionError(f"concatenated {at} items, expected {n}")
+    return out
+
+
+@dataclass
+class _Level:
+    """A level's candidates deduplicated: ``order`` sorts them into groups of one marking each."""
+
+    order: np.ndarray   # (n_cand,) int64, candidates grouped by marking
+    starts: np.ndarray  # (n_groups,) int64, sorted position where each group starts
+    first: np.ndarray   # (n_groups,) first candidate (smallest index) of each group
+    hashes: np.ndarray  # (n_groups,) uint64, each group's hash
+    keys: np.ndarray    # (n_groups,) each group's key
+
+    def group(self) -> np.ndarray:
+        """The group of each sorted position, shape (n_cand,), int64."""
+        sizes = np.diff(self.starts, append=self.order.shape[0])
+        return np.repeat(np.arange(self.starts.shape[0]), sizes)
+
+
+def _dedup(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray, tt: np.ndarray) -> _Level:
+    """Group a level's candidates (successor ``tt[i]`` of frontier state ``src[i]``) by marking.
+
+    Sorted on the 64-bit hashes; unless the hash is the key itself, each candidate is then
+    checked against its group's key, and on any hash collision the level is grouped by the
+    full keys instead (exact either way).
+    """
+    exact = codec.exact_hash
+    order = np.argsort(hashes, kind="stable" if exact else "quicksort")
+    sorted_h = hashes[order]
+    is_first = np.empty(sorted_h.shape[0], dtype=bool)
+    if is_first.shape[0]:
+        is_first[0] = True
+        np.not_equal(sorted_h[1:], sorted_h[:-1], out=is_first[1:])
+    starts = np.flatnonzero(is_first)
+    del is_first
+    first = order[starts] if exact else (np.minimum.reduceat(order, starts) if starts.shape[0] else starts)
+    uniq = sorted_h[starts]
+    del sorted_h
+    if exact:
+        return _Level(order, starts, first, uniq, uniq.view(np.int64))
+    wc = codec if isinstance(codec, WordsCodec) else None  # compared as native words: no void keys, no swaps
+    fw = step = None
+    if wc is not None:
+        fw, step = wc.native_words(frontier), wc.delta_native
+        reps = fw[src[first]] + step[tt[first]]
+        level = _Level(order, starts, first, uniq, wc.keys_of_words(reps))
+    else:
+        level = _Level(order, starts, first, uniq, codec.successors(frontier, src[first], tt[first]))
+        reps = level.keys
+    if starts.shape[0] < order.shape[0]:  # some group holds several candidates: check each on its key
+        group = level.group()
+        for lo in range(0, order.shape[0], CHECK_BLOCK):  # in blocks: bounded temporaries
+            part = order[lo:lo + CHECK_BLOCK]
+            if fw is not None and step is not None:
+                every = fw[src[part]] + step[tt[part]]
+            else:
+                every = codec.successors(frontier, src[part], tt[part])
+            if bool((every != reps[group[lo:lo + CHECK_BLOCK]]).any()):
+                return _dedup_by_keys(codec, frontier, hashes, src, tt)
+    return level
+
+
+def _dedup_by_keys(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray,
+                   tt: np.ndarray) -> _Level:
+    """:func:`_dedup` on the full keys (after a hash collision within the level)."""
+    keys = codec.successors(frontier, src, tt)
+    order = np.argsort(keys, kind="stable")
+    sorted_keys = keys[order]
+    is_first = np.empty(sorted_keys.shape[0], dtype=bool)
+    if is_first.shape[0]:
+        is_first[0] = True
+        is_first[1:] = sorted_keys[1:] != sorted_keys[:-1]
+    first = order[is_first]
+    return _Level(order, np.flatnonzero(is_first), first, hashes[first], sorted_keys[is_first])
+
+
 @dataclass
 class Exploration:
     """Raw arrays of one exploration (the public wrapper is ``ReachabilityGraph``)."""
 
     codec: Codec | None         # None for a scalar exploration (markings decoded already)
-    keys: list[np.ndarray]      # keys of each BFS level, in state order
-    store: _Store | None
+    keys: list[np.ndarray]      # keys of every state in id order, in consecutive parts
+    store: _Store | None        # not kept after the exploration (None)
     out_degree: np.ndarray      # (n_states,) int32, enabled transitions (0 where unexpanded)
     edge_transition: np.ndarray | None
     edge_target: np.ndarray | None
@@ -243,13 +468,13 @@ def explore(  # noqa: C901
         if wide:
             codec = codec.widened(wide)
     plan = _Plan(net, codec)
-    all_keys = codec.encode(head.rows)
+    id_dtype: type[np.signedinteger] = np.int32  # state ids in the store and the BFS tree (int64 past 2**31)
     offs = head.level_offsets
-    level_keys: list[np.ndarray] = [all_keys[a:b] for a, b in zip(offs[:-1], offs[1:], strict=True)]
-    store = _Store(codec.key_dtype)
-    key_order = np.argsort(all_keys, kind="stable")
-    store.add(all_keys[key_order], key_order.astype(np.int64))
-    del all_keys, key_order
+    log = _KeyLog(codec.key_dtype)
+    log.append(codec.encode(head.rows))
+    store = _Store(codec.exact_hash)
+    store.rebuild(log, codec, id_dtype)
+    frontier = log.gather(np.arange(offs[-2], offs[-1]))
     parents: list[np.ndarray] = [head.parent]
     parent_ts: list[np.ndarray] = [head.parent_transition]
     degrees: list[np.ndarray] = [head.degrees]
@@ -267,32 +492,37 @@ def explore(  # noqa: C901
     expanded_upto = int(head.expanded_upto)
     del head
 
+    def switch(new_codec: Codec) -> None:
+        """Recode every stored key (and the frontier) for ``new_codec``; rebuild the store."""
+        nonlocal codec, plan, frontier
+        frontier = recode(frontier, codec, new_codec)
+        log.recode(codec, new_codec)
+        codec = new_codec
+        store.rebuild(log, codec, id_dtype)
+        plan = _Plan(net, codec)
+
     pace: tuple[float, int] | None = None  # (seconds, frontier size) of the last level
-    while stop_reason is None and level_keys[-1].shape[0] > 0:
+    while stop_reason is None and frontier.shape[0] > 0:
         level_t0 = time.perf_counter()
         if deadline is not None and pace is not None and \
-                level_t0 + pace[0] * level_keys[-1].shape[0] / max(pace[1], 1) > deadline:
+                level_t0 + pace[0] * frontier.shape[0] / max(pace[1], 1) > deadline:
             stop_reason = "max_seconds"  # this level would end past the deadline: stop before it
             break
         if lp_pending and n_states >= LP_AFTER_STATES:
             lp_pending = False
             tight = known_bounds(net, start)
             if any(b is not None for b in tight):
-                merged = [b if b is not None else None for b in tight]
-                new_codec = make_codec(net, start, merged)
+                new_codec = make_codec(net, start, list(tight))
                 fits = all(new_codec.guaranteed[p] or new_codec.fieldmax[p] >= codec.fieldmax[p]
                            for p in range(net.n_places))
                 if not fits:  # an unknown place keeps at least its present width
                     new_codec = new_codec.widened({p: codec.fieldmax[p] for p in range(net.n_places)
                                                    if not new_codec.guaranteed[p]})
-                level_keys = [recode(k, codec, new_codec) for k in level_keys]
-                store.recode(codec, new_codec)
-                codec = new_codec
-                plan = _Plan(net, codec)
-        frontier = level_keys[-1]
+                switch(new_codec)
+        fh = codec.hash(frontier)
         lo = level_offsets[-2]
         k_total = frontier.shape[0]
-        cand: list[np.ndarray] = []      # successor keys, t-major within each chunk
+        cand: list[np.ndarray] = []      # successor hashes, t-major within each chunk
         srcs: list[np.ndarray] = []      # their source, as index into the frontier
         run_t: list[int] = []            # transition of each run
         run_len: list[int] = []
@@ -308,13 +538,9 @@ def explore(  # noqa: C901
             block = frontier[c0:c0 + chunk]
             enabled, needs = plan.enabled(codec, block)
             if needs is not None:
-                new_codec = codec.widened(needs)
-                level_keys = [recode(k, codec, new_codec) for k in level_keys]
-                cand = [recode(k, codec, new_codec) for k in cand]
-                store.recode(codec, new_codec)
-                codec = new_codec
-                plan = _Plan(net, codec)
-                frontier = level_keys[-1]
+                switch(codec.widened(needs))
+                fh = codec.hash(frontier)
+                cand = [fh[src] + codec.delta_hash[t] for src, t in zip(srcs, run_t, strict=True)]
                 continue  # redo this chunk with the wider fields
             kc = block.shape[0]
             d = enabled.sum(axis=0, dtype=np.int32)
@@ -329,8 +555,9 @@ def explore(  # noqa: C901
                 idx = np.flatnonzero(enabled[t])
                 if idx.shape[0] == 0:
                     continue
-                cand.append(codec.fire(block[idx], t))
-                srcs.append(idx + c0)
+                src = (idx + c0).astype(np.int32)
+                cand.append(fh[src] + codec.delta_hash[t])
+                srcs.append(src)
                 run_t.append(t)
                 run_len.append(idx.shape[0])
                 if store_edges:
@@ -338,53 +565,44 @@ def explore(  # noqa: C901
                     running[idx] += 1
             level_edges += int(d.sum())
             c0 += kc
+        del fh
         if timed_out:
             stop_reason = "max_seconds"
             break
-        if cand:
-            keys = np.concatenate(cand)
-            src = np.concatenate(srcs)
-        else:
-            keys = np.zeros(0, dtype=codec.key_dtype)
-            src = np.zeros(0, dtype=np.int64)
-        del cand, srcs
+        hashes = concat_consuming(cand, np.uint64)
+        src = concat_consuming(srcs, np.int32)
         tt = np.repeat(np.array(run_t, dtype=t_dtype), run_len)
-        # bulk dedup: stable argsort (merges the sorted runs), then group boundaries
-        order = np.argsort(keys, kind="stable")
-        sorted_keys = keys[order]
-        del keys
-        is_first = np.empty(sorted_keys.shape[0], dtype=bool)
-        if is_first.shape[0]:
-            is_first[0] = True
-            is_first[1:] = sorted_keys[1:] != sorted_keys[:-1]
-        uniq = sorted_keys[is_first]
-        first = order[is_first]              # first occurrence (t-major) of each unique key
-        del sorted_keys
-        ids = store.lookup(uniq)
+        dd = _dedup(codec, frontier, hashes, src, tt)
+        del hashes
+        ids = store.lookup(dd.hashes, dd.keys, log)
         new = np.flatnonzero(ids < 0)
-        if not codec.canonical and new.shape[0] > 1:  # number the level in canonical order
-            new = new[np.lexsort(codec.decode(uniq[new], np.int64).T)]
+        if new.shape[0] > 1 and not (codec.canonical and codec.exact_hash):  # canonical numbering
+            new = new[np.lexsort(codec.decode(dd.keys[new], np.int64).T)] if not codec.canonical \
+                else new[np.argsort(dd.keys[new], kind="stable")]
         truncated = False
         if max_states is not None and n_states + new.shape[0] > max_states:
             new = new[:max(0, max_states - n_states)]
             truncated = True
+        if id_dtype is np.int32 and n_states + new.shape[0] >= (1 << 31):  # ids past int32 from here on
+            id_dtype = np.int64
+            store.widen_ids()
         ids[new] = np.arange(n_states, n_states + new.shape[0])
+        frontier = dd.keys[new]
+        log.append(frontier)
         if new.shape[0]:
-            level_keys.append(uniq[new])
-            by_key = new if codec.canonical else np.sort(new)
-            store.add(uniq[by_key], ids[by_key])
-            parents.append(src[first[new]] + lo)
-            parent_ts.append(tt[first[new]].astype(np.int32))
-        else:
-            level_keys.append(np.zeros(0, dtype=codec.key_dtype))
+            by_hash = new[np.argsort(dd.hashes[new], kind="stable")]
+            store.add(dd.hashes[by_hash], ids[by_hash].astype(id_dtype))
+            parents.append(src[dd.first[new]].astype(id_dtype) + id_dtype(lo))
+            parent_ts.append(tt[dd.first[new]])
+            del by_hash
         n_new = int(new.shape[0])
-        del uniq, first, new
         target_dtype = np.int32 if n_states + n_new < (1 << 31) else np.int64
-        group = np.cumsum(is_first) - 1
-        sorted_targets = ids[group].astype(target_dtype)
-        del group, is_first
+        order = dd.order
+        sorted_targets = ids.astype(target_dtype)[dd.group()] if store_edges or truncated else None
+        del new, ids, dd
         keep_states = k_total
         if truncated:
+            assert sorted_targets is not None  # computed when truncated
             # frontier states with a successor left out are not expanded; the edges of
             # the leading, fully expanded ones are kept (a CSR prefix)
             missing = order[sorted_targets < 0]
@@ -396,54 +614,61 @@ def explore(  # noqa: C901
         if store_edges:
             pos = np.concatenate(poss) if poss else np.zeros(0, dtype=np.int64)
             targets = np.empty(level_edges, dtype=target_dtype)
+            assert sorted_targets is not None  # computed when edges are stored
             targets[pos[order]] = sorted_targets
             trans = np.empty(level_edges, dtype=t_dtype)
             trans[pos] = tt
-            edge_ds.append(targets[:kept_edges])
-            edge_ts.append(trans[:kept_edges])
+            edge_ds.append(targets[:kept_edges].copy() if kept_edges < level_edges else targets)
+            edge_ts.append(trans[:kept_edges].copy() if kept_edges < level_edges else trans)
             del pos, targets, trans
         del order, sorted_targets, src, tt, poss
         degrees.append(deg)
         n_edges += kept_edges
         n_states += n_new
         level_offsets.append(n_states)
+        release_freed_memory()
         pace = (time.perf_counter() - level_t0, k_total)
         if stop_when is not None and n_new:
-            rows = codec.decode(level_keys[-1], np.int64)
+            rows = codec.decode(frontier, np.int64)
             hit = np.flatnonzero(np.asarray(stop_when(rows), dtype=bool))
             if hit.size:
                 found = int(level_offsets[-2] + hit[0])
                 stop_reason = "found"
         if stop_reason is None and deadline is not None and time.perf_counter() > deadline \
-                and level_keys[-1].shape[0] > 0:
+                and frontier.shape[0] > 0:
             stop_reason = "max_seconds"
 
+    store.clear()  # the lookup runs are not needed past the exploration
+    release_freed_memory()
     out_degree = np.zeros(n_states, dtype=np.int32)
-    if degrees:
-        d = np.concatenate(degrees)
-        out_degree[:d.shape[0]] = d
+    at = 0
+    while degrees:  # in place, freeing each level's part
+        part = degrees.pop(0)
+        out_degree[at:at + part.shape[0]] = part
+        at += part.shape[0]
+        del part
     offsets = np.array(sorted(set(level_offsets)), dtype=np.int64)
     target_dtype = np.int32 if n_states < (1 << 31) else np.int64
     edge_transition: np.ndarray | None
     edge_target: np.ndarray | None
     if store_edges:
-        edge_transition = np.concatenate(edge_ts) if edge_ts else np.zeros(0, dtype=t_dtype)
-        edge_target = (np.concatenate(edge_ds).astype(target_dtype, copy=False) if edge_ds
-                       else np.zeros(0, dtype=target_dtype))
+        edge_transition = concat_consuming(edge_ts, t_dtype)
+        edge_target = concat_consuming(edge_ds, target_dtype)
     else:
         edge_transition = edge_target = None
     del edge_ts, edge_ds
+    parent_dtype = id_dtype
     return Exploration(
         codec=codec,
-        keys=level_keys,
-        store=store,
+        keys=log.take(),
+        store=None,
         out_degree=out_degree,
         edge_transition=edge_transition,
         edge_target=edge_target,
         n_edges=n_edges,
         expanded_upto=expanded_upto,
-        parent=np.concatenate(parents),
-        parent_transition=np.concatenate(parent_ts),
+        parent=concat_consuming(parents, parent_dtype),
+        parent_transition=concat_consuming(parent_ts, t_dtype),
         level_offsets=offsets,
         stop_reason=stop_reason,
         found=found,

@@ -93,6 +93,66 @@ def known_bounds(net: PetriNet, start: np.ndarray) -> list[int | None]:
     return out
 
 
+#: Odd 64-bit multipliers of the linear hashes (fixed: hashes are reproducible run to run).
+_HASH_MULTIPLIERS = np.random.default_rng(0x5EED).integers(0, 1 << 63, size=4096, dtype=np.uint64) * 2 + 1
+
+
+def linear_hash(columns: np.ndarray) -> np.ndarray:
+    """``sum_j columns[:, j] * c_j`` modulo 2**64 (uint64, shape (k,)) for int64 ``columns`` (k, m).
+
+    The hash is linear, so when firing adds a constant to every column exactly (the
+    codecs' words), it adds ``linear_hash(delta)`` to the hash: successors' hashes cost
+    one addition. It is not injective: the engine checks equal hashes on the keys.
+    """
+    k, m = columns.shape
+    if m > _HASH_MULTIPLIERS.shape[0]:  # pragma: no cover - fields are packed into few words
+        raise ValueError(f"{m} hash columns, at most {_HASH_MULTIPLIERS.shape[0]}")
+    out = np.zeros(k, dtype=np.uint64)
+    for j in range(m):
+        out += np.ascontiguousarray(columns[:, j], dtype=np.int64).view(np.uint64) * _HASH_MULTIPLIERS[j]
+    return out
+
+
+#: Width of the pieces words are cut into for hashing (see :class:`_Pieces`).
+PIECE_BITS = 21
+
+
+class _Pieces:
+    """Words cut into pieces of at most ``PIECE_BITS`` bits at field boundaries, for hashing.
+
+    A multiplier spreads a piece's low bits over the whole 64-bit product, but a field at
+    bit 60 of a word would keep only 4 bits of its multiplier: hashing whole words collides
+    often. Pieces start at a field, so firing changes each piece by a constant (fields never
+    overflow) and the hash of the pieces stays linear.
+    """
+
+    def __init__(self, word: list[int], shift: list[int], bits: list[int], incidence: np.ndarray) -> None:
+        cuts: list[tuple[int, int, int]] = []  # (word column, first bit, width) per piece
+        piece_of: list[int] = []
+        offset: list[int] = []
+        for w, sh, b in zip(word, shift, bits, strict=True):
+            if not cuts or cuts[-1][0] != w or sh + b - cuts[-1][1] > PIECE_BITS:
+                cuts.append((w, sh, 0))
+            col, first, _ = cuts[-1]
+            cuts[-1] = (col, first, sh + b - first)
+            piece_of.append(len(cuts) - 1)
+            offset.append(sh - first)
+        self.cuts = cuts
+        delta = np.zeros((incidence.shape[0], len(cuts)), dtype=np.int64)
+        for t, row in enumerate(np.asarray(incidence).tolist()):
+            for p, c in enumerate(row):
+                if c:
+                    delta[t, piece_of[p]] += int(c) << offset[p]
+        self.delta_hash = linear_hash(delta)
+
+    def hash(self, words: np.ndarray) -> np.ndarray:
+        """Hash of markings given as their words, int64 of shape (k, n_words)."""
+        cols = np.empty((words.shape[0], len(self.cuts)), dtype=np.int64)
+        for j, (w, first, width) in enumerate(self.cuts):
+            cols[:, j] = (words[:, w] >> first) & ((1 << width) - 1)
+        return linear_hash(cols)
+
+
 class _AdditiveCodec:
     """Codecs whose key is linear in the marking: firing adds a per-transition delta key."""
 
@@ -121,6 +181,7 @@ class PackedCodec(_AdditiveCodec):
     kind = "packed"
     canonical = True  # key order: markings compared from the last place to the first
     key_dtype = np.dtype(np.int64)
+    exact_hash = True  # the hash is the key itself: equal hashes are equal markings
 
     def __init__(self, incidence: np.ndarray, bits: list[int], guaranteed: list[bool]) -> None:
         self.incidence = incidence
@@ -141,6 +202,11 @@ class PackedCodec(_AdditiveCodec):
             d = sum(int(c) << s for c, s in zip(row, shifts, strict=True)) % (1 << 64)
             deltas.append(d - (1 << 64) if d >= 1 << 63 else d)
         self.delta = np.array(deltas, dtype=np.int64)
+        self.delta_hash = self.delta.view(np.uint64)
+
+    def hash(self, keys: np.ndarray) -> np.ndarray:
+        """The keys' bits as uint64 (same order as the keys: codes are non-negative)."""
+        return keys.view(np.uint64)
 
     def encode(self, rows: np.ndarray) -> np.ndarray:
         rows = np.asarray(rows)
@@ -183,6 +249,7 @@ class PairCodec(_AdditiveCodec):
     kind = "pair"
     canonical = True
     key_dtype = np.dtype(np.complex128)
+    exact_hash = False
 
     def __init__(self, incidence: np.ndarray, bits: list[int], guaranteed: list[bool], split: int) -> None:
         self.incidence = incidence
@@ -204,6 +271,12 @@ class PairCodec(_AdditiveCodec):
             im = sum(int(c) << s for c, s in zip(row[split:], shifts[split:], strict=True))
             deltas.append(complex(im, re))
         self.delta = np.array(deltas, dtype=np.complex128)
+        self._pieces = _Pieces([int(p >= split) for p in range(len(self.bits))], shifts, self.bits, incidence)
+        self.delta_hash = self._pieces.delta_hash
+
+    def hash(self, keys: np.ndarray) -> np.ndarray:
+        """Linear hash of the fields (uint64, shape (k,)); firing adds ``delta_hash[t]``."""
+        return self._pieces.hash(np.stack([keys.imag.astype(np.int64), keys.real.astype(np.int64)], axis=1))
 
     def _word(self, keys: np.ndarray, p: int) -> np.ndarray:
         return (keys.imag if p < self.split else keys.real).astype(np.int64)
@@ -285,6 +358,13 @@ class RowCodec:
         top = int(np.iinfo(self.dtype).max)
         self.fieldmax = [top] * self.n_p
         self.delta_rows = np.asarray(incidence).astype(self.dtype)
+        self.delta_hash = linear_hash(np.asarray(incidence, dtype=np.int64).reshape(-1, self.n_p))
+
+    exact_hash = False
+
+    def hash(self, keys: np.ndarray) -> np.ndarray:
+        """Linear hash of the rows (uint64, shape (k,)); firing adds ``delta_hash[t]``."""
+        return linear_hash(self._rows(keys).astype(np.int64))
 
     def encode(self, rows: np.ndarray) -> np.ndarray:
         rows = np.ascontiguousarray(np.asarray(rows).astype(self.dtype).reshape(-1, self.n_p))
@@ -333,6 +413,7 @@ class WordsCodec:
 
     kind = "words"
     canonical = True
+    exact_hash = False
 
     def __init__(self, incidence: np.ndarray, bits: list[int], guaranteed: list[bool]) -> None:
         self.incidence = incidence
@@ -358,6 +439,13 @@ class WordsCodec:
                 if c:
                     delta[t, self.col[p]] += int(c) << int(self.shift[p])
         self.delta = delta.astype(">i8")
+        self.delta_native = delta
+        self._pieces = _Pieces(self.col.tolist(), shift, self.bits, incidence)
+        self.delta_hash = self._pieces.delta_hash
+
+    def hash(self, keys: np.ndarray) -> np.ndarray:
+        """Linear hash of the fields (uint64, shape (k,)); firing adds ``delta_hash[t]``."""
+        return self._pieces.hash(self._words(keys).astype(np.int64))
 
     def _words(self, keys: np.ndarray) -> np.ndarray:
         """The stored words, shape (k, n_words), big-endian int64, most significant first."""
@@ -378,9 +466,24 @@ class WordsCodec:
         return (w >> int(self.shift[p])) & int(self.mask[p])
 
     def columns(self, keys: np.ndarray, places: list[int]) -> dict[int, np.ndarray]:
-        """``{p: column(keys, p)}`` for many places, the words byte-swapped once."""
-        words = self._words(keys).astype(np.int64).T.copy()  # (n_words, k), each row contiguous
-        return {p: (words[int(self.col[p])] >> int(self.shift[p])) & int(self.mask[p]) for p in places}
+        """``{p: column(keys, p)}`` for many places, the words byte-swapped once.
+
+        One-bit fields (safe places) come out as uint8 rows of one bit unpacking.
+        """
+        words = self._words(keys).astype(np.int64)
+        if max(self.bits) == 1:
+            bits = np.unpackbits(words.view(np.uint8), axis=1, bitorder="little").T.copy()  # (64 n_words, k)
+            return {p: bits[int(self.col[p]) * 64 + int(self.shift[p])] for p in places}
+        rows = words.T.copy()  # (n_words, k), each row contiguous
+        return {p: (rows[int(self.col[p])] >> int(self.shift[p])) & int(self.mask[p]) for p in places}
+
+    def native_words(self, keys: np.ndarray) -> np.ndarray:
+        """The keys' words as native int64, shape (k, n_words) (firing adds ``delta_native[t]``)."""
+        return self._words(keys).astype(np.int64)
+
+    def keys_of_words(self, words: np.ndarray) -> np.ndarray:
+        """Keys of native int64 words of shape (k, n_words)."""
+        return self._keys(words)
 
     def decode(self, keys: np.ndarray, dtype: npt.DTypeLike = np.int64, chunk: int = 1 << 15) -> np.ndarray:
         n_p = len(self.bits)

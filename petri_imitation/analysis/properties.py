@@ -100,8 +100,8 @@ def deadlocks(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_MAX_
     dead = g.dead_states()
     if dead.size:
         first = int(dead[0])  # lowest id = shallowest: BFS numbers states by depth
-        return DeadlockResult(True, dead, g.path_to(first), tuple(int(v) for v in g.markings[first]),
-                              g.complete)
+        row = g.marking_rows(first, first + 1, np.int64)[0]
+        return DeadlockResult(True, dead, g.path_to(first), tuple(int(v) for v in row.tolist()), g.complete)
     return DeadlockResult(False if g.complete else None, dead, None, None, g.complete)
 
 
@@ -164,12 +164,35 @@ def dead_transitions(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAU
     g = _graph(net_or_graph, max_states, max_seconds)
     g._need_edges()
     ids = g.net.transition_ids
-    seen, first_edge = np.unique(g.edge_transition, return_index=True)
+    seen, first_edge = _first_edges(g.edge_transition, len(ids))
     sources = np.searchsorted(g.indptr, first_edge, side="right") - 1
     witnesses = _LazyPaths(g, {ids[int(t)]: (int(s), [ids[int(t)]]) for t, s in zip(seen, sources, strict=True)})
     dead = tuple(t for t in ids if t not in witnesses)
     quasi: bool | None = True if not dead else (False if g.complete else None)
     return DeadTransitionsResult(dead, quasi, witnesses, g.complete)
+
+
+#: Edges handled at a time by the blockwise graph analyses (bounds the temporaries).
+EDGE_BLOCK = 1 << 20
+
+
+def _first_edges(edge_transition: np.ndarray, n_t: int) -> tuple[np.ndarray, np.ndarray]:
+    """The transitions labelling some edge (ascending) and the index of each one's first edge.
+
+    Blockwise, so that no int64 array of the edges' size is made (``np.unique`` with
+    ``return_index`` would argsort all of them).
+    """
+    first = np.full(n_t, -1, dtype=np.int64)
+    missing = n_t
+    for lo in range(0, edge_transition.shape[0], EDGE_BLOCK):
+        if not missing:
+            break
+        labels, where = np.unique(edge_transition[lo:lo + EDGE_BLOCK], return_index=True)
+        fresh = first[labels] < 0
+        first[labels[fresh]] = where[fresh] + lo
+        missing -= int(fresh.sum())
+    seen = np.flatnonzero(first >= 0)
+    return seen, first[seen]
 
 
 def is_quasi_live(net_or_graph: NetOrGraph, **limits: Any) -> bool | None:
@@ -180,28 +203,66 @@ def is_quasi_live(net_or_graph: NetOrGraph, **limits: Any) -> bool | None:
 def terminal_components(g: ReachabilityGraph) -> tuple[np.ndarray, np.ndarray]:
     """Strongly connected components of a complete graph: ``(labels, terminal)``.
 
-    ``labels`` (n_states,) gives each state's component; ``terminal`` (n_components,) bool
-    marks the components no edge leaves (computed with
-    ``scipy.sparse.csgraph.connected_components``, Tarjan/Pearce, vectorised).
+    ``labels`` (n_states,) int32 gives each state's component; ``terminal`` (n_components,)
+    bool marks the components no edge leaves (scipy's Pearce algorithm of
+    ``scipy.sparse.csgraph.connected_components``, run on the graph's own CSR arrays).
     """
     cache = _cache(g)
-    if "scc" in cache:
-        return cache["scc"][:2]
+    if "scc" not in cache:
+        g._need_edges()
+        n_comp, labels = _strong_components(g)
+        terminal = np.ones(n_comp, dtype=bool)
+        for src, tgt, _ in _edge_label_blocks(g, labels):
+            terminal[src[src != tgt]] = False
+        cache["scc"] = (labels, terminal)
+    return cache["scc"]
+
+
+def _strong_components(g: ReachabilityGraph) -> tuple[int, np.ndarray]:
+    """``(count, labels)`` of the strongly connected components, labels int32 of shape (n_states,).
+
+    Runs scipy's Pearce algorithm on the stored CSR arrays directly (int32 views, no
+    float64 copy of the edges as ``connected_components``'s validation would make);
+    falls back to the public function where the private entry point is missing.
+    """
+    n = g.n_states
+    fits = g.n_edges < (1 << 31) and n < (1 << 31)
+    import importlib
+
+    try:
+        traversal = importlib.import_module("scipy.sparse.csgraph._traversal")
+    except ImportError:  # pragma: no cover - depends on the scipy version
+        traversal = None
+    _connected_components_directed = getattr(traversal, "_connected_components_directed", None)
+    if fits and _connected_components_directed is not None:
+        indices = g.edge_target.astype(np.int32, copy=False)
+        indptr = g.indptr.astype(np.int32)
+        labels = np.full(n, -1, dtype=np.int32)  # the algorithm's "not visited yet" mark
+        try:
+            count = int(_connected_components_directed(indices, indptr, labels))
+            return count, labels
+        except (TypeError, ValueError):  # pragma: no cover - a changed private signature
+            pass
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
 
-    g._need_edges()
+    matrix = csr_matrix((np.ones(g.edge_target.shape[0], dtype=np.int8), g.edge_target, g.indptr), shape=(n, n))
+    count, labels = connected_components(matrix, directed=True, connection="strong")
+    return int(count), labels.astype(np.int32, copy=False)
+
+
+def _edge_label_blocks(g: ReachabilityGraph, labels: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray, slice]]:
+    """``(source labels, target labels, edge slice)`` for blocks of about ``EDGE_BLOCK`` edges."""
     n = g.n_states
-    indices = g.edge_target.astype(np.int32, copy=False)
-    data = np.ones(indices.shape[0], dtype=np.int8)
-    matrix = csr_matrix((data, indices, g.indptr), shape=(n, n))
-    n_comp, labels = connected_components(matrix, directed=True, connection="strong")
-    src_label = np.repeat(labels, np.diff(g.indptr))
-    leaving = src_label != labels[g.edge_target]
-    terminal = np.ones(n_comp, dtype=bool)
-    terminal[src_label[leaving]] = False
-    cache["scc"] = (labels, terminal, src_label)
-    return cache["scc"][:2]
+    indptr = g.indptr
+    lo = 0
+    while lo < n:
+        hi = int(np.searchsorted(indptr, indptr[lo] + EDGE_BLOCK, side="right")) - 1
+        hi = min(n, max(hi, lo + 1))
+        e0, e1 = int(indptr[lo]), int(indptr[hi])
+        src = np.repeat(labels[lo:hi], np.diff(indptr[lo:hi + 1]))
+        yield src, labels[g.edge_target[e0:e1]], slice(e0, e1)
+        lo = hi
 
 
 @dataclass(frozen=True)
@@ -236,29 +297,34 @@ def liveness(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_MAX_S
     if not g.complete:
         return LivenessResult(None, (), {}, False)
     labels, terminal = terminal_components(g)
-    src_label = _cache(g)["scc"][2]
     ids = g.net.transition_ids
     n_t = len(ids)
     term_ids = np.flatnonzero(terminal)
-    inside = terminal[src_label]
-    pairs = np.unique(src_label[inside].astype(np.int64) * n_t + g.edge_transition[inside])
-    # present[c, t]: transition t labels an edge of terminal component c
-    comp_index = np.full(terminal.shape[0], -1, dtype=np.int64)
-    comp_index[term_ids] = np.arange(term_ids.shape[0])
-    present = np.zeros((term_ids.shape[0], n_t), dtype=bool)
-    present[comp_index[pairs // n_t], pairs % n_t] = True
-    non_live_mask = ~present.all(axis=0)
+    pairs = _terminal_pairs(g, labels, terminal)  # component * n_t + transition, unique
+    per_t = np.bincount(pairs % n_t, minlength=n_t)  # terminal components where t labels an edge
+    non_live_mask = per_t < term_ids.shape[0]
     targets: dict[str, tuple[int, list[str]]] = {}
     if non_live_mask.any():
         # a representative state per terminal component: the smallest id (shallowest)
         rep = np.full(terminal.shape[0], g.n_states, dtype=np.int64)
         np.minimum.at(rep, labels, np.arange(g.n_states))
         for t in np.flatnonzero(non_live_mask).tolist():
-            comp = term_ids[np.flatnonzero(~present[:, t])]
-            targets[ids[t]] = (int(rep[comp].min()), [])
+            lacking = np.setdiff1d(term_ids, pairs[pairs % n_t == t] // n_t, assume_unique=True)
+            targets[ids[t]] = (int(rep[lacking].min()), [])
     witnesses = _LazyPaths(g, targets)
     non_live = tuple(ids[t] for t in np.flatnonzero(non_live_mask).tolist())
     return LivenessResult(not non_live, non_live, witnesses, True)
+
+
+def _terminal_pairs(g: ReachabilityGraph, labels: np.ndarray, terminal: np.ndarray) -> np.ndarray:
+    """Unique ``component * n_t + transition`` over the edges inside terminal components (int64)."""
+    n_t = g.net.n_transitions
+    found: list[np.ndarray] = []
+    for src, _, edges in _edge_label_blocks(g, labels):
+        inside = terminal[src]
+        if inside.any():
+            found.append(np.unique(src[inside].astype(np.int64) * n_t + g.edge_transition[edges][inside]))
+    return np.unique(np.concatenate(found)) if found else np.zeros(0, dtype=np.int64)
 
 
 def is_live(net_or_graph: NetOrGraph, **limits: Any) -> bool | None:
@@ -347,17 +413,17 @@ def stable_places(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_
     {}
     """
     g = _graph(net_or_graph, max_states, max_seconds)
-    m = g.markings
     ids = g.net.place_ids
-    if m.shape[0] == 0 or m.shape[1] == 0:
+    if g.n_states == 0 or g.net.n_places == 0:
         return StablePlacesResult({}, False if g.complete else None, {}, g.complete)
-    lo, hi = m.min(axis=0), m.max(axis=0)
+    ext = _extremes(g)
+    lo, hi = ext.low, ext.high
     stable = {ids[p]: int(lo[p]) for p in np.flatnonzero(lo == hi).tolist()}
     wit: dict[str, tuple[list[str], list[str]]] = {}
     if witnesses:
-        amin, amax = m.argmin(axis=0), m.argmax(axis=0)
         for p in np.flatnonzero(lo != hi).tolist():
-            wit[ids[p]] = (g.path_to(int(amin[p])), g.path_to(int(amax[p])))
+            column = g.place_column(p)
+            wit[ids[p]] = (g.path_to(int(np.argmin(column))), g.path_to(int(np.argmax(column))))
     if stable:
         verdict: bool | None = True if g.complete else None
     else:
@@ -395,21 +461,49 @@ def place_bounds(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_M
     (1, 2, True)
     """
     g = _graph(net_or_graph, max_states, max_seconds)
-    m = g.markings
     ids = g.net.place_ids
-    if m.shape[1] == 0:
+    if g.net.n_places == 0 or g.n_states == 0:
         return BoundsResult({}, 0, 0, True, [], [], g.complete)
-    col_max = m.max(axis=0)
-    totals = m.sum(axis=1, dtype=np.int64)
+    ext = _extremes(g)
+    col_max = ext.high
     best_place = int(np.argmax(col_max))
-    place_state = int(np.argmax(m[:, best_place]))
-    marking_state = int(np.argmax(totals))
+    place_state = int(np.argmax(g.place_column(best_place)))
     top = int(col_max[best_place])
     safe: bool | None = top <= 1 if g.complete else (False if top > 1 else None)
     return BoundsResult(
-        {p: int(v) for p, v in zip(ids, col_max.tolist(), strict=True)}, top, int(totals[marking_state]), safe,
-        g.path_to(place_state), g.path_to(marking_state), g.complete,
+        {p: int(v) for p, v in zip(ids, col_max.tolist(), strict=True)}, top, ext.top_total, safe,
+        g.path_to(place_state), g.path_to(ext.top_total_state), g.complete,
     )
+
+
+@dataclass(frozen=True)
+class _Extremes:
+    """Per-place least and largest counts, and the largest marking total with its first state."""
+
+    low: np.ndarray          # (n_places,) int64
+    high: np.ndarray         # (n_places,) int64
+    top_total: int
+    top_total_state: int
+
+
+def _extremes(g: ReachabilityGraph) -> _Extremes:
+    """One pass over the markings, block by block (the dense matrix is never built)."""
+    cache = _cache(g)
+    if "extremes" in cache:
+        return cache["extremes"]
+    n_p = g.net.n_places
+    low = np.full(n_p, np.iinfo(np.int64).max, dtype=np.int64)
+    high = np.full(n_p, -1, dtype=np.int64)
+    top_total, top_state = -1, 0
+    for first, rows in g.marking_blocks():
+        np.minimum(low, rows.min(axis=0), out=low)
+        np.maximum(high, rows.max(axis=0), out=high)
+        totals = rows.sum(axis=1, dtype=np.int64)
+        best = int(np.argmax(totals))
+        if int(totals[best]) > top_total:
+            top_total, top_state = int(totals[best]), first + best
+    cache["extremes"] = _Extremes(low, high, top_total, top_state)
+    return cache["extremes"]
 
 
 def is_safe_graph(net_or_graph: NetOrGraph, **limits: Any) -> bool | None:

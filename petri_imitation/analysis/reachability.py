@@ -1,7 +1,8 @@
 """Explicit reachability graph of a P/T net, with limits.
 
-The graph is kept in arrays, not Python objects: markings as one integer matrix,
-edges as index vectors sorted by source state (CSR), so that analyses above
+The graph is kept in arrays, not Python objects: markings packed (the explorer's keys,
+one per state, decoded on access; see :class:`ReachabilityGraph`), edges as index
+vectors sorted by source state (CSR), so that analyses above
 (properties, temporal logic, drawing) work on numpy arrays. The exploration itself
 is a breadth-first search done level by level: in pure Python on packed integers while
 the state space is small (:mod:`petri_imitation.analysis._explore_scalar`), then with
@@ -15,13 +16,14 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from ..petrinet.marking import Marking
 from ..petrinet.net import MarkingLike, PetriNet
-from ._explore import explore
+from ._explore import concat_consuming, explore
 from .errors import AnalysisError
 
 if TYPE_CHECKING:  # networkx is imported when a graph is converted, not at start-up
@@ -31,6 +33,9 @@ __all__ = ["ReachabilityGraph", "reachability_graph", "DEFAULT_MAX_STATES"]
 
 #: Default state limit of explorations (keeps an unbounded net from running on).
 DEFAULT_MAX_STATES = 10_000_000
+
+#: States decoded at a time by the block accessors of :class:`ReachabilityGraph`.
+BLOCK_STATES = 1 << 16
 
 
 @dataclass(eq=False)
@@ -44,7 +49,11 @@ class ReachabilityGraph:
     markings : ndarray, shape (n_states, n_places), signed integer
         Row ``i`` is the marking of state ``i``; row 0 is the start marking. The dtype
         is the smallest of int8/int16/int32/int64 that holds every count (sums over
-        rows with ``.sum(axis=1)`` are computed in int64 by numpy).
+        rows with ``.sum(axis=1)`` are computed in int64 by numpy). Large graphs keep
+        their markings packed (the explorer's keys: a few bytes a marking, one bit a
+        place on safe nets); this dense matrix is decoded on first access and cached,
+        so code that reads many markings should prefer :meth:`marking_rows`,
+        :meth:`marking_blocks`, :meth:`place_column` and :meth:`place_sum`.
     indptr : ndarray, shape (n_states + 1,), int64
         Edges of state ``i`` are ``edge_transition[indptr[i]:indptr[i+1]]`` and
         ``edge_target[indptr[i]:indptr[i+1]]`` (CSR layout, sorted by source, then by
@@ -67,7 +76,9 @@ class ReachabilityGraph:
         kept also when edges are not stored.
     parent, parent_transition : ndarray, shape (n_states,)
         The BFS tree: state ``i`` was first reached from ``parent[i]`` by transition
-        index ``parent_transition[i]`` (-1 at the start state).
+        index ``parent_transition[i]`` (-1 at the start state). Signed integers of the
+        smallest width that holds the ids (int32 parents below 2**31 states, int16
+        transitions below 2**15 transitions; int64/int32 on the scalar engine's graphs).
     level_offsets : ndarray, int64
         State ids where each BFS level starts, then ``n_states``: states of depth ``d``
         (shortest firing sequence of length ``d``) are ``level_offsets[d]:level_offsets[d+1]``.
@@ -78,7 +89,6 @@ class ReachabilityGraph:
     """
 
     net: PetriNet
-    markings: np.ndarray
     indptr: np.ndarray
     edge_transition: np.ndarray
     edge_target: np.ndarray
@@ -95,11 +105,86 @@ class ReachabilityGraph:
     edge_count: int | None = field(default=None, repr=False)
     _codec: object = field(default=None, repr=False)
     _index: _MarkingIndex | None = field(default=None, repr=False)
+    _rows: np.ndarray | None = field(default=None, repr=False)  # dense markings, given or decoded
+    _keys: np.ndarray | None = field(default=None, repr=False)  # packed markings (keys of _codec), state order
 
     @property
     def n_states(self) -> int:
         """Number of states found."""
-        return int(self.markings.shape[0])
+        if self._keys is not None:
+            return int(self._keys.shape[0])
+        return int(self._rows.shape[0]) if self._rows is not None else 0
+
+    @property
+    def markings(self) -> np.ndarray:
+        """All markings, shape (n_states, n_places); decoded from the packed keys once and cached."""
+        if self._rows is None:
+            self._rows = self.marking_rows()
+        return self._rows
+
+    @property
+    def markings_packed(self) -> bool:
+        """True while the markings are held only packed (the dense matrix was not built)."""
+        return self._rows is None
+
+    @property
+    def marking_nbytes(self) -> int:
+        """Bytes held by the stored markings (packed keys, or the dense matrix)."""
+        held = 0 if self._keys is None else int(self._keys.nbytes)
+        return held + (0 if self._rows is None else int(self._rows.nbytes))
+
+    def _row_dtype(self) -> np.dtype:
+        if self._rows is not None:
+            return self._rows.dtype
+        codec: Any = self._codec  # a Codec of _packing
+        return codec.row_dtype()
+
+    def marking_rows(self, lo: int = 0, hi: int | None = None, dtype: npt.DTypeLike | None = None) -> np.ndarray:
+        """The markings of states ``lo:hi``, shape (hi - lo, n_places) (a copy when packed).
+
+        ``dtype`` defaults to the dtype of :attr:`markings`.
+        """
+        n = self.n_states
+        hi = n if hi is None else min(int(hi), n)
+        lo = max(0, min(int(lo), hi))
+        if self._rows is not None:
+            block = self._rows[lo:hi]
+            return block if dtype is None else block.astype(dtype, copy=False)
+        codec: Any = self._codec
+        assert self._keys is not None  # packed or dense, one of them
+        return codec.decode(self._keys[lo:hi], self._row_dtype() if dtype is None else dtype)
+
+    def marking_blocks(self, block_states: int = BLOCK_STATES,
+                       dtype: npt.DTypeLike | None = None) -> Iterator[tuple[int, np.ndarray]]:
+        """``(first state, rows)`` for consecutive blocks of at most ``block_states`` markings.
+
+        ``rows`` has shape (k, n_places); every state is covered once, in id order, and at
+        most one block is decoded at a time.
+        """
+        step = max(1, int(block_states))
+        for lo in range(0, self.n_states, step):
+            yield lo, self.marking_rows(lo, lo + step, dtype)
+
+    def place_column(self, place: int | str) -> np.ndarray:
+        """The count of one place in every state, shape (n_states,), int64 (decoded field by field)."""
+        p = self.net.place_index(place) if isinstance(place, str) else int(place)
+        if not 0 <= p < self.net.n_places:
+            raise AnalysisError(f"no place {place!r}: the net has {self.net.n_places} places")
+        if self._rows is not None:
+            return self._rows[:, p].astype(np.int64)
+        codec: Any = self._codec
+        assert self._keys is not None
+        out = np.empty(self.n_states, dtype=np.int64)
+        for lo in range(0, self.n_states, BLOCK_STATES):
+            out[lo:lo + BLOCK_STATES] = codec.column(self._keys[lo:lo + BLOCK_STATES], p)
+        return out
+
+    def place_sum(self, places: Sequence[int | str]) -> np.ndarray:
+        """The total count of ``places`` in every state, shape (n_states,), int64."""
+        total = np.zeros(self.n_states, dtype=np.int64)
+        for p in places:
+            total += self.place_column(p)
+        return total
 
     @property
     def n_edges(self) -> int:
@@ -120,7 +205,10 @@ class ReachabilityGraph:
 
     def marking(self, state: int) -> Marking:
         """The marking of state ``state`` as a :class:`Marking` of the net."""
-        return Marking._trusted(tuple(int(v) for v in self.markings[state]), self.net.place_ids)
+        if not 0 <= int(state) < self.n_states:
+            raise AnalysisError(f"no state {state}: the graph has {self.n_states} states")
+        row = self.marking_rows(int(state), int(state) + 1, np.int64)[0]
+        return Marking._trusted(tuple(int(v) for v in row.tolist()), self.net.place_ids)
 
     def successors(self, state: int) -> Iterator[tuple[str, int]]:
         """``(transition_id, target_state)`` for each edge leaving ``state``."""
@@ -138,7 +226,7 @@ class ReachabilityGraph:
         """
         row = np.asarray(tuple(self.net.marking(marking)), dtype=np.int64)
         if self._index is None:
-            self._index = _MarkingIndex(self.markings, self.net)
+            self._index = _MarkingIndex(self)
         return self._index.find(row)
 
     def dead_states(self) -> np.ndarray:
@@ -188,21 +276,25 @@ class ReachabilityGraph:
 
 
 class _MarkingIndex:
-    """Sorted packed keys of a marking matrix, for ``index_of`` (built on first use)."""
+    """Sorted packed keys of the graph's markings, for ``index_of`` (built on first use)."""
 
-    def __init__(self, markings: np.ndarray, net: PetriNet) -> None:
+    def __init__(self, graph: ReachabilityGraph) -> None:
         from ._packing import codec_for
 
-        top = markings.max(axis=0).tolist() if markings.shape[0] else [0] * markings.shape[1]
-        bits = [max(1, int(v).bit_length()) for v in top]
-        incidence = np.asarray(net.incidence_matrix, dtype=np.int64)
-        self.codec = codec_for(incidence, bits, [True] * len(bits))
-        self.fieldmax = [(1 << b) - 1 for b in bits]
-        n = markings.shape[0]
-        keys = np.empty(n, dtype=self.codec.key_dtype)
-        step = 1 << 18
-        for lo in range(0, n, step):  # encode in blocks: no full-size int64 copy of the rows
-            keys[lo:lo + step] = self.codec.encode(markings[lo:lo + step])
+        keys = graph._keys
+        codec: Any = graph._codec
+        if keys is None or codec is None:  # dense markings (a small graph): pack them now
+            markings = graph.markings
+            top = markings.max(axis=0).tolist() if markings.shape[0] else [0] * markings.shape[1]
+            bits = [max(1, int(v).bit_length()) for v in top]
+            incidence = np.asarray(graph.net.incidence_matrix, dtype=np.int64)
+            codec = codec_for(incidence, bits, [True] * len(bits))
+            n = markings.shape[0]
+            keys = np.empty(n, dtype=codec.key_dtype)
+            for lo in range(0, n, BLOCK_STATES):  # encode in blocks: no full-size int64 copy of the rows
+                keys[lo:lo + BLOCK_STATES] = codec.encode(markings[lo:lo + BLOCK_STATES])
+        self.codec = codec
+        self.fieldmax = list(codec.fieldmax)
         self.order = np.argsort(keys, kind="stable")
         self.keys = keys[self.order]
 
@@ -302,19 +394,13 @@ def reachability_graph(
                                             for b, v in zip(bounds, start.tolist(), strict=True)],
     )
     n_states = int(run.level_offsets[-1])
-    if run.markings is not None:
-        markings = run.markings
-    else:
+    rows: np.ndarray | None = run.markings
+    keys: np.ndarray | None = None
+    if rows is None:
         codec = run.codec
         assert codec is not None  # a numpy exploration returns its keys and their codec
-        run.store = None  # the sorted lookup runs are rebuilt lazily by index_of
-        markings = np.empty((n_states, net.n_places), dtype=codec.row_dtype())
-        at = 0
-        while run.keys:  # decode level by level, freeing each level's keys
-            level = run.keys.pop(0)
-            markings[at:at + level.shape[0]] = codec.decode(level, markings.dtype)
-            at += level.shape[0]
-            del level
+        run.store = None  # the lookup structure is not kept: index_of sorts the keys when asked
+        keys = concat_consuming(run.keys, codec.key_dtype, n_states)
     expanded = np.zeros(n_states, dtype=bool)
     expanded[:run.expanded_upto] = True
     if store_edges:
@@ -328,7 +414,8 @@ def reachability_graph(
         edge_target = np.zeros(0, dtype=np.int32)
     return ReachabilityGraph(
         net=net,
-        markings=markings,
+        _rows=rows,
+        _keys=keys,
         indptr=indptr,
         edge_transition=edge_transition,
         edge_target=edge_target,
