@@ -235,8 +235,7 @@ def _strong_components(g: ReachabilityGraph) -> tuple[int, np.ndarray]:
         traversal = None
     _connected_components_directed = getattr(traversal, "_connected_components_directed", None)
     if fits and _connected_components_directed is not None:
-        indices = g.edge_target.astype(np.int32, copy=False)
-        indptr = g.indptr.astype(np.int32)
+        indices, indptr = _simple_csr(g)  # the private entry point loops on parallel edges
         labels = np.full(n, -1, dtype=np.int32)  # the algorithm's "not visited yet" mark
         try:
             count = int(_connected_components_directed(indices, indptr, labels))
@@ -251,18 +250,59 @@ def _strong_components(g: ReachabilityGraph) -> tuple[int, np.ndarray]:
     return int(count), labels.astype(np.int32, copy=False)
 
 
-def _edge_label_blocks(g: ReachabilityGraph, labels: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray, slice]]:
-    """``(source labels, target labels, edge slice)`` for blocks of about ``EDGE_BLOCK`` edges."""
+def _sorted_unique(values: np.ndarray) -> np.ndarray:
+    """``np.unique`` by sorting (numpy 2's hash-based ``unique`` is many times slower on int64)."""
+    out = np.sort(values)
+    if out.shape[0] > 1:
+        keep = np.empty(out.shape[0], dtype=bool)
+        keep[0] = True
+        np.not_equal(out[1:], out[:-1], out=keep[1:])
+        out = out[keep]
+    return out
+
+
+def _simple_csr(g: ReachabilityGraph) -> tuple[np.ndarray, np.ndarray]:
+    """The graph's CSR arrays as int32 with parallel edges (several transitions between the
+    same two states) merged, shapes (n_simple_edges,) and (n_states + 1,).
+
+    The stored arrays themselves when there are none; otherwise built block by block.
+    """
+    n = g.n_states
+    parts: list[np.ndarray] = []
+    counts = np.zeros(n, dtype=np.int32)
+    merged = 0
+    for lo, hi, e0, e1 in _state_blocks(g):
+        local = np.repeat(np.arange(hi - lo, dtype=np.int64), np.diff(g.indptr[lo:hi + 1]))
+        pairs = _sorted_unique(local * n + g.edge_target[e0:e1])
+        merged += (e1 - e0) - pairs.shape[0]
+        parts.append((pairs % n).astype(np.int32))
+        counts[lo:hi] = np.bincount(pairs // n, minlength=hi - lo)
+    indptr = np.zeros(n + 1, dtype=np.int32)
+    if not merged:
+        parts.clear()
+        np.cumsum(np.diff(g.indptr), out=indptr[1:])
+        return g.edge_target.astype(np.int32, copy=False), indptr
+    np.cumsum(counts, out=indptr[1:])
+    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int32), indptr
+
+
+def _state_blocks(g: ReachabilityGraph) -> Iterator[tuple[int, int, int, int]]:
+    """``(first state, end state, first edge, end edge)`` of blocks of about ``EDGE_BLOCK`` edges."""
     n = g.n_states
     indptr = g.indptr
     lo = 0
     while lo < n:
         hi = int(np.searchsorted(indptr, indptr[lo] + EDGE_BLOCK, side="right")) - 1
         hi = min(n, max(hi, lo + 1))
-        e0, e1 = int(indptr[lo]), int(indptr[hi])
-        src = np.repeat(labels[lo:hi], np.diff(indptr[lo:hi + 1]))
-        yield src, labels[g.edge_target[e0:e1]], slice(e0, e1)
+        yield lo, hi, int(indptr[lo]), int(indptr[hi])
         lo = hi
+
+
+def _edge_label_blocks(g: ReachabilityGraph, labels: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray, slice]]:
+    """``(source labels, target labels, edge slice)`` for blocks of about ``EDGE_BLOCK`` edges."""
+    for lo, hi, e0, e1 in _state_blocks(g):
+        src = np.repeat(labels[lo:hi], np.diff(g.indptr[lo:hi + 1]))
+        yield src, labels[g.edge_target[e0:e1]], slice(e0, e1)
 
 
 @dataclass(frozen=True)
@@ -323,8 +363,8 @@ def _terminal_pairs(g: ReachabilityGraph, labels: np.ndarray, terminal: np.ndarr
     for src, _, edges in _edge_label_blocks(g, labels):
         inside = terminal[src]
         if inside.any():
-            found.append(np.unique(src[inside].astype(np.int64) * n_t + g.edge_transition[edges][inside]))
-    return np.unique(np.concatenate(found)) if found else np.zeros(0, dtype=np.int64)
+            found.append(_sorted_unique(src[inside].astype(np.int64) * n_t + g.edge_transition[edges][inside]))
+    return _sorted_unique(np.concatenate(found)) if found else np.zeros(0, dtype=np.int64)
 
 
 def is_live(net_or_graph: NetOrGraph, **limits: Any) -> bool | None:

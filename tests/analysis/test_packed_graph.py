@@ -101,12 +101,32 @@ def test_strong_components_match_the_public_scipy_function(monkeypatch):
     n = g.n_states
     matrix = csr_matrix((np.ones(g.n_edges), g.edge_target, g.indptr), shape=(n, n))
     count, ref = connected_components(matrix, directed=True, connection="strong")
-    assert terminal.shape == (count,) and np.array_equal(labels, ref)  # scipy's own labels
+    assert terminal.shape == (count,)
+    pairs = np.unique(np.stack([labels.astype(np.int64), ref.astype(np.int64)]), axis=1)
+    assert pairs.shape[1] == count == len(np.unique(labels))  # the same partition
     # and the public fallback gives the same verdicts
     fallback = explore_on("vector", ring_with_sink(7), max_states=None)
     monkeypatch.setattr(props, "_strong_components", lambda gr: _public_components(gr))
     assert liveness(fallback).non_live == liveness(g).non_live
     assert home_markings(fallback).states.tolist() == home_markings(g).states.tolist()
+
+
+def test_strong_components_with_parallel_edges():
+    """Two transitions between the same states (parallel edges) are merged before scipy's Pearce."""
+    from petri_imitation.petrinet import PetriNet
+
+    net = PetriNet("twins")
+    for p, tokens in (("a", 1), ("b", 0), ("c", 0)):
+        net.add_place(p, tokens=tokens)
+    for t, src, dst in (("t1", "a", "b"), ("t2", "a", "b"), ("back", "b", "a"), ("out", "b", "c")):
+        net.add_transition(t)
+        net.add_arc(src, t)
+        net.add_arc(t, dst)
+    g = explore_on("vector", net, max_states=None)
+    labels, terminal = terminal_components(g)
+    assert g.n_edges == 4 and g.n_states == 3
+    assert labels[0] == labels[1] != labels[2] and terminal.tolist().count(True) == 1
+    assert liveness(g).live is False and deadlocks(g).found
 
 
 def _public_components(g):
