@@ -618,9 +618,10 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     if bounded is False:
         report.update(_unbounded_figures(net, max_states, deadline))
         clock.done("exploration", stopped=report.get("coverability_complete") is False)
-        report.update(_semiflow_counts(net, semiflow_seconds if deadline is None
-                                       else min(semiflow_seconds, _remaining(deadline) or 0.0)))
-        clock.done("semiflows", stopped=report["p_semiflows"] is None or report["t_semiflows"] is None)
+        counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
+                                           else min(semiflow_seconds, _remaining(deadline) or 0.0))
+        report.update(counts)
+        clock.done("semiflows", stopped=stopped)
         report["unbounded_witness"] = pump
         report.update(clock.figures())
         report["seconds"] = round(time.perf_counter() - t0, 6)
@@ -660,9 +661,10 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
         "stable_places": st.places if complete else None,
         "place_bounds": b.bounds if complete else None,
     })
-    report.update(_semiflow_counts(net, semiflow_seconds if deadline is None
-                                   else min(semiflow_seconds, _remaining(deadline) or 0.0)))
-    clock.done("semiflows", stopped=report["p_semiflows"] is None or report["t_semiflows"] is None)
+    counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
+                                       else min(semiflow_seconds, _remaining(deadline) or 0.0))
+    report.update(counts)
+    clock.done("semiflows", stopped=stopped)
     report["unbounded_places"] = []
     report.update(clock.figures())
     report["seconds"] = round(time.perf_counter() - t0, 6)
@@ -749,25 +751,28 @@ def _unbounded_figures(net: PetriNet, max_states: int | None, deadline: float | 
 MAX_DENSE_CELLS = 60_000_000
 
 #: Largest dense Farkas tableau (rows x columns, int64) ``analyze`` builds for the semiflow counts.
-MAX_SEMIFLOW_CELLS = 25_000_000
+#: Memory the report's semiflow computation may take (bytes; the tableau's estimate).
+SEMIFLOW_MAX_BYTES = 800 * 2**20
 
 
-def _semiflow_counts(net: PetriNet, seconds: float) -> dict:
+def _semiflow_counts(net: PetriNet, seconds: float) -> tuple[dict, bool]:
+    """Numbers of minimal P- and T-semiflows within ``seconds`` (half each, then what is left).
+
+    A count is None when its computation stopped, with ``<key>_reason`` saying why (time,
+    rows or memory; :func:`~petri_imitation.analysis.invariants.p_semiflows` refuses a
+    tableau too large from the start at once). The flag is True when the time limit stopped one.
+    """
     import time
 
     from .invariants import p_semiflows, t_semiflows
 
     out: dict = {}
+    stopped = False
     end = time.perf_counter() + seconds
-    n_p, n_t = net.n_places, net.n_transitions
     for i, (key, fn) in enumerate((("p_semiflows", p_semiflows), ("t_semiflows", t_semiflows))):
-        rows, cols = (n_p, n_t) if key == "p_semiflows" else (n_t, n_p)
-        if rows * (rows + cols) > MAX_SEMIFLOW_CELLS:  # the dense tableau alone would not fit
-            out[key] = None
-            out[f"{key}_reason"] = (f"not computed: the Farkas tableau of {rows} x {rows + cols} cells "
-                                    f"exceeds {MAX_SEMIFLOW_CELLS:,}")
-            continue
-        left = end - time.perf_counter()
-        res = fn(net, max_seconds=max(left / (2 - i), 0.05))  # half the time, then what is left
+        res = fn(net, max_seconds=max((end - time.perf_counter()) / (2 - i), 0.05), max_bytes=SEMIFLOW_MAX_BYTES)
         out[key] = len(res) if res.complete else None
-    return out
+        if not res.complete:
+            out[f"{key}_reason"] = res.detail
+            stopped = stopped or res.stop_reason == "max_seconds"
+    return out, stopped

@@ -79,7 +79,7 @@ def test_analyze_refuses_nets_too_large_for_dense_matrices_at_once(monkeypatch):
     monkeypatch.setattr(properties, "MAX_DENSE_CELLS", 899)  # 30 x 30 cells is one more
     with pytest.raises(AnalysisError, match="30 places and 30 transitions.*sparse engine"):
         analysis_report(net)
-    monkeypatch.setattr(properties, "MAX_SEMIFLOW_CELLS", 10)
+    monkeypatch.setattr(properties, "SEMIFLOW_MAX_BYTES", 10)
     monkeypatch.setattr(properties, "MAX_DENSE_CELLS", 10**6)
     r = analysis_report(net)
     assert r["states"] == 30 and r["p_semiflows"] is None and "p_semiflows_reason" in r  # skipped, said why
