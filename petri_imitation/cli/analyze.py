@@ -57,12 +57,11 @@ def _text(value: object) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..analysis.properties import analysis_report
-    from .common import check_limits, load_net, memory_limit
+    from .common import check_limits, load_net
 
     check_limits(args)
-    with memory_limit(args):
-        net = load_net(args)
-        report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds)
+    net = load_net(args)  # within --max-memory: main() sets the limit around every command
+    report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds)
     if args.json:
         from .main import print_json
 

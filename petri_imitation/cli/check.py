@@ -37,6 +37,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     from .common import add_net_arguments
 
     add_net_arguments(parser)
+    from .common import add_memory_argument
+
+    add_memory_argument(parser)
     parser.set_defaults(func=run)
 
 

@@ -55,7 +55,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        from .common import memory_limit
+
+        with memory_limit(args):  # commands with --max-memory; a no-op for the others
+            return int(args.func(args) or 0)
     except PetriNetError as error:
         print(f"petri-imitation {args.command}: error: {error}", file=sys.stderr)
         return 1

@@ -34,6 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="explore at most N states (tree: nodes) and draw them, marked incomplete; "
                              "without it a state space bigger than --max-nodes is refused")
     parser.add_argument("--named", action="store_true", help="write markings by name, {p1: 1, p2: 1}")
+    from .common import add_memory_argument
+
+    add_memory_argument(parser)
     parser.set_defaults(func=run)
 
 

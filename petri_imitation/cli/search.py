@@ -44,6 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help=f"state limit (default {DEFAULT_MAX_STATES})")
     parser.add_argument("--max-seconds", type=float, default=None, metavar="S", help="time limit in seconds")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    from .common import add_memory_argument
+
+    add_memory_argument(parser)
     parser.set_defaults(func=run)
 
 

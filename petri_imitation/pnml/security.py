@@ -61,7 +61,9 @@ def read_source(
             raise PNMLError(_too_big(max_bytes, size), path=path)
         try:
             with open(path, "rb") as handle:
-                data = handle.read(max_bytes + 1)
+                data = handle.read(size + 1)  # read(n) reserves n bytes first: not max_bytes
+                if len(data) > size:  # grew while we looked: read on, up to the limit
+                    data += handle.read(max_bytes + 1 - len(data))
         except OSError as exc:
             raise PNMLError(f"cannot read PNML file: {exc.strerror or exc}", path=path) from None
         if len(data) > max_bytes:  # grew while we looked
@@ -72,12 +74,27 @@ def read_source(
     read = getattr(source, "read", None)
     if read is None:
         raise PNMLError(f"expected a path or a file object, got {type(source).__name__}")
-    data = read(max_bytes + 1)
-    if isinstance(data, str):
-        data = _text_to_bytes(data)
-    if len(data) > max_bytes:
+    chunks = _read_chunks(read, max_bytes + 1)
+    stream_data = _text_to_bytes(chunks) if isinstance(chunks, str) else chunks
+    if len(stream_data) > max_bytes:
         raise PNMLError(_too_big(max_bytes), path=path)
-    return bytes(data), path
+    return bytes(stream_data), path
+
+
+def _read_chunks(read: Any, limit: int, chunk: int = 1 << 20) -> bytes | str:
+    """Up to ``limit`` bytes (or characters) from ``read``, a megabyte at a time, so that a small
+    stream does not reserve ``limit`` bytes at once."""
+    parts: list[Any] = []
+    got = 0
+    while got < limit:
+        part = read(min(chunk, limit - got))
+        if not part:
+            break
+        parts.append(part)
+        got += len(part)
+    if not parts:
+        return b""
+    return parts[0][:0].join(parts)
 
 
 def _too_big(max_bytes: int, size: int | None = None) -> str:
