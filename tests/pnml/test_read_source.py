@@ -1,0 +1,37 @@
+"""Reading a PNML source: the bytes come back whole, without reserving the size limit up front."""
+
+from __future__ import annotations
+
+import io
+import tracemalloc
+
+import pytest
+
+from petri_imitation.pnml.errors import PNMLError
+from petri_imitation.pnml.security import read_source
+
+TEXT = '<?xml version="1.0"?>\n<pnml xmlns="http://www.pnml.org/version-2009/grammar/pnml"/>\n'
+
+
+def _peak(function) -> int:
+    tracemalloc.start()
+    try:
+        function()
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+@pytest.mark.parametrize("kind", ["path", "bytes", "text"])
+def test_a_small_source_is_read_whole_and_cheaply(tmp_path, kind):
+    path = tmp_path / "n.pnml"
+    path.write_text(TEXT)
+    make = {"path": lambda: str(path), "bytes": lambda: io.BytesIO(TEXT.encode()), "text": lambda: io.StringIO(TEXT)}
+    data, _ = read_source(make[kind](), max_bytes=200 << 20)
+    assert b"<pnml" in data
+    assert _peak(lambda: read_source(make[kind](), max_bytes=200 << 20)) < 1 << 20  # not 200 MB
+
+
+def test_a_stream_past_the_limit_is_refused():
+    with pytest.raises(PNMLError, match="bytes"):
+        read_source(io.BytesIO(b"x" * 5000), max_bytes=3000)
