@@ -280,12 +280,13 @@ def _dedup(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarr
         is_first[0] = True
         np.not_equal(sorted_h[1:], sorted_h[:-1], out=is_first[1:])
     starts = np.flatnonzero(is_first)
-    del is_first
     first = order[starts] if exact else (np.minimum.reduceat(order, starts) if starts.shape[0] else starts)
     uniq = sorted_h[starts]
     del sorted_h
     if exact:
         return _Level(order, starts, first, uniq, uniq.view(np.int64))
+    np.logical_not(is_first, out=is_first)  # now: position j is in the group of position j - 1
+    inner = is_first
     wc = codec if isinstance(codec, WordsCodec) else None  # compared as native words: no void keys, no swaps
     fw = step = None
     if wc is not None:
@@ -294,18 +295,37 @@ def _dedup(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarr
         level = _Level(order, starts, first, uniq, wc.keys_of_words(reps))
     else:
         level = _Level(order, starts, first, uniq, codec.successors(frontier, src[first], tt[first]))
-        reps = level.keys
-    if starts.shape[0] < order.shape[0]:  # some group holds several candidates: check each on its key
-        group = level.group()
-        for lo in range(0, order.shape[0], CHECK_BLOCK):  # in blocks: bounded temporaries
-            part = order[lo:lo + CHECK_BLOCK]
-            if fw is not None and step is not None:
-                every = fw[src[part]] + step[tt[part]]
-            else:
-                every = codec.successors(frontier, src[part], tt[part])
-            if bool((every != reps[group[lo:lo + CHECK_BLOCK]]).any()):
-                return _dedup_by_keys(codec, frontier, hashes, src, tt)
+    if starts.shape[0] < order.shape[0] and not _groups_hold_one_key(codec, frontier, fw, src, tt, order, inner):
+        return _dedup_by_keys(codec, frontier, hashes, src, tt)
     return level
+
+
+def _groups_hold_one_key(codec: Codec, frontier: np.ndarray, fw: np.ndarray | None, src: np.ndarray,
+                         tt: np.ndarray, order: np.ndarray, inner: np.ndarray) -> bool:
+    """Whether the candidates of every hash group share one key.
+
+    ``order`` sorts the candidates by hash; ``inner[j]`` is True where sorted position ``j``
+    is in the group of ``j - 1``; ``fw`` are the frontier's native words (WordsCodec) or None.
+
+    Each candidate is compared with the one before it in sorted order (equal neighbours
+    within a group make the whole group equal: no gather of the group's key), in blocks
+    of ``CHECK_BLOCK``.
+    """
+    wc = codec if isinstance(codec, WordsCodec) else None
+    for lo in range(1, order.shape[0], CHECK_BLOCK):  # in blocks: bounded temporaries
+        hi = min(lo + CHECK_BLOCK, order.shape[0])
+        if not inner[lo:hi].any():
+            continue
+        part = order[lo - 1:hi]  # one position of overlap: each position is compared with the one before
+        if fw is not None and wc is not None:
+            every = fw[src[part]] + wc.delta_native[tt[part]]
+            differ = (every[1:] != every[:-1]).any(axis=1)
+        else:
+            every = codec.successors(frontier, src[part], tt[part])
+            differ = every[1:] != every[:-1]
+        if bool((differ & inner[lo:hi]).any()):
+            return False
+    return True
 
 
 def _dedup_by_keys(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray,
