@@ -9,17 +9,11 @@ import pytest
 from petri_imitation.cli.main import main
 from petri_imitation.petrinet import PetriNet, thesis_example_net
 from petri_imitation.pnml import dump
+from tests.nets import build_net
 
 
 def _pump():
-    net = PetriNet("pump")
-    net.add_place("p1", tokens=1)
-    net.add_place("p2")
-    net.add_transition("t1")
-    net.add_arc("p1", "t1")
-    net.add_arc("t1", "p1")
-    net.add_arc("t1", "p2")
-    return net
+    return build_net([("p1", 1), ("p2", 0)], ["t1"], [("p1", "t1"), ("t1", "p1"), ("t1", "p2")])
 
 
 @pytest.fixture
@@ -70,21 +64,38 @@ def test_unbounded_analyze_lists_every_place_with_a_pump(tmp_path, capsys):
     assert "grow, idle" in text and "pump for idle: fire (nothing), then repeat pump drain" in text
 
 
-def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
-    net = PetriNet("wide")
-    for i in range(24):  # 3**12 markings or so: far more than 200 MB of graph
-        net.add_place(f"a{i}", tokens=2)
-        net.add_place(f"b{i}")
-        net.add_transition(f"t{i}")
-        net.add_arc(f"a{i}", f"t{i}")
-        net.add_arc(f"t{i}", f"b{i}")
+def _exploding_net_file(tmp_path) -> str:
+    """24 independent places of 2 tokens each: 3**24 markings, far more than any memory limit here."""
+    net = build_net([p for i in range(24) for p in ((f"a{i}", 2), (f"b{i}", 0))], [f"t{i}" for i in range(24)],
+                    [a for i in range(24) for a in ((f"a{i}", f"t{i}"), (f"t{i}", f"b{i}"))])
     path = str(tmp_path / "wide.pnml")
     dump(net, path)
+    return path
+
+
+def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
+    path = _exploding_net_file(tmp_path)
     limit = _resident_mb() + 150  # the test process holds pytest's imports already
     assert main(["analyze", path, "--max-memory", str(limit), "--max-states", "50000000"]) != 0
     err = capsys.readouterr().err
     assert f"the limit of {limit} MB (--max-memory) was reached" in err and "Traceback" not in err
-    assert _resident_mb() < limit + 100  # the limit is on resident memory, not on reserved address space
+
+
+def test_max_memory_limits_resident_memory_not_reserved_address_space(tmp_path):
+    import subprocess
+    import sys
+
+    limit = 450
+    script = ("import resource, sys\n"
+              "from petri_imitation.cli.main import main\n"
+              f"rc = main(['analyze', {_exploding_net_file(tmp_path)!r}, '--max-memory', '{limit}'])\n"
+              "print(rc, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss >> 10)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    rc, peak_mb = (int(v) for v in done.stdout.split())
+    assert rc == 1 and "(--max-memory) was reached" in done.stderr
+    # The libraries reserve some 300 MB of address space they never touch: a limit on the
+    # address space would stop the run far below the resident figure asked for.
+    assert 0.7 * limit < peak_mb < limit + 50
 
 
 def _resident_mb() -> int:
