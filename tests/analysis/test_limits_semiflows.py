@@ -11,6 +11,7 @@ from petri_imitation import PetriNet
 from petri_imitation.analysis import p_semiflows, t_semiflows
 from petri_imitation.analysis.errors import AnalysisError
 from petri_imitation.analysis.properties import analysis_report
+from tests.nets import build_net
 
 
 def parallel_stages(stages: int, width: int) -> PetriNet:
@@ -32,14 +33,11 @@ def parallel_stages(stages: int, width: int) -> PetriNet:
 
 def chain(n: int) -> PetriNet:
     """A cycle p0 -> t0 -> p1 -> ... -> t(n-1) -> p0: one P- and one T-semiflow."""
-    net = PetriNet(f"chain-{n}")
-    for i in range(n):
-        net.add_place(f"p{i}", tokens=1 if i == 0 else 0)
-        net.add_transition(f"t{i}")
-    for i in range(n):
-        net.add_arc(f"p{i}", f"t{i}")
-        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
-    return net
+    return build_net(
+        [(f"p{i}", 1 if i == 0 else 0) for i in range(n)],
+        [f"t{i}" for i in range(n)],
+        [(f"p{i}", f"t{i}") for i in range(n)] + [(f"t{i}", f"p{(i + 1) % n}") for i in range(n)],
+    )
 
 
 def assert_semiflows(net: PetriNet, result) -> None:
