@@ -19,6 +19,8 @@ from petri_imitation.analysis.search import (
 from petri_imitation.petrinet import PetriNet, UnknownNodeError, thesis_example_net
 from tests.strategies import net_and_marking
 
+from .test_reachability_engine import parallel_buffers
+
 
 def test_thesis_all_shortest():
     net = thesis_example_net()
@@ -148,21 +150,12 @@ def test_random_search_matches_bfs(nm, data):
 def test_large_searches_move_to_the_explorer_and_agree(monkeypatch):
     from petri_imitation.analysis import search
 
-    net = PetriNet("grid")
-    for i in range(4):
-        net.add_place(f"a{i}", tokens=3)
-        net.add_place(f"b{i}")
-        net.add_transition(f"go{i}")
-        net.add_transition(f"back{i}")
-        net.add_arc(f"a{i}", f"go{i}")
-        net.add_arc(f"go{i}", f"b{i}")
-        net.add_arc(f"b{i}", f"back{i}")
-        net.add_arc(f"back{i}", f"a{i}")
-    goal = "b0=3, b1=2, b2=1, b3=3"
+    net = parallel_buffers(4, 3)
+    goal = "full0=3, full1=2, full2=1, full3=3"
     plain = search.shortest_firing_sequence(net, goal, use_state_equation=False)
     monkeypatch.setattr(search, "SCALAR_SEARCH_STATES", 10)  # the explorer takes over at once
     fast = search.shortest_firing_sequence(net, goal, use_state_equation=False)
     assert plain.length == fast.length == 9
     assert net.fire_sequence(None, fast.sequence)[-1].tokens[1::2] == (3, 2, 1, 3)
-    none = search.shortest_firing_sequence(net, "b0=4", use_state_equation=False)
+    none = search.shortest_firing_sequence(net, "full0=4", use_state_equation=False)
     assert none.reachable is False and none.proof == "exhausted" and none.states_explored == 4**4
