@@ -154,9 +154,8 @@ class _Messages:
         A *= self.damping
         A -= tmp
 
-    def iterate(self, last: bool = False) -> np.ndarray:
-        """One AP iteration (responsibilities, then availabilities); returns its exemplar decisions (n,) bool.
-        (``last`` is for the compiled engine's interface; here every iteration is whole.)"""
+    def iterate(self) -> np.ndarray:
+        """One AP iteration (responsibilities, then availabilities); returns its exemplar decisions (n,) bool."""
         n = self.n
         self.colsum.fill(0.0)
         for r0 in range(0, n, self.block):
@@ -164,6 +163,21 @@ class _Messages:
         for r0 in range(0, n, self.block):
             self._availabilities(r0, min(n, r0 + self.block))
         return np.asarray((np.diag(self.A) + np.diag(self.R)) > 0)
+
+    def run(self, max_iter: int, convergence_iter: int) -> tuple[np.ndarray, int, bool]:
+        """Iterate until the decisions hold ``convergence_iter`` iterations: (last decisions, iterations, converged)."""
+        n = self.n
+        history = np.zeros((n, convergence_iter), dtype=bool)
+        iteration = 0
+        decisions = np.zeros(n, dtype=bool)
+        for iteration in range(max_iter):  # noqa: B007 - the count is reported
+            decisions = self.iterate()
+            history[:, iteration % convergence_iter] = decisions
+            if iteration >= convergence_iter:
+                held = history.sum(axis=1)
+                if np.all((held == convergence_iter) | (held == 0)) and decisions.any():
+                    return decisions, iteration + 1, True
+        return decisions, iteration + 1, False
 
     def release(self) -> np.ndarray:
         """Drop R and A; return the noisy S (n, n)."""
@@ -284,27 +298,9 @@ def _assign(S: np.ndarray, exemplars: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return centres, np.searchsorted(centres, labels)
 
 
-def _iterate_numpy(messages: _Messages, n: int, max_iter: int, convergence_iter: int) -> tuple[np.ndarray, int, bool]:
-    """Iterate until the decisions hold ``convergence_iter`` iterations: (last decisions, iterations, converged)."""
-    history = np.zeros((n, convergence_iter), dtype=bool)
-    iteration = 0
-    decisions = np.zeros(n, dtype=bool)
-    for iteration in range(max_iter):  # noqa: B007 - the count is reported
-        decisions = messages.iterate()
-        history[:, iteration % convergence_iter] = decisions
-        if iteration >= convergence_iter:
-            held = history.sum(axis=1)
-            if np.all((held == convergence_iter) | (held == 0)) and decisions.any():
-                return decisions, iteration + 1, True
-    return decisions, iteration + 1, False
-
-
 def _run(messages: _Engine, n: int, max_iter: int, convergence_iter: int) -> tuple[APResult, np.ndarray]:
     """Pass the messages to convergence; returns the result and the noisy S (n, n)."""
-    if isinstance(messages, _Messages):
-        decisions, n_iter, converged = _iterate_numpy(messages, n, max_iter, convergence_iter)
-    else:
-        decisions, n_iter, converged = messages.run(max_iter, convergence_iter)
+    decisions, n_iter, converged = messages.run(max_iter, convergence_iter)
     S = messages.release()
     del messages
     exemplars = np.flatnonzero(decisions)
