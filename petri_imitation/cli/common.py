@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, TypeVar
 
 if TYPE_CHECKING:
@@ -112,43 +113,34 @@ def _address_space_for(resident_bytes: int) -> int:
     return size + resident_bytes - resident
 
 
-class memory_limit:  # noqa: N801 - used as a context manager, like contextlib's
+@contextmanager
+def memory_limit(args: argparse.Namespace) -> Iterator[None]:
     """Within the block, allocations past ``--max-memory`` raise a clean error naming the limit.
 
     The limit is set on the process's address space (``RLIMIT_AS``, see
     :func:`_address_space_for`) so that the resident memory may grow to about ``--max-memory``;
     it is restored on exit, and a ``MemoryError`` inside becomes an ``AnalysisError``.
+    A command without ``--max-memory`` runs unlimited.
     """
+    from ..analysis.errors import AnalysisError
 
-    def __init__(self, args: argparse.Namespace) -> None:
-        self.mb = getattr(args, "max_memory", None)
-        self.saved: tuple[int, int] | None = None
+    mb = getattr(args, "max_memory", None)
+    if mb is None:
+        yield
+        return
+    if mb < 64:
+        raise AnalysisError(f"--max-memory must be at least 64 (MB), got {mb}")
+    import resource
 
-    def __enter__(self) -> memory_limit:
-        from ..analysis.errors import AnalysisError
-
-        if self.mb is None:
-            return self
-        if self.mb < 64:
-            raise AnalysisError(f"--max-memory must be at least 64 (MB), got {self.mb}")
-        import resource
-
-        self.saved = resource.getrlimit(resource.RLIMIT_AS)
-        hard = self.saved[1]
-        want = _address_space_for(self.mb << 20)
-        if hard != resource.RLIM_INFINITY:
-            want = min(want, hard)
-        resource.setrlimit(resource.RLIMIT_AS, (want, hard))
-        return self
-
-    def __exit__(self, kind: object, error: object, tb: object) -> None:
-        if self.saved is not None:
-            import resource
-
-            resource.setrlimit(resource.RLIMIT_AS, self.saved)
-        if isinstance(error, MemoryError):
-            from ..analysis.errors import AnalysisError
-
-            raise AnalysisError(
-                f"out of memory: the limit of {self.mb} MB (--max-memory) was reached; "
-                "lower --max-states or raise --max-memory") from None
+    saved = resource.getrlimit(resource.RLIMIT_AS)
+    want = _address_space_for(mb << 20)
+    if saved[1] != resource.RLIM_INFINITY:
+        want = min(want, saved[1])
+    resource.setrlimit(resource.RLIMIT_AS, (want, saved[1]))
+    try:
+        yield
+    except MemoryError:
+        raise AnalysisError(f"out of memory: the limit of {mb} MB (--max-memory) was reached; "
+                            "lower --max-states or raise --max-memory") from None
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, saved)
