@@ -58,11 +58,10 @@ def quantise(
     score = data @ (-2.0 * weights.T)
     score += np.einsum("ij,ij->i", weights, weights)[None, :]
     rows = np.arange(len(data))
-    if adjacent is None or weights.shape[0] < 2:
-        winners = np.argmin(score, axis=1)
-        return Quantised(winners, np.maximum(score[rows, winners] + sq_norms, 0.0))
     winners = np.argmin(score, axis=1)
     d2 = np.maximum(score[rows, winners] + sq_norms, 0.0)
+    if adjacent is None or weights.shape[0] < 2:
+        return Quantised(winners, d2)
     score[rows, winners] = np.inf
     second = np.argmin(score, axis=1)
     return Quantised(winners, d2, float(np.mean(~adjacent[winners, second])))
