@@ -177,11 +177,14 @@ def _blas_limit(threads: int | None) -> Any:
 
 def bench_ap(runs: int, sizes: tuple[int, ...], blas_threads: int | None = None) -> list[dict[str, Any]]:
     """Our AP against scikit-learn's at each N: medians of ``runs`` interleaved fits (at most 3 above
-    N = 500), after one untimed warm-up fit of each; ``blas_threads`` limits BLAS (both libraries)."""
+    N = 500), after one untimed warm-up fit of each library; ``blas_threads`` limits BLAS (both libraries)."""
     from sklearn.cluster import AffinityPropagation as PeerAP
 
     rows = []
     with _blas_limit(blas_threads):
+        warm = _blobs(60)[0]
+        for cls in (AffinityPropagation, PeerAP):
+            _fit_ap(cls, warm, -100.0)  # imports and compiled code loaded, not timed
         for n in sizes:
             X, _ = _blobs(n)
             preference = float(np.median(negative_squared_euclidean(X)))
@@ -189,9 +192,6 @@ def bench_ap(runs: int, sizes: tuple[int, ...], blas_threads: int | None = None)
                 "ours": partial(_fit_ap, AffinityPropagation, X, preference),
                 "scikit-learn": partial(_fit_ap, PeerAP, X, preference),
             }
-            warm = _blobs(60)[0]
-            for cls in (AffinityPropagation, PeerAP):
-                _fit_ap(cls, warm, -100.0)  # imports and compiled code loaded, not timed
             reps = runs if n <= 500 else max(1, min(runs, 3))
             timings = interleaved(fits, reps)
             same = bool(np.array_equal(timings["ours"][2].labels_, timings["scikit-learn"][2].labels_))
