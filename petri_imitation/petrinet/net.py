@@ -151,8 +151,7 @@ class PetriNet:
                 )
         place = Place(id, name, tokens, capacity, dict(meta) if meta else {})
         self._places[id] = place
-        if self._cache:
-            self._cache.clear()
+        self._changed()
         return place
 
     def add_transition(
@@ -163,8 +162,7 @@ class PetriNet:
         self._refuse_duplicate(id)
         transition = Transition(id, name, dict(meta) if meta else {})
         self._transitions[id] = transition
-        if self._cache:
-            self._cache.clear()
+        self._changed()
         return transition
 
     def add_arc(
@@ -199,8 +197,7 @@ class PetriNet:
         self._arcs[key] = arc
         if id is not None:
             self._arc_ids().add(id)
-        if self._cache:
-            self._cache.clear()
+        self._changed()
         return arc
 
     def _refuse_arc(self, source: str, target: str) -> NoReturn:
@@ -272,7 +269,8 @@ class PetriNet:
         raise UnknownNodeError(node_id)
 
     def _changed(self) -> None:
-        self._cache.clear()
+        if self._cache:  # most adds while a net is built find it empty
+            self._cache.clear()
 
     # ------------------------------------------------------------------ access
     @property
