@@ -494,9 +494,9 @@ class Checker:
         """Evidence that bound formula ``f`` has value ``truth`` in ``state`` (paths start there)."""
         if depth > 20:
             return None
-        here = self._marking(state)
         if is_propositional(f):
-            return Witness("state", markings=[here], note=f"{f} is {str(truth).lower()} in this marking")
+            return Witness("state", markings=[self._marking(state)],
+                           note=f"{f} is {str(truth).lower()} in this marking")
         if isinstance(f, (Not, And, Or, Implies, Iff)):
             return self._explain_boolean(f, state, truth, depth)
         if not isinstance(f, (All, Exists)):
