@@ -40,15 +40,21 @@ def _random_graph(rng: np.random.Generator, n: int) -> tuple[_Graph, list[list[i
     return _Graph(n, indptr, target, np.ones(n, dtype=bool)), succ
 
 
-def _ref_eu(succ: list[list[int]], a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _ref_until(succ: list[list[int]], a: np.ndarray, b: np.ndarray, every: bool) -> np.ndarray:
+    """Least fixpoint: b, or a and some successor in (E), or a and not dead and every successor in (A)."""
     out = b.copy()
     changed = True
     while changed:
         changed = False
         for s, nxt in enumerate(succ):
-            if not out[s] and a[s] and any(out[t] for t in nxt):
+            step = bool(nxt) and all(out[t] for t in nxt) if every else any(out[t] for t in nxt)
+            if not out[s] and a[s] and step:
                 out[s] = changed = True
     return out
+
+
+def _ref_eu(succ: list[list[int]], a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return _ref_until(succ, a, b, every=False)
 
 
 def _ref_eg(succ: list[list[int]], a: np.ndarray) -> np.ndarray:
@@ -69,15 +75,7 @@ def _ref_ex(succ: list[list[int]], a: np.ndarray, stutter: bool) -> np.ndarray:
 
 
 def _ref_au(succ: list[list[int]], a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Least fixpoint: b, or a and not dead and every successor in."""
-    out = b.copy()
-    changed = True
-    while changed:
-        changed = False
-        for s, nxt in enumerate(succ):
-            if not out[s] and a[s] and nxt and all(out[t] for t in nxt):
-                out[s] = changed = True
-    return out
+    return _ref_until(succ, a, b, every=True)
 
 
 @pytest.mark.parametrize("seed", range(12))
