@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..petrinet.net import PetriNet
+from ..petrinet.net import PetriNet, Place, Transition
 from .checker import Checker, CheckResult, Witness
 from .errors import LogicError
 from .formulas import TRUE, All, And, Compare, Deadlock, Exists, Finally, Formula, Globally, Not, Tokens
@@ -63,13 +63,13 @@ class PlanParts:
     interrupts: list[str] = field(default_factory=list)
 
 
-def _label(node_id: str, name: str | None) -> str:
-    return (name or node_id).strip()
+def _label(node: Place | Transition) -> str:
+    return node.label.strip()
 
 
 def is_pnp_plan(net: PetriNet) -> bool:
     """True when the net has places named ``init`` and ``goal``."""
-    labels = {_label(p, net.place(p).name) for p in net.place_ids}
+    labels = {_label(net.place(p)) for p in net.place_ids}
     return {"init", "goal"} <= labels
 
 
@@ -77,7 +77,7 @@ def plan_parts(net: PetriNet) -> PlanParts:
     """The PNP parts of ``net``; a :class:`LogicError` when ``init`` or ``goal`` is missing or repeated."""
     by_label: dict[str, list[str]] = {}
     for p in net.place_ids:
-        by_label.setdefault(_label(p, net.place(p).name), []).append(p)
+        by_label.setdefault(_label(net.place(p)), []).append(p)
     ends = {}
     for key in ("init", "goal"):
         found = by_label.get(key, [])
@@ -91,7 +91,7 @@ def plan_parts(net: PetriNet) -> PlanParts:
         if match:
             parts.actions.setdefault(match["action"], {})[match["phase"]] = places[0]
     for t in net.transition_ids:
-        label = _label(t, net.transition(t).name)
+        label = _label(net.transition(t))
         condition = _CONDITION.search(label)
         if condition:
             parts.conditions[t] = condition["cond"].strip()
@@ -144,9 +144,9 @@ def _name_runs(net: PetriNet, witness: Witness | None) -> None:
     if witness is None:
         return
     if witness.transitions:
-        witness.details["run_names"] = [_label(t, net.transition(t).name) for t in witness.transitions]
+        witness.details["run_names"] = [_label(net.transition(t)) for t in witness.transitions]
     if witness.cycle_transitions:
-        witness.details["cycle_names"] = [_label(t, net.transition(t).name) for t in witness.cycle_transitions]
+        witness.details["cycle_names"] = [_label(net.transition(t)) for t in witness.cycle_transitions]
         witness.note = (witness.note + "; " if witness.note else "") + \
             "forever: " + " -> ".join(witness.details["cycle_names"])
     elif witness.transitions:
