@@ -165,16 +165,17 @@ def concurrent_actions(checker: Checker, parts: PlanParts) -> CheckResult:
     graph = checker.graph
     net = checker.net
     execs = {a: net.place_index(ph["exec"]) for a, ph in sorted(parts.actions.items()) if "exec" in ph}
-    markings = np.asarray(graph.markings)
-    marked = markings[:, list(execs.values())] > 0
+    columns = checker.evaluator.columns  # the exec columns only, not the whole marking matrix
+    columns.fetch(execs.values())
+    marked = [columns.column(p) > 0 for p in execs.values()]
     names = list(execs)
     pairs: list[list[str]] = []
     examples: list[list[int]] = []
     for i, j in itertools.combinations(range(len(names)), 2):
-        both = np.flatnonzero(marked[:, i] & marked[:, j])
+        both = np.flatnonzero(marked[i] & marked[j])
         if both.size:
             pairs.append([names[i], names[j]])
-            examples.append([int(v) for v in markings[both[0]]])
+            examples.append(list(graph.marking(int(both[0])).tokens))
     note = ("; ".join(f"{a} and {b} run at the same time" for a, b in pairs)
             if pairs else "no two actions run at the same time")
     witness = Witness("marking", markings=examples, note=note, details={"pairs": pairs})
