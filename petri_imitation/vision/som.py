@@ -200,9 +200,7 @@ class SelfOrganizingMap:
         if self.weights_.shape[0] < 2:
             raise VisionError("topographic_error needs a map of at least 2 units")
         best_two = np.argsort(_squared_distances(data, self.weights_), axis=1)[:, :2]
-        gap = np.linalg.norm(self.grid_[best_two[:, 0]] - self.grid_[best_two[:, 1]], axis=1)
-        limit = np.sqrt(2.0) if self.topology == "rectangular" else 1.0
-        return float(np.mean(gap > limit + 1e-9))
+        return float(np.mean(~self._adjacent[best_two[:, 0], best_two[:, 1]]))
 
     def unit_position(self, unit: int) -> tuple[int, int]:
         """The (row, column) of unit index ``unit``."""
@@ -239,7 +237,7 @@ class SelfOrganizingMap:
     def _start(self, data: NDArray[np.float64], rng: np.random.Generator) -> None:
         self.grid_ = _grid(self.rows, self.cols, self.topology)
         self._grid_d2 = np.sum((self.grid_[:, None, :] - self.grid_[None, :, :]) ** 2, axis=2)
-        limit = np.sqrt(2.0) if self.topology == "rectangular" else 1.0
+        limit = np.sqrt(2.0) if self.topology == "rectangular" else 1.0  # the neighbours topographic_error counts
         self._adjacent = self._grid_d2 <= limit**2 + 1e-9
         self.n_features_in_ = data.shape[1]
         use_pca = self.init == "pca" and len(data) >= 2
