@@ -15,3 +15,23 @@ def build_net(places, transitions, arcs) -> PetriNet:
     for source, target, *weight in arcs:
         net.add_arc(source, target, weight=weight[0] if weight else 1)
     return net
+
+
+def to_pm4py(net: PetriNet):
+    """The same net as a pm4py Petri net with its initial marking (pm4py is imported here only)."""
+    from pm4py.objects.petri_net.obj import Marking
+    from pm4py.objects.petri_net.obj import PetriNet as Pm4pyNet
+    from pm4py.objects.petri_net.utils.petri_utils import add_arc_from_to
+
+    pn = Pm4pyNet(net.id)
+    nodes = {}
+    for p in net.place_ids:
+        nodes[p] = Pm4pyNet.Place(p)
+        pn.places.add(nodes[p])
+    for t in net.transition_ids:
+        nodes[t] = Pm4pyNet.Transition(t, t)
+        pn.transitions.add(nodes[t])
+    for arc in net.arcs:
+        add_arc_from_to(nodes[arc.source], nodes[arc.target], pn, weight=arc.weight)
+    marking = Marking({nodes[p]: k for p, k in zip(net.place_ids, net.initial_marking, strict=True) if k})
+    return pn, marking

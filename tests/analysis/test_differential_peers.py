@@ -13,31 +13,13 @@ from hypothesis import given, settings
 from petri_imitation.analysis import reachability_graph
 from petri_imitation.petrinet import PetriNet
 
+from ..nets import to_pm4py
 from ..strategies import random_nets
 
 pm4py = pytest.importorskip("pm4py")
 snakes_nets = pytest.importorskip("snakes.nets")
 
 LIMIT = 400
-
-
-def to_pm4py(net: PetriNet):
-    from pm4py.objects.petri_net.obj import Marking
-    from pm4py.objects.petri_net.obj import PetriNet as Pm4pyNet
-    from pm4py.objects.petri_net.utils.petri_utils import add_arc_from_to
-
-    pn = Pm4pyNet(net.id)
-    nodes = {}
-    for p in net.place_ids:
-        nodes[p] = Pm4pyNet.Place(p)
-        pn.places.add(nodes[p])
-    for t in net.transition_ids:
-        nodes[t] = Pm4pyNet.Transition(t, t)
-        pn.transitions.add(nodes[t])
-    for arc in net.arcs:
-        add_arc_from_to(nodes[arc.source], nodes[arc.target], pn, weight=arc.weight)
-    marking = Marking({nodes[p]: k for p, k in zip(net.place_ids, net.initial_marking, strict=True) if k})
-    return pn, marking
 
 
 def to_snakes(net: PetriNet):

@@ -6,26 +6,9 @@ import pytest
 
 from petri_imitation.recovery import extend_with_correction, verify_extension
 from petri_imitation.states import ObjectState
+from tests.nets import to_pm4py
 
 pm4py = pytest.importorskip("pm4py")
-
-
-def _pm4py(net):
-    from pm4py.objects.petri_net.obj import Marking
-    from pm4py.objects.petri_net.obj import PetriNet as Pm4pyNet
-    from pm4py.objects.petri_net.utils.petri_utils import add_arc_from_to
-
-    pn = Pm4pyNet(net.id)
-    nodes = {}
-    for p in net.place_ids:
-        nodes[p] = Pm4pyNet.Place(p)
-        pn.places.add(nodes[p])
-    for t in net.transition_ids:
-        nodes[t] = Pm4pyNet.Transition(t, t)
-        pn.transitions.add(nodes[t])
-    for arc in net.arcs:
-        add_arc_from_to(nodes[arc.source], nodes[arc.target], pn, weight=arc.weight)
-    return pn, Marking({nodes[p]: k for p, k in zip(net.place_ids, net.initial_marking, strict=True) if k})
 
 
 def _sequences(pn, marking, depth):
@@ -55,15 +38,15 @@ def _fires(pn, marking, seq):
 
 
 @pytest.mark.parametrize("break_t2", [False, True])
-def test_language_verdict_agrees_with_pm4py(task, markings, break_t2):
+def test_language_verdict_agrees_withto_pm4py(task, markings, break_t2):
     net, goal, spec = task
     error = {**spec.goal, "green": ObjectState("green", "C", "blue+red", aligned=False)}
     new = extend_with_correction(net, error, spec.goal, failed="t3", before=markings["m3"]).net
     if break_t2:
         new.add_place("gate")
         new.add_arc("gate", "t2")
-    old_pn, old_m = _pm4py(net)
-    new_pn, new_m = _pm4py(new)
+    old_pn, old_m = to_pm4py(net)
+    new_pn, new_m = to_pm4py(new)
     old_sequences = _sequences(old_pn, old_m, depth=6)
     assert len(old_sequences) == 7  # (), t1, t2, t1 t2, t2 t1, t1 t2 t3, t2 t1 t3
     pm4py_says = all(_fires(new_pn, new_m, seq) for seq in old_sequences)
