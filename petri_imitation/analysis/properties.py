@@ -462,8 +462,7 @@ def stable_places(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_
     wit: dict[str, tuple[list[str], list[str]]] = {}
     if witnesses:
         for p in np.flatnonzero(lo != hi).tolist():
-            column = g.place_column(p)
-            wit[ids[p]] = (g.path_to(int(np.argmin(column))), g.path_to(int(np.argmax(column))))
+            wit[ids[p]] = (g.path_to(int(ext.low_state[p])), g.path_to(int(ext.high_state[p])))
     if stable:
         verdict: bool | None = True if g.complete else None
     else:
@@ -507,7 +506,7 @@ def place_bounds(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_M
     ext = _extremes(g)
     col_max = ext.high
     best_place = int(np.argmax(col_max))
-    place_state = int(np.argmax(g.place_column(best_place)))
+    place_state = int(ext.high_state[best_place])
     top = int(col_max[best_place])
     safe: bool | None = top <= 1 if g.complete else (False if top > 1 else None)
     return BoundsResult(
@@ -518,10 +517,13 @@ def place_bounds(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_M
 
 @dataclass(frozen=True)
 class _Extremes:
-    """Per-place least and largest counts, and the largest marking total with its first state."""
+    """Per-place least and largest counts with the first state of each, and the largest
+    marking total with its first state."""
 
     low: np.ndarray          # (n_places,) int64
     high: np.ndarray         # (n_places,) int64
+    low_state: np.ndarray    # (n_places,) int64, first state where the place holds ``low``
+    high_state: np.ndarray   # (n_places,) int64, first state where the place holds ``high``
     top_total: int
     top_total_state: int
 
@@ -534,15 +536,22 @@ def _extremes(g: ReachabilityGraph) -> _Extremes:
     n_p = g.net.n_places
     low = np.full(n_p, np.iinfo(np.int64).max, dtype=np.int64)
     high = np.full(n_p, -1, dtype=np.int64)
+    low_state = np.zeros(n_p, dtype=np.int64)
+    high_state = np.zeros(n_p, dtype=np.int64)
     top_total, top_state = -1, 0
+    places = np.arange(n_p)
     for first, rows in g.marking_blocks():
-        np.minimum(low, rows.min(axis=0), out=low)
-        np.maximum(high, rows.max(axis=0), out=high)
+        for arg, extreme, at, better in ((rows.argmin(axis=0), low, low_state, np.less),
+                                         (rows.argmax(axis=0), high, high_state, np.greater)):
+            value = rows[arg, places].astype(np.int64)
+            take = better(value, extreme)  # strictly: the first state keeps a tie (as np.argmin/argmax)
+            extreme[take] = value[take]
+            at[take] = first + arg[take]
         totals = rows.sum(axis=1, dtype=np.int64)
         best = int(np.argmax(totals))
         if int(totals[best]) > top_total:
             top_total, top_state = int(totals[best]), first + best
-    cache["extremes"] = _Extremes(low, high, top_total, top_state)
+    cache["extremes"] = _Extremes(low, high, low_state, high_state, top_total, top_state)
     return cache["extremes"]
 
 
@@ -750,7 +759,6 @@ def _unbounded_figures(net: PetriNet, max_states: int | None, deadline: float | 
 #: Largest ``n_places * n_transitions`` :func:`analysis_report` takes (its matrices are dense int64).
 MAX_DENSE_CELLS = 60_000_000
 
-#: Largest dense Farkas tableau (rows x columns, int64) ``analyze`` builds for the semiflow counts.
 #: Memory the report's semiflow computation may take (bytes; the tableau's estimate).
 SEMIFLOW_MAX_BYTES = 800 * 2**20
 

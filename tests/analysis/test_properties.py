@@ -108,8 +108,14 @@ def test_properties_against_networkx(net):
     assert b.max_tokens_in_place == m.max() and b.max_tokens_in_marking == m.sum(1).max()
     assert b.safe == (m.max() <= 1)
     assert sum(net.fire_sequence(None, b.marking_witness)[-1].tokens) == b.max_tokens_in_marking
-    assert set(stable_places(g).places) == {
+    assert max(net.fire_sequence(None, b.place_witness)[-1].tokens, default=0) == b.max_tokens_in_place
+    st = stable_places(g, witnesses=True)
+    assert set(st.places) == {
         net.place_ids[p] for p in range(net.n_places) if m[:, p].min() == m[:, p].max()}
+    for pid, (to_min, to_max) in st.witnesses.items():  # each path reaches the place's extreme count
+        p = net.place_index(pid)
+        assert net.fire_sequence(None, to_min)[-1].tokens[p] == m[:, p].min()
+        assert net.fire_sequence(None, to_max)[-1].tokens[p] == m[:, p].max()
 
 
 def test_incomplete_graph_gives_partial_verdicts():
