@@ -104,7 +104,7 @@ class _Reader:
 
     def dialect(self) -> str:
         """The document's dialect, from its namespace, net types and PIPE token classes."""
-        prefix = f"{{{self.ns}}}" if self.ns else ""
+        prefix = self.prefix
         nets = [c for c in self.root if isinstance(c.tag, str) and c.tag == f"{prefix}net"]
         tokens = any(c.tag == f"{prefix}token" for n in nets for c in n if isinstance(c.tag, str))
         return dialects.detect_dialect(self.ns, [n.get("type") for n in nets], tokens, PNML_NS, PTNET_TYPE)
@@ -149,7 +149,7 @@ class _Reader:
         dup = copy.deepcopy(el)
         dup.tail = None
         if self.ns:
-            prefix = f"{{{self.ns}}}"
+            prefix = self.prefix
             for e in dup.iter():
                 if isinstance(e.tag, str) and e.tag.startswith(prefix):
                     e.tag = e.tag[len(prefix):]
@@ -486,7 +486,7 @@ class _Reader:
 
     def check_arc_kind(self, el: etree._Element, what: str) -> None:
         """Refuse inhibitor, reset and other arcs that are not P/T arcs, by name."""
-        kind = dialects.arc_kind(el, f"{{{self.ns}}}" if self.ns else "")
+        kind = dialects.arc_kind(el, self.prefix)
         if kind is None or kind in ("normal", "regular", "standard", "ordinary"):
             return
         raise self.error(f"{what} is {'an' if kind[:1] in 'aeiou' else 'a'} {kind} arc; only normal arcs are "
