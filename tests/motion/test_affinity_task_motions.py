@@ -64,9 +64,10 @@ def test_our_median_is_the_off_diagonal_one_and_agrees_with_scikit_learn_given_i
     assert np.array_equal(ours.labels_, _sklearn(weights, ours.preference_, 0.5, 0).labels_)
 
 
+@pytest.mark.parametrize("engine", ["numpy", "auto"])  # row blocks: the numpy messages' and the noise's
 @pytest.mark.parametrize("block_rows", [1, 2, 4])
-def test_row_blocks_do_not_change_the_messages(weights: np.ndarray, block_rows: int) -> None:
+def test_row_blocks_do_not_change_the_messages(weights: np.ndarray, block_rows: int, engine: str) -> None:
     S = negative_squared_euclidean(weights)
-    whole = affinity_propagation(S, random_state=0)
-    blocked = affinity_propagation(S, random_state=0, block_rows=block_rows)
+    whole = affinity_propagation(S, random_state=0, engine=engine)
+    blocked = affinity_propagation(S, random_state=0, block_rows=block_rows, engine=engine)
     assert np.array_equal(whole.labels, blocked.labels) and whole.n_iter == blocked.n_iter
