@@ -83,7 +83,7 @@ def resolve_preference(S: np.ndarray, spec: Any) -> np.ndarray | float:
         if n == 1:
             return 0.0
         off = off_diagonal(S)
-        own = not np.shares_memory(off, S)  # a copy of ours: let the quantile sort it in place
+        own = not np.may_share_memory(off, S)  # a copy of ours (the cheap bounds test): sort it in place
         return float(np.quantile(off, quantile, overwrite_input=own))
     value = np.asarray(spec, dtype=np.float64)
     if value.ndim == 0:
