@@ -83,15 +83,9 @@ class GraphView:
         """Strongly connected component label of each state (computed once, scipy)."""
         labels = getattr(self, "_scc", None)
         if labels is None:
-            from scipy.sparse import csr_matrix
             from scipy.sparse.csgraph import connected_components
 
-            target: np.ndarray = self.edge_target
-            m: csr_matrix = csr_matrix(
-                (np.ones(target.size, dtype=np.int8), target, self.indptr),
-                shape=(self.n, self.n),
-            )
-            labels = connected_components(m, directed=True, connection="strong")[1]
+            labels = connected_components(self.forward(), directed=True, connection="strong")[1]
             self._scc = labels
         return labels
 
