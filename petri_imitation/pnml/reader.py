@@ -99,7 +99,7 @@ class _Reader:
         self.text_tag = f"{self.prefix}text"
         self.names: dict[object, str | None] = {}  # tag -> local name (None for comments), see local()
         self.seen_ids: dict[str, etree._Element] = {}  # xml id -> the element that declared it
-        self.resolved: dict[str, tuple[str, str | None, str]] = {}
+        self.resolved: dict[str, tuple[str, str]] = {}  # reference xml id -> (engine id, kind) of its real node
         self.report.dialect = self.dialect()
 
     def dialect(self) -> str:
@@ -754,7 +754,7 @@ class _Reader:
         """
         first = self.node(nodes, xml_id, origin, what)
         if first.kind in ("place", "transition"):
-            self.check_want(first, want, xml_id, origin, what)
+            self.check_want_kind(first.kind, want, xml_id, origin, what)
             return first.id, None
         want = want or ("place" if first.kind == "referencePlace" else "transition")
         real, kind = self.walk(nodes, xml_id, want, origin, what)
@@ -772,7 +772,7 @@ class _Reader:
         current = start
         while True:
             if current in self.resolved:
-                real, _, kind = self.resolved[current]
+                real, kind = self.resolved[current]
                 break
             target = self.node(nodes, current, origin, what)
             if target.kind in ("place", "transition"):
@@ -788,7 +788,7 @@ class _Reader:
             current = target.pnml["ref"]
         for ref in path:
             if ref in nodes and nodes[ref].kind == ref_kind:
-                self.resolved[ref] = (real, None, kind)
+                self.resolved[ref] = (real, kind)
         return real, kind
 
     def node(self, nodes: dict[str, _Item], xml_id: str, origin: _Item, what: str) -> _Item:
@@ -799,9 +799,6 @@ class _Reader:
                 raise self.error(f"{what} {xml_id!r} is not a place or transition", origin.el)
             raise self.error(f"{what} {xml_id!r} does not exist", origin.el)
         return target
-
-    def check_want(self, target: _Item, want: str, xml_id: str, origin: _Item, what: str) -> None:
-        self.check_want_kind(target.kind, want, xml_id, origin, what)
 
     def check_want_kind(self, kind: str, want: str, name: str, origin: _Item, what: str) -> None:
         if want and kind != want:
