@@ -93,7 +93,10 @@ def test_too_many_exceptions_fall_back_to_the_stored_matrix(monkeypatch: pytest.
     np.fill_diagonal(S, preference)
     assert _ap_storage.encode(S, X, np.random.RandomState(1), 10, kernel) is None
     assert np.array_equal(S, _noisy_dense(X, preference, 1, 10))  # S keeps the noisy matrix for the dense path
+    encodings: list[_ap_storage.EncodedSimilarity | None] = []
+    monkeypatch.setattr(ap, "encode", lambda *args: encodings.append(_ap_storage.encode(*args)) or encodings[-1])
     ours = AffinityPropagation(preference=preference, random_state=1).fit(X)
+    assert encodings == [None]  # the fit took the fallback
     assert np.array_equal(ours.labels_, _sklearn(X, preference=preference, random_state=1).labels_)
 
 
