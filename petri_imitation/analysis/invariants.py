@@ -564,17 +564,16 @@ def _sparse_incidence(net: PetriNet) -> Any:
     """``C`` (T x P, ``O - I``) as a scipy CSR matrix of int64, built from the arcs (no dense T x P array)."""
     from scipy.sparse import csr_matrix
 
-    t_index = {t: i for i, t in enumerate(net.transition_ids)}
-    p_index = {p: i for i, p in enumerate(net.place_ids)}
+    t_index, p_index = net.transition_index, net.place_index  # the net's cached index maps
     rows, cols, values = [], [], []
     for arc in net.arcs:
         if net.is_place(arc.source):
-            rows.append(t_index[arc.target])
-            cols.append(p_index[arc.source])
+            rows.append(t_index(arc.target))
+            cols.append(p_index(arc.source))
             values.append(-arc.weight)
         else:
-            rows.append(t_index[arc.source])
-            cols.append(p_index[arc.target])
+            rows.append(t_index(arc.source))
+            cols.append(p_index(arc.target))
             values.append(arc.weight)
     shape = (net.n_transitions, net.n_places)
     m = csr_matrix((np.array(values, dtype=np.int64), (rows, cols)), shape=shape)  # a self-loop's two arcs add up
