@@ -48,6 +48,7 @@ from .formulas import (
     Tokens,
     Until,
     UpperBound,
+    _ctl_shaped,
     is_state_formula,
 )
 from .ltl import Lasso, Product, nnf, reduce, translate
@@ -328,7 +329,7 @@ class Checker:
         kind = _reachability_kind(bound)
         if kind is not None:  # EF p / AG p at the start: one scan of p over the reachable states
             return self._reachability_on_graph(original, kind[0], kind[1])
-        if isinstance(bound, (All, Exists)) and _ctl_of(bound) is None:
+        if isinstance(bound, (All, Exists)) and not _is_ctl(bound):
             # LTL at the top: only the start state matters; build the product from it
             universal = isinstance(bound, All)
             for atom in _maximal_state_subformulas(bound.path):
@@ -402,7 +403,7 @@ class Checker:
     def _label_quantified(self, f: All | Exists) -> np.ndarray:
         """A CTL operator by its fixpoint on the graph; any other path formula by the LTL product."""
         v, s, p = self.view, self._sat, f.path
-        if _ctl_of(f) is not None:
+        if _is_ctl(f):
             if isinstance(p, Until):
                 a, b = s[p.left], s[p.right]
                 return ctl.eu(v, a, b) if isinstance(f, Exists) else ctl.au(v, a, b)
@@ -506,13 +507,13 @@ class Checker:
             return None  # a universal claim: the proof is the exhaustive labelling
         p = f.path
         # the path formula the evidence path must satisfy
-        if _ctl_of(f) is None:
+        if not _is_ctl(f):
             return self._lasso_witness(p, state, negate=not truth)
         if isinstance(p, Until):
             return self._explain_until(p, state, truth, depth)
         if isinstance(p, (Next, Finally, Globally)):
             return self._explain_unary(p, state, truth, depth)
-        return None  # pragma: no cover - _ctl_shape admits only these
+        return None  # pragma: no cover - _ctl_shaped admits only these
 
     def _explain_boolean(self, f: Not | And | Or | Implies | Iff, state: int, truth: bool,
                          depth: int) -> Witness | None:
@@ -643,25 +644,16 @@ class Checker:
         return Witness("lasso", prefix, ms, cycle, cyc, ends=ends, note=note)
 
 
-def _ctl_of(q: All | Exists) -> Formula | None:
-    """The CTL operator under ``q`` (see :func:`_ctl_shape`); None when ``q`` is read as LTL."""
-    return None if q.ltl else _ctl_shape(q.path)
-
-
-def _ctl_shape(path: Formula) -> Formula | None:
-    """``path`` when it is one temporal operator over state formulas (CTL), else None."""
-    if isinstance(path, Until):
-        return path if is_state_formula(path.left) and is_state_formula(path.right) else None
-    if isinstance(path, (Next, Finally, Globally)):
-        return path if is_state_formula(path.operand) else None
-    return None
+def _is_ctl(q: All | Exists) -> bool:
+    """True when ``q`` is a CTL operator: one temporal operator over state formulas, not read as LTL."""
+    return not q.ltl and _ctl_shaped(q.path)
 
 
 def _needs_automata(f: Formula) -> bool:
     stack = [f]
     while stack:
         node = stack.pop()
-        if isinstance(node, (All, Exists)) and _ctl_of(node) is None:
+        if isinstance(node, (All, Exists)) and not _is_ctl(node):
             return True
         stack.extend(node.children())
     return False
@@ -737,7 +729,7 @@ def _state_dependencies(f: Formula) -> list[Formula]:
         return [f.left, f.right]
     if isinstance(f, (All, Exists)):
         p = f.path
-        if _ctl_of(f) is not None:
+        if _is_ctl(f):
             return list(p.children())
         return _maximal_state_subformulas(p)
     return []
