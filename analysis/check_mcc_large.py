@@ -76,7 +76,8 @@ def main(models: list[str], repeat: int) -> int:
     for m in models:
         expected = json.loads((MCC / m / "expected.json").read_text())
         r = runs[m][0]
-        bad = {k: (r[k], expected[k]) for k in KEYS if r[k] != expected[k]}
+        bad = {f"{k} (round {i + 1})": (x[k], expected[k])
+               for i, x in enumerate(runs[m]) for k in KEYS if x[k] != expected[k]}
         failures += bool(bad)
         us = [x["graph_s"] / x["states"] * 1e6 for x in runs[m]]
         ratio = statistics.median(u / k for u, k in zip(us, kanban_us, strict=True))
