@@ -147,6 +147,7 @@ def test_ltl_and_ctl_readings_are_settled_by_syntax_and_equivalents_agree():
         v = {f: check(net, f, deadlock=mode).verdict
              for f in ("X false", "A X false", "A (X false or false)", "E X true", "E (X true and X true)",
                        "AX false", "not EX true", "EX true", "not AX false")}
+        assert all(type(x) is bool for x in v.values()), v  # decided: `is` below cannot pass on two Nones
         assert v["X false"] is v["A X false"] is v["A (X false or false)"] is False  # LTL: no next step
         assert v["E X true"] is v["E (X true and X true)"]  # LTL equivalents
         assert v["AX false"] is v["not EX true"] and v["EX true"] is v["not AX false"]  # CTL duals
