@@ -94,7 +94,9 @@ def _address_space_for(resident_bytes: int) -> int:
     ``RLIMIT_AS`` counts reserved address space, and the libraries loaded at start reserve
     far more than they touch (hundreds of MB): the limit is the address space now plus what
     may still become resident (``resident_bytes`` minus the resident set now), read from
-    ``/proc/self/statm``; without it, ``resident_bytes`` itself.
+    ``/proc/self/statm``; without it, ``resident_bytes`` itself. The figure is approximate:
+    address space reserved but untouched at the start may still become resident, so the
+    process can pass ``resident_bytes`` by at most that much.
     """
     import os
 

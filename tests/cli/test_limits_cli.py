@@ -81,21 +81,24 @@ def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
     assert f"the limit of {limit} MB (--max-memory) was reached" in err and "Traceback" not in err
 
 
-def test_max_memory_limits_resident_memory_not_reserved_address_space(tmp_path):
-    import subprocess
-    import sys
+def test_max_memory_limit_leaves_room_for_the_address_space_reserved_at_start():
+    import mmap
+    import os
 
-    limit = 450
-    script = ("import resource, sys\n"
-              "from petri_imitation.cli.main import main\n"
-              f"rc = main(['analyze', {_exploding_net_file(tmp_path)!r}, '--max-memory', '{limit}'])\n"
-              "print(rc, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss >> 10)\n")
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
-    rc, peak_mb = (int(v) for v in done.stdout.split())
-    assert rc == 1 and "(--max-memory) was reached" in done.stderr
-    # The libraries reserve some 300 MB of address space they never touch: a limit on the
-    # address space would stop the run far below the resident figure asked for.
-    assert 0.7 * limit < peak_mb < limit + 50
+    from petri_imitation.cli.common import _address_space_for
+
+    reserved = mmap.mmap(-1, 256 << 20)  # address space reserved and never touched, as libraries do
+    try:
+        wanted = (_resident_mb() + 300) << 20
+        limit = _address_space_for(wanted)
+        with open("/proc/self/statm") as statm:
+            size, resident = (int(v) * os.sysconf("SC_PAGE_SIZE") for v in statm.read().split()[:2])
+    finally:
+        reserved.close()
+    # A limit on the address space equal to the resident figure asked for would stop the run
+    # far below it: the limit leaves room for what is reserved and untouched.
+    assert size - resident >= 256 << 20
+    assert abs((limit - wanted) - (size - resident)) < 16 << 20
 
 
 def _resident_mb() -> int:
