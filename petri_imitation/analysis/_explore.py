@@ -28,9 +28,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..petrinet.net import PetriNet
+from ._dedup import canonical_order, dedup_level
 from ._explore_scalar import ScalarResult, explore_scalar
 from ._memory import release_freed_memory
-from ._packing import Codec, WordsCodec, known_bounds, make_codec, recode
+from ._packing import Codec, known_bounds, make_codec, recode
 from ._store import _KeyLog, _Store
 
 #: Enabled-matrix cells per chunk (chunk states x transitions).
@@ -38,9 +39,6 @@ CHUNK_CELLS = 1 << 22
 
 #: Freed parts at least this large are given back to the system at once (:mod:`._memory`).
 TRIM_BYTES = 1 << 22
-
-#: Candidates checked on their keys at a time (bounds the temporaries of the exact check).
-CHECK_BLOCK = 1 << 17
 
 #: States after which the packed fields are resized from the state-equation LP bounds.
 LP_AFTER_STATES = 20_000
@@ -67,99 +65,6 @@ def concat_consuming(parts: list[np.ndarray], dtype: npt.DTypeLike, total: int |
     if at != n:  # pragma: no cover - the engine's own bookkeeping
         raise AssertionError(f"concatenated {at} items, expected {n}")
     return out
-
-
-@dataclass
-class _Level:
-    """A level's candidates deduplicated: ``order`` sorts them into groups of one marking each."""
-
-    order: np.ndarray   # (n_cand,) int64, candidates grouped by marking
-    starts: np.ndarray  # (n_groups,) int64, sorted position where each group starts
-    first: np.ndarray   # (n_groups,) first candidate (smallest index) of each group
-    hashes: np.ndarray  # (n_groups,) uint64, each group's hash
-    keys: np.ndarray    # (n_groups,) each group's key
-
-    def group(self) -> np.ndarray:
-        """The group of each sorted position, shape (n_cand,), int64."""
-        sizes = np.diff(self.starts, append=self.order.shape[0])
-        return np.repeat(np.arange(self.starts.shape[0]), sizes)
-
-
-def _dedup(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray, tt: np.ndarray) -> _Level:
-    """Group a level's candidates (successor ``tt[i]`` of frontier state ``src[i]``) by marking.
-
-    Sorted on the 64-bit hashes; unless the hash is the key itself, each candidate is then
-    checked against its group's key, and on any hash collision the level is grouped by the
-    full keys instead (exact either way).
-    """
-    exact = codec.exact_hash
-    order = np.argsort(hashes, kind="stable" if exact else "quicksort")
-    sorted_h = hashes[order]
-    is_first = np.empty(sorted_h.shape[0], dtype=bool)
-    if is_first.shape[0]:
-        is_first[0] = True
-        np.not_equal(sorted_h[1:], sorted_h[:-1], out=is_first[1:])
-    starts = np.flatnonzero(is_first)
-    first = order[starts] if exact else (np.minimum.reduceat(order, starts) if starts.shape[0] else starts)
-    uniq = sorted_h[starts]
-    del sorted_h
-    if exact:
-        return _Level(order, starts, first, uniq, uniq.view(np.int64))
-    np.logical_not(is_first, out=is_first)  # now: position j is in the group of position j - 1
-    inner = is_first
-    wc = codec if isinstance(codec, WordsCodec) else None  # compared as native words: no void keys, no swaps
-    fw = step = None
-    if wc is not None:
-        fw, step = wc.native_words(frontier), wc.delta_native
-        reps = fw[src[first]] + step[tt[first]]
-        level = _Level(order, starts, first, uniq, wc.keys_of_words(reps))
-    else:
-        level = _Level(order, starts, first, uniq, codec.successors(frontier, src[first], tt[first]))
-    if starts.shape[0] < order.shape[0] and not _groups_hold_one_key(codec, frontier, fw, src, tt, order, inner):
-        return _dedup_by_keys(codec, frontier, hashes, src, tt)
-    return level
-
-
-def _groups_hold_one_key(codec: Codec, frontier: np.ndarray, fw: np.ndarray | None, src: np.ndarray,
-                         tt: np.ndarray, order: np.ndarray, inner: np.ndarray) -> bool:
-    """Whether the candidates of every hash group share one key.
-
-    ``order`` sorts the candidates by hash; ``inner[j]`` is True where sorted position ``j``
-    is in the group of ``j - 1``; ``fw`` are the frontier's native words (WordsCodec) or None.
-
-    Each candidate is compared with the one before it in sorted order (equal neighbours
-    within a group make the whole group equal: no gather of the group's key), in blocks
-    of ``CHECK_BLOCK``.
-    """
-    wc = codec if isinstance(codec, WordsCodec) else None
-    for lo in range(1, order.shape[0], CHECK_BLOCK):  # in blocks: bounded temporaries
-        hi = min(lo + CHECK_BLOCK, order.shape[0])
-        if not inner[lo:hi].any():
-            continue
-        part = order[lo - 1:hi]  # one position of overlap: each position is compared with the one before
-        if fw is not None and wc is not None:
-            every = fw[src[part]] + wc.delta_native[tt[part]]
-            differ = (every[1:] != every[:-1]).any(axis=1)
-        else:
-            every = codec.successors(frontier, src[part], tt[part])
-            differ = every[1:] != every[:-1]
-        if bool((differ & inner[lo:hi]).any()):
-            return False
-    return True
-
-
-def _dedup_by_keys(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray,
-                   tt: np.ndarray) -> _Level:
-    """:func:`_dedup` on the full keys (after a hash collision within the level)."""
-    keys = codec.successors(frontier, src, tt)
-    order = np.argsort(keys, kind="stable")
-    sorted_keys = keys[order]
-    is_first = np.empty(sorted_keys.shape[0], dtype=bool)
-    if is_first.shape[0]:
-        is_first[0] = True
-        is_first[1:] = sorted_keys[1:] != sorted_keys[:-1]
-    first = order[is_first]
-    return _Level(order, np.flatnonzero(is_first), first, hashes[first], sorted_keys[is_first])
 
 
 @dataclass
@@ -412,13 +317,12 @@ def explore(  # noqa: C901
         hashes = concat_consuming(cand, np.uint64)
         src = concat_consuming(srcs, np.int32)
         tt = np.repeat(np.array(run_t, dtype=t_dtype), run_len)
-        dd = _dedup(codec, frontier, hashes, src, tt)
+        dd = dedup_level(codec, frontier, hashes, src, tt)
         del hashes
         ids = store.lookup(dd.hashes, dd.keys, log)
         new = np.flatnonzero(ids < 0)
         if new.shape[0] > 1 and not (codec.canonical and codec.exact_hash):  # canonical numbering
-            new = new[np.lexsort(codec.decode(dd.keys[new], np.int64).T)] if not codec.canonical \
-                else new[np.argsort(dd.keys[new], kind="stable")]
+            new = new[canonical_order(codec, dd.keys[new])]
         truncated = False
         if max_states is not None and n_states + new.shape[0] > max_states:
             new = new[:max(0, max_states - n_states)]
