@@ -74,7 +74,15 @@ def lp_place_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> 
 
 
 def known_bounds(net: PetriNet, start: np.ndarray) -> list[int | None]:
-    """The tightest bound known before exploring, per place: capacity or LP bound, else None."""
+    """Proved bounds to size the packed fields from, per place: as wide in bits as :func:`tight_bounds`.
+
+    None where no bound is known (see :func:`field_bounds`).
+    """
+    return field_bounds(net, start)
+
+
+def tight_bounds(net: PetriNet, start: np.ndarray) -> list[int | None]:
+    """The tightest bound known before exploring, per place: capacity or LP bound (one LP a place), else None."""
     from .invariants import place_bounds_lp  # the structural analyses' LP (capacities included)
 
     lp: list[int | None]
@@ -93,6 +101,134 @@ def known_bounds(net: PetriNet, start: np.ndarray) -> list[int | None]:
     return out
 
 
+def field_width(bound: int) -> int:
+    """Bits of a field holding ``0 .. bound`` (at least 1)."""
+    return max(int(bound).bit_length(), 1)
+
+
+def field_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> list[int | None]:
+    """Per place, a proved bound with the field width of :func:`tight_bounds`' bound, from few LPs.
+
+    The checked dual of place ``p``'s state-equation LP is a sub-invariant ``z`` (firing
+    never increases ``z . m``) that bounds every place of its support, not only ``p``
+    (:class:`_CertificateCover`). A place whose bound from some certificate has the width
+    of a proved lower bound on its LP optimum (the start value, the LP's checked primal
+    points; any bound <= 1 takes the least width, 1 bit) needs no LP of its own. Every
+    bound returned is proved: a certificate checked in exact arithmetic, a capacity, or
+    the start value of a place no transition adds tokens to. The widths are those of
+    ``floor(LP optimum)``, which the per-place LP returns whenever its certificate reaches
+    the float optimum. None where the LP is unbounded (or failed) and no capacity or
+    certificate bounds the place. Nets of more than ``max_places`` places get the
+    capacities only, as in :func:`tight_bounds`; so does a start over a capacity.
+    """
+    start = np.asarray(start, dtype=np.int64)
+    over = any(c is not None and int(s) > c for c, s in zip(net.capacities, start.tolist(), strict=True))
+    if net.n_places > max_places or over:
+        return tight_bounds(net, start)
+    try:
+        return _CertificateCover(net, start).bounds()
+    except (ValueError, ArithmeticError):  # a net HiGHS refuses outright: the per-place path decides
+        return tight_bounds(net, start)
+
+
+class _CertificateCover:
+    """Place bounds from few certified LPs: ``max m(p)`` s.t. ``m = m0 + C^T x >= 0``, ``m <= K``, ``x >= 0``.
+
+    The LP's rows are ``A x <= b`` with ``A = [-C^T; C^T_K]`` (places, then capacitated
+    places) and ``b = [m0; K - m0]``. A checked dual ``y = (y1, y2) / L`` (integers)
+    satisfies ``A^T y >= C e_p``, i.e. ``C z <= 0`` for ``z = y1 + L e_p - y2`` (``y2``
+    spread over its places): firing never increases ``z . m``. Negative entries of ``z``
+    sit on capacitated places, so every reachable ``m`` has ``z+ . m <= z . m0 + z- . K``
+    and ``m(q) <= floor((z . m0 + z- . K) / z_q)`` for every ``q`` with ``z_q > 0``.
+    """
+
+    def __init__(self, net: PetriNet, start: np.ndarray) -> None:
+        self.inc = np.asarray(net.incidence_matrix, dtype=np.int64)  # (n_transitions, n_places)
+        self.start = [int(v) for v in start.tolist()]
+        self.caps = list(net.capacities)
+        self.capped = [p for p, c in enumerate(self.caps) if c is not None]
+        n_p = self.inc.shape[1]
+        self.a_int = np.vstack([-self.inc.T, self.inc.T[self.capped]])  # (n_places + n_capped, n_transitions)
+        self.b_int = self.start + [int(self.caps[p] or 0) - self.start[p] for p in self.capped]
+        self.a_ub = self.a_int.astype(float)
+        self.b_ub = np.array(self.b_int, dtype=float)
+        self.upper: list[int | None] = list(self.caps)  # the least proved bound so far
+        self.lower = list(self.start)  # a proved lower bound on floor(LP optimum): reachable, or LP-feasible
+        self.settled = [False] * n_p
+        self.n_lps = 0
+        adds = np.asarray((self.inc > 0).any(axis=0)).tolist()  # False everywhere when there are no transitions
+        for p in range(n_p):
+            if not adds[p]:  # no transition adds tokens: the start value bounds it
+                self.upper[p] = self.start[p]
+            self._settle(p, force=not adds[p])
+
+    def bounds(self) -> list[int | None]:
+        """Solve for unsettled places until none is left; the bounds, per place."""
+        for p in self._order():
+            if not self.settled[p]:
+                self._solve(p)
+        return [None if u is None else max(u, s) for u, s in zip(self.upper, self.start, strict=True)]
+
+    def _order(self) -> list[int]:
+        """Places in the order their LPs are tried."""
+        return list(range(len(self.settled)))
+
+    def _settle(self, q: int, force: bool = False) -> None:
+        u = self.upper[q]
+        if force or (u is not None and field_width(u) == field_width(max(self.lower[q], self.start[q]))):
+            self.settled[q] = True
+
+    def _solve(self, p: int) -> None:
+        from scipy.optimize import linprog
+
+        from .invariants import certified_dual
+
+        self.n_lps += 1
+        obj = self.inc[:, p]
+        res = linprog(-obj.astype(float), A_ub=self.a_ub, b_ub=self.b_ub, bounds=(0, None), method="highs",
+                      options={"presolve": False})  # presolve costs more than it saves on LPs this small
+        if res.status == 0 and res.fun is not None:
+            got = certified_dual(self.a_int, self.b_int, obj, -np.asarray(res.ineqlin.marginals),
+                                 target=int(np.floor(-res.fun + 1e-6)))
+            if got is not None:
+                bound, scaled, lcm = got
+                self._tighten(p, self.start[p] + bound)
+                self._cover(p, scaled, lcm)
+            self._raise_lower(np.asarray(res.x, dtype=float))
+        self.settled[p] = True
+
+    def _tighten(self, q: int, bound: int) -> None:
+        u = self.upper[q]
+        self.upper[q] = bound if u is None else min(u, bound)
+
+    def _cover(self, p: int, scaled: np.ndarray, lcm: int) -> None:
+        """Bound every place of the certificate's support (see the class docstring)."""
+        n_p = len(self.settled)
+        z = [int(v) for v in scaled[:n_p].tolist()]
+        z[p] += lcm
+        for k, q in enumerate(self.capped):
+            z[q] -= int(scaled[n_p + k])
+        total = sum(zq * s for zq, s in zip(z, self.start, strict=True))
+        total -= sum(zq * int(self.caps[q] or 0) for q, zq in enumerate(z) if zq < 0)
+        for q, zq in enumerate(z):
+            if zq > 0 and not self.settled[q]:
+                self._tighten(q, total // zq)
+                self._settle(q)
+
+    def _raise_lower(self, x: np.ndarray) -> None:
+        """Raise the lower bounds with the marking ``m0 + C^T x`` of the LP's primal ``x``, checked exactly."""
+        a_max = int(np.abs(self.a_int).max(initial=0))
+        b_max = max((abs(v) for v in self.b_int), default=0)
+        for denom in (1, 2, 12, 840):
+            scaled = np.rint(x * denom)
+            top = float(scaled.max(initial=0.0))
+            if (scaled < 0).any() or (a_max * top + b_max * denom) * (x.shape[0] + 1) >= 2.0**62:
+                continue  # not a point of the LP, or past int64
+            rows = self.a_int.dot(scaled.astype(np.int64))  # D * (m0 - m), then D * (m - m0) on capacitated places
+            if (rows <= np.array(self.b_int, dtype=np.int64) * denom).all():  # m >= 0, m <= K: LP-feasible
+                m = (np.array(self.start, dtype=np.int64) * denom - rows[:len(self.start)]) // denom
+                self.lower = np.maximum(self.lower, m).tolist()
+                return
 #: Odd 64-bit multipliers of the linear hashes (fixed: hashes are reproducible run to run).
 _HASH_MULTIPLIERS = np.random.default_rng(0x5EED).integers(0, 1 << 63, size=4096, dtype=np.uint64) * 2 + 1
 

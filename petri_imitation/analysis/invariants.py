@@ -837,3 +837,49 @@ def certified_lp_bound(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarr
             if target is not None and best <= target:
                 break
     return best
+
+
+def certified_dual(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarray,
+                   target: int | None = None) -> tuple[int, np.ndarray, int] | None:
+    """The checked dual behind :func:`certified_lp_bound`: ``(bound, scaled, lcm)``, or None.
+
+    Same roundings, same checks and the same ``bound`` as :func:`certified_lp_bound`
+    (``floor(b . y)`` for the best rounding that passes), with the rational dual itself:
+    ``y = scaled / lcm``, ``scaled`` a non-negative integer vector of shape (m,) (int64,
+    or Python ints when large) with ``a^T scaled >= lcm * obj`` checked exactly.
+
+    Examples
+    --------
+    >>> a = np.array([[1, 1], [1, -1]]); obj = np.array([1, 0])  # max x0: x0 + x1 <= 3, x0 - x1 <= 1
+    >>> bound, scaled, lcm = certified_dual(a, [3, 1], obj, np.array([0.5000000001, 0.4999999999]))
+    >>> bound, scaled.tolist(), lcm
+    (2, [1, 1], 2)
+    """
+    y = np.maximum(np.asarray(y, dtype=float), 0.0)
+    m = y.shape[0]
+    nz = np.flatnonzero(y > 1e-12)
+    if nz.size == 0:
+        return (0, np.zeros(m, dtype=np.int64), 1) if (np.asarray(obj) <= 0).all() else None
+    rows_int = np.asarray(a)[nz]
+    small = rows_int.dtype != object and int(np.abs(rows_int).max(initial=0)) < 2**20
+    best: tuple[int, np.ndarray, int] | None = None
+    for denom in (1, 2, 12, 840, 10**6, 10**9):
+        fr = [Fraction(float(v)).limit_denominator(denom) for v in y[nz]]
+        lcm = 1
+        for f in fr:
+            lcm = lcm * f.denominator // math.gcd(lcm, f.denominator)
+        scaled = [int(f * lcm) for f in fr]
+        if small and max(abs(v) for v in scaled) * len(fr) < 2**40:  # exact in int64
+            combo = rows_int.T.astype(np.int64).dot(np.array(scaled, dtype=np.int64)).tolist()
+            full = np.zeros(m, dtype=np.int64)
+        else:
+            combo = rows_int.astype(object).T.dot(np.array(scaled, dtype=object)).tolist()
+            full = np.zeros(m, dtype=object)
+        if all(int(v) >= int(o) * lcm for v, o in zip(combo, obj, strict=True)):
+            bound = sum(int(b[int(k)]) * u for k, u in zip(nz, scaled, strict=True)) // lcm
+            if best is None or bound < best[0]:
+                full[nz] = scaled
+                best = (bound, full, lcm)
+            if target is not None and best[0] <= target:
+                break
+    return best

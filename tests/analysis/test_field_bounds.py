@@ -1,0 +1,166 @@
+"""The explorer's field bounds: few certified LPs, proved bounds, the widths of the per-place LP bounds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.optimize
+from hypothesis import HealthCheck, given, settings
+
+from petri_imitation.analysis import reachability_graph
+from petri_imitation.analysis._packing import field_bounds, field_width, known_bounds, tight_bounds
+from petri_imitation.analysis.invariants import certified_dual, certified_lp_bound
+from petri_imitation.analysis.properties import place_bounds
+from petri_imitation.petrinet import PetriNet
+from tests.nets import build_net
+from tests.strategies import random_nets
+
+
+def _start(net: PetriNet) -> np.ndarray:
+    return np.asarray(net.initial_marking.tokens, dtype=np.int64)
+
+
+def _widths(bounds: list[int | None]) -> list[int | None]:
+    return [None if b is None else field_width(b) for b in bounds]
+
+
+def _conservative_net(rng: np.random.Generator, capacities: bool) -> PetriNet:
+    """A random net whose transitions put back as many tokens as they take (bounded by the total)."""
+    n_p, n_t = int(rng.integers(2, 8)), int(rng.integers(1, 7))
+    net = PetriNet("conservative")
+    for i in range(n_p):
+        tokens = int(rng.integers(0, 3))
+        cap = int(rng.integers(max(tokens, 1), 4)) if capacities and rng.random() < 0.4 else None
+        net.add_place(f"p{i}", tokens=tokens, capacity=cap)
+    for j in range(n_t):
+        t = f"t{j}"
+        net.add_transition(t)
+        inputs = rng.choice(n_p, size=int(rng.integers(1, 3)), replace=False)
+        weights = rng.integers(1, 3, size=inputs.size)
+        for p, w in zip(inputs.tolist(), weights.tolist(), strict=True):
+            net.add_arc(f"p{p}", t, weight=w)
+        total = int(weights.sum())
+        outputs = rng.choice(n_p, size=min(total, int(rng.integers(1, 3))), replace=False).tolist()
+        share = [1] * len(outputs)
+        for _ in range(total - len(outputs)):
+            share[int(rng.integers(len(outputs)))] += 1
+        for p, w in zip(outputs, share, strict=True):
+            net.add_arc(t, f"p{p}", weight=w)
+    return net
+
+
+def _check_against_exploration(net: PetriNet, max_states: int) -> None:
+    """Every place's bound holds on the markings explored; its width is that of the per-place LP bound."""
+    start = _start(net)
+    fast = field_bounds(net, start)
+    assert _widths(fast) == _widths(tight_bounds(net, start))
+    seen = place_bounds(reachability_graph(net, max_states=max_states)).bounds
+    for pid, b in zip(net.place_ids, fast, strict=True):
+        assert b is None or seen[pid] <= b, (pid, seen[pid], b)
+
+
+@pytest.mark.parametrize("capacities", [False, True])
+def test_bounds_hold_and_widths_match_on_bounded_random_nets(capacities: bool) -> None:
+    rng = np.random.default_rng(13 + capacities)
+    for _ in range(40):
+        net = _conservative_net(rng, capacities)
+        _check_against_exploration(net, max_states=20_000)
+        assert all(b is not None for b in field_bounds(net, _start(net)))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_nets(max_places=5, max_transitions=4, capacities=True))
+def test_bounds_hold_and_widths_match_on_any_random_net(net: PetriNet) -> None:
+    _check_against_exploration(net, max_states=500)  # unbounded nets: the markings seen so far
+
+
+def _count_lps(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    calls = [0]
+    real = scipy.optimize.linprog
+
+    def counting(*args: object, **kwargs: object) -> object:
+        calls[0] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(scipy.optimize, "linprog", counting)
+    return calls
+
+
+def test_one_certificate_bounds_a_whole_ring(monkeypatch: pytest.MonkeyPatch) -> None:
+    n = 30  # one token around a ring: its only sub-invariant is the sum of all places
+    places = [(f"p{i}", int(i == 0)) for i in range(n)]
+    arcs = [a for i in range(n) for a in ((f"p{i}", f"t{i}"), (f"t{i}", f"p{(i + 1) % n}"))]
+    net = build_net(places, [f"t{i}" for i in range(n)], arcs)
+    calls = _count_lps(monkeypatch)
+    assert field_bounds(net, _start(net)) == [1] * n
+    assert calls[0] == 1
+    assert tight_bounds(net, _start(net)) == [1] * n
+    assert calls[0] == 1 + n  # the per-place LP: one a place
+
+
+def test_a_place_without_incoming_tokens_needs_no_lp(monkeypatch: pytest.MonkeyPatch) -> None:
+    net = build_net([("a", 3), ("b", 0)], ["t"], [("a", "t"), ("t", "b", 2)])
+    calls = _count_lps(monkeypatch)
+    assert field_bounds(net, _start(net)) == [3, 6]
+    assert calls[0] == 1  # only b's
+
+
+def test_unbounded_place_is_none_and_the_others_are_bounded() -> None:
+    net = build_net([("idle", 1), ("busy", 0), ("out", 0)], ["start", "finish"],
+                    [("idle", "start"), ("start", "busy"), ("busy", "finish"), ("finish", "idle"),
+                     ("finish", "out")])
+    assert field_bounds(net, _start(net)) == [1, 1, None]
+    assert known_bounds(net, _start(net)) == [1, 1, None]
+
+
+def test_capacity_rows_bound_the_places_they_feed() -> None:
+    # "fill" puts a token in "p" and one in "q" (capacity 2); "move" takes p to r: m(p) + m(r) <= 2
+    # only because q is capped (the certificate p + r - q has a negative entry on q)
+    net = build_net([("p", 0), ("q", 0, 2), ("r", 0)], ["fill", "move"],
+                    [("fill", "p"), ("fill", "q"), ("p", "move"), ("move", "r")])
+    bounds = field_bounds(net, _start(net))
+    assert bounds == [2, 2, 2]
+    assert place_bounds(reachability_graph(net)).bounds == {"p": 2, "q": 2, "r": 2}
+    assert _widths(bounds) == _widths(tight_bounds(net, _start(net)))
+
+
+def test_a_capacity_alone_bounds_a_place_the_lp_cannot() -> None:
+    net = build_net([("p", 0, 5), ("q", 0)], ["src", "drain"], [("src", "p"), ("p", "drain"), ("drain", "q")])
+    assert field_bounds(net, _start(net)) == [5, None]
+
+
+def test_a_start_over_a_capacity_takes_the_per_place_path() -> None:
+    net = build_net([("p", 1, 1), ("q", 0)], ["t"], [("p", "t"), ("t", "q")])
+    start = np.array([3, 0], dtype=np.int64)  # not a marking of the net: the explorer never passes one
+    assert field_bounds(net, start) == tight_bounds(net, start)
+
+
+def test_certified_dual_agrees_with_certified_lp_bound() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        a = rng.integers(-3, 4, size=(5, 4))
+        b = rng.integers(0, 6, size=5).tolist()
+        obj = rng.integers(-2, 3, size=4)
+        res = scipy.optimize.linprog(-obj, A_ub=a, b_ub=b, bounds=(0, None), method="highs")
+        if res.status != 0:
+            continue
+        y = -np.asarray(res.ineqlin.marginals)
+        target = int(np.floor(-res.fun + 1e-6))
+        got = certified_dual(a, b, obj, y, target=target)
+        assert (got is None) == (certified_lp_bound(a, b, obj, y, target=target) is None)
+        if got is not None:
+            bound, scaled, lcm = got
+            assert bound == certified_lp_bound(a, b, obj, y, target=target) == target
+            assert (scaled >= 0).all() and (a.T @ scaled >= lcm * obj).all()
+            assert bound == int(np.dot(b, scaled)) // lcm
+
+
+def test_widths_match_the_per_place_lp_on_the_mcc_nets(shared_dir) -> None:
+    from petri_imitation.pnml import load
+
+    models = sorted((shared_dir / "models" / "mcc").glob("*/model.pnml"))
+    assert models
+    for path in models:
+        net = load(path)
+        fast = field_bounds(net, _start(net))
+        assert _widths(fast) == _widths(tight_bounds(net, _start(net))), path.parent.name
