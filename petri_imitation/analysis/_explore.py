@@ -32,6 +32,7 @@ from ._dedup import canonical_order, dedup_level
 from ._explore_scalar import ScalarResult, explore_scalar
 from ._memory import release_freed_memory
 from ._packing import Codec, known_bounds, make_codec, recode
+from ._planes import MAX_BLOCK, PlanePlan, words_of
 from ._store import _KeyLog, _Store
 
 #: Enabled-matrix cells per chunk (chunk states x transitions).
@@ -165,6 +166,52 @@ class _Plan:
         return enabled, None
 
 
+def _edge_positions(local: np.ndarray) -> np.ndarray:
+    """Position of each enabled pair of a block in the block's CSR edge list (states in order, each by transition).
+
+    ``local`` (n,) the pairs' states in the block (at most ``MAX_BLOCK`` of them), the pairs
+    in transition-major order: a stable sort by state (a radix sort on uint16) puts them
+    in CSR order. int64, shape (n,).
+    """
+    by_state = np.argsort(local.astype(np.uint16), kind="stable")
+    pos = np.empty(local.shape[0], dtype=np.int64)
+    pos[by_state] = np.arange(local.shape[0])
+    return pos
+
+
+def _append_runs(enabled: np.ndarray, degree: np.ndarray, c0: int, fh: np.ndarray, delta_hash: np.ndarray,
+                 t_dtype: type[np.signedinteger], cand: list[np.ndarray], srcs: list[np.ndarray],
+                 tts: list[np.ndarray], poss: list[np.ndarray] | None, level_edges: int) -> None:
+    """Append a block's enabled pairs, one run per transition, from its (n_t, k) matrix ``enabled``.
+
+    The block starts at frontier index ``c0``; ``degree`` (k,) counts each state's pairs.
+    Appends each run's successor hashes (``fh[src] + delta_hash[t]``), sources, transitions
+    and, unless ``poss`` is None, positions in the level's CSR edge list (from ``level_edges``).
+    """
+    k = enabled.shape[1]
+    if poss is not None:
+        base = np.empty(k, dtype=np.int64)
+        base[0] = level_edges
+        np.cumsum(degree[:-1], out=base[1:])
+        base[1:] += level_edges
+        running = np.zeros(k, dtype=np.int64)
+    run_t: list[int] = []
+    run_len: list[int] = []
+    for t in range(enabled.shape[0]):
+        idx = np.flatnonzero(enabled[t])
+        if idx.shape[0] == 0:
+            continue
+        src = (idx + c0).astype(np.int32)
+        cand.append(fh[src] + delta_hash[t])
+        srcs.append(src)
+        run_t.append(t)
+        run_len.append(idx.shape[0])
+        if poss is not None:
+            poss.append(base[idx] + running[idx])
+            running[idx] += 1
+    tts.append(np.repeat(np.array(run_t, dtype=t_dtype), run_len))
+
+
 # One long function on purpose: a BFS level is one pass of whole-array steps sharing their
 # arrays (and freeing them early with del); split up, the peak memory and the copies grow.
 def explore(  # noqa: C901
@@ -206,6 +253,9 @@ def explore(  # noqa: C901
             expanded_upto=head.expanded_upto, parent=head.parent, parent_transition=head.parent_transition,
             level_offsets=head.level_offsets, stop_reason=head.stop_reason, found=head.found)
     # hand-over: recode the explored states for the numpy engine, keeping their ids
+    if lp_pending and head.level_offsets[-1] >= LP_AFTER_STATES:  # large already: size the fields now
+        lp_pending = False
+        bounds = known_bounds(net, start)
     codec = make_codec(net, start, bounds)
     if head.rows.shape[0]:
         seen_max = head.rows.max(axis=0).tolist()
@@ -213,6 +263,9 @@ def explore(  # noqa: C901
         if wide:
             codec = codec.widened(wide)
     plan = _Plan(net, codec)
+    planes = PlanePlan(net, codec) if PlanePlan.applies(codec) else None
+    plane_chunk = min(MAX_BLOCK, max(64, 8 * CHUNK_CELLS // max(n_t, 1)))
+    fh: np.ndarray | None = None  # the frontier's hashes (carried over from the level before)
     id_dtype: type[np.signedinteger] = np.int32  # state ids in the store and the BFS tree (int64 past 2**31)
     offs = head.level_offsets
     log = _KeyLog(codec.key_dtype)
@@ -239,12 +292,14 @@ def explore(  # noqa: C901
 
     def switch(new_codec: Codec) -> None:
         """Recode every stored key (and the frontier) for ``new_codec``; rebuild the store."""
-        nonlocal codec, plan, frontier
+        nonlocal codec, plan, planes, frontier, fh
         frontier = recode(frontier, codec, new_codec)
         log.recode(codec, new_codec)
         codec = new_codec
         store.rebuild(log, codec, id_dtype)
         plan = _Plan(net, codec)
+        planes = PlanePlan(net, codec) if PlanePlan.applies(codec) else None
+        fh = None
 
     pace: tuple[float, int] | None = None  # (seconds, frontier size) of the last level
     while stop_reason is None and frontier.shape[0] > 0:
@@ -264,13 +319,13 @@ def explore(  # noqa: C901
                     new_codec = new_codec.widened({p: codec.fieldmax[p] for p in range(net.n_places)
                                                    if not new_codec.guaranteed[p]})
                 switch(new_codec)
-        fh = codec.hash(frontier)
+        if fh is None:
+            fh = codec.hash(frontier)
         lo = level_offsets[-2]
         k_total = frontier.shape[0]
         cand: list[np.ndarray] = []      # successor hashes, t-major within each chunk
         srcs: list[np.ndarray] = []      # their source, as index into the frontier
-        run_t: list[int] = []            # transition of each run
-        run_len: list[int] = []
+        tts: list[np.ndarray] = []       # their transition
         poss: list[np.ndarray] = []      # their position in the level's CSR edge list
         deg = np.empty(k_total, dtype=np.int32)
         level_edges = 0
@@ -280,43 +335,40 @@ def explore(  # noqa: C901
             if deadline is not None and time.perf_counter() > deadline:
                 timed_out = True
                 break
-            block = frontier[c0:c0 + chunk]
-            enabled, needs = plan.enabled(codec, block)
-            if needs is not None:
-                switch(codec.widened(needs))
-                fh = codec.hash(frontier)
-                cand = [fh[src] + codec.delta_hash[t] for src, t in zip(srcs, run_t, strict=True)]
-                continue  # redo this chunk with the wider fields
-            kc = block.shape[0]
-            d = enabled.sum(axis=0, dtype=np.int32)
-            deg[c0:c0 + kc] = d
-            if store_edges:
-                base = np.empty(kc, dtype=np.int64)
-                base[0] = level_edges
-                np.cumsum(d[:-1], out=base[1:])
-                base[1:] += level_edges
-                running = np.zeros(kc, dtype=np.int64)
-            for t in range(n_t):
-                idx = np.flatnonzero(enabled[t])
-                if idx.shape[0] == 0:
-                    continue
-                src = (idx + c0).astype(np.int32)
-                cand.append(fh[src] + codec.delta_hash[t])
-                srcs.append(src)
-                run_t.append(t)
-                run_len.append(idx.shape[0])
+            if planes is not None:  # one-bit fields: the test of every transition at once, on bit planes
+                block = frontier[c0:c0 + plane_chunk]
+                kc = block.shape[0]
+                local, t_of = planes.enabled_pairs(words_of(codec, block))
+                d = np.bincount(local, minlength=kc).astype(np.int32)
                 if store_edges:
-                    poss.append(base[idx] + running[idx])
-                    running[idx] += 1
+                    poss.append(_edge_positions(local) + level_edges)
+                src = (local + c0).astype(np.int32)
+                tl = t_of.astype(t_dtype)
+                del local, t_of
+                cand.append(fh[src] + codec.delta_hash[tl])
+                srcs.append(src)
+                tts.append(tl)
+            else:
+                block = frontier[c0:c0 + chunk]
+                kc = block.shape[0]
+                enabled, needs = plan.enabled(codec, block)
+                if needs is not None:
+                    switch(codec.widened(needs))
+                    fh = codec.hash(frontier)
+                    cand = [fh[np.concatenate(srcs)] + codec.delta_hash[np.concatenate(tts)]] if srcs else []
+                    continue  # redo this chunk with the wider fields
+                d = enabled.sum(axis=0, dtype=np.int32)
+                _append_runs(enabled, d, c0, fh, codec.delta_hash, t_dtype, cand, srcs, tts,
+                             poss if store_edges else None, level_edges)
+            deg[c0:c0 + kc] = d
             level_edges += int(d.sum())
             c0 += kc
-        del fh
         if timed_out:
             stop_reason = "max_seconds"
             break
         hashes = concat_consuming(cand, np.uint64)
         src = concat_consuming(srcs, np.int32)
-        tt = np.repeat(np.array(run_t, dtype=t_dtype), run_len)
+        tt = concat_consuming(tts, t_dtype)
         dd = dedup_level(codec, frontier, hashes, src, tt)
         del hashes
         ids = store.lookup(dd.hashes, dd.keys, log)
@@ -332,6 +384,7 @@ def explore(  # noqa: C901
             store.widen_ids()
         ids[new] = np.arange(n_states, n_states + new.shape[0])
         frontier = dd.keys[new]
+        fh = dd.hashes[new]
         log.append(frontier)
         if new.shape[0]:
             by_hash = new[np.argsort(dd.hashes[new], kind="stable")]
