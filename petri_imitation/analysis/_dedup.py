@@ -3,6 +3,12 @@
 A level's candidates are the pairs (frontier state, enabled transition); their hashes are
 sorted into groups, each group checked to hold one key (or the level regrouped by the full
 keys after a hash collision), and the new states are put in canonical key order.
+
+The check and the groups' keys are one pass over the candidates in hash order: each
+candidate's key is built (``key[src] + delta[t]``) and compared with the one before it,
+and the key at each group's start is kept. A :class:`WordsCodec` key is built word by word
+on 1-D native arrays (the frontier's words transposed, shape (n_words, k)), which is
+several times faster than gathering and comparing rows of words or big-endian void keys.
 """
 
 from __future__ import annotations
@@ -11,10 +17,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._packing import Codec, WordsCodec
+from ._packing import Codec, PairCodec, RowCodec, WordsCodec
 
 #: Candidates checked on their keys at a time (bounds the temporaries of the exact check).
 CHECK_BLOCK = 1 << 17
+
+#: Most candidate-index bits packed into the low bits of the hashes to sort them as values
+#: (past ~2**20 candidates, two hashes sharing their high bits become likely: argsort then).
+MAX_INDEX_BITS = 20
 
 
 @dataclass
@@ -26,6 +36,10 @@ class Level:
     first: np.ndarray   # (n_groups,) first candidate (smallest index) of each group
     hashes: np.ndarray  # (n_groups,) uint64, each group's hash
     keys: np.ndarray    # (n_groups,) each group's key
+    #: WordsCodec only: each group's key as native int64 words, shape (n_words, n_groups),
+    #: most significant word first (the layout :func:`dedup_level` and :func:`canonical_order`
+    #: take as ``frontier_words`` / ``words``); None for the other codecs.
+    words: np.ndarray | None = None
 
     def group(self) -> np.ndarray:
         """The group of each sorted position, shape (n_cand,), int64."""
@@ -33,72 +47,162 @@ class Level:
         return np.repeat(np.arange(self.starts.shape[0]), sizes)
 
 
-def dedup_level(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray, tt: np.ndarray) -> Level:
+def frontier_words_of(codec: WordsCodec, keys: np.ndarray) -> np.ndarray:
+    """The keys' words as native int64 rows, shape (n_words, k), most significant word first."""
+    return np.ascontiguousarray(codec.native_words(keys).T)
+
+
+def dedup_level(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray, tt: np.ndarray,
+                frontier_words: np.ndarray | None = None) -> Level:
     """Group a level's candidates (successor ``tt[i]`` of frontier state ``src[i]``) by marking.
 
     Sorted on the 64-bit hashes; unless the hash is the key itself, each candidate is then
     checked against its group's key, and on any hash collision the level is grouped by the
-    full keys instead (exact either way).
+    full keys instead (exact either way). ``frontier_words`` (WordsCodec only, optional) are
+    the frontier's native words, shape (n_words, k) as :func:`frontier_words_of` gives them
+    (e.g. the new states' columns of the level before's :attr:`Level.words`); computed from
+    ``frontier`` when None.
     """
-    exact = codec.exact_hash
-    order = np.argsort(hashes, kind="stable" if exact else "quicksort")
-    sorted_h = hashes[order]
-    is_first = np.empty(sorted_h.shape[0], dtype=bool)
-    if is_first.shape[0]:
-        is_first[0] = True
-        np.not_equal(sorted_h[1:], sorted_h[:-1], out=is_first[1:])
-    starts = np.flatnonzero(is_first)
-    first = order[starts] if exact else (np.minimum.reduceat(order, starts) if starts.shape[0] else starts)
-    uniq = sorted_h[starts]
-    del sorted_h
-    if exact:
+    if codec.exact_hash:
+        order, starts, first, uniq = _exact_hash_groups(hashes)
         return Level(order, starts, first, uniq, uniq.view(np.int64))
+    order, starts, first, uniq, is_first = _hash_groups(hashes)
     np.logical_not(is_first, out=is_first)  # now: position j is in the group of position j - 1
     inner = is_first
-    wc = codec if isinstance(codec, WordsCodec) else None  # compared as native words: no void keys, no swaps
-    fw = step = None
-    if wc is not None:
-        fw, step = wc.native_words(frontier), wc.delta_native
-        reps = fw[src[first]] + step[tt[first]]
-        level = Level(order, starts, first, uniq, wc.keys_of_words(reps))
-    else:
-        level = Level(order, starts, first, uniq, codec.successors(frontier, src[first], tt[first]))
-    if starts.shape[0] < order.shape[0] and not _groups_hold_one_key(codec, frontier, fw, src, tt, order, inner):
+    if isinstance(codec, WordsCodec):
+        fw = frontier_words_of(codec, frontier) if frontier_words is None else frontier_words
+        words = _checked_group_words(codec, fw, src, tt, order, inner, starts)
+        if words is None:
+            return _dedup_by_keys(codec, frontier, hashes, src, tt)
+        return Level(order, starts, first, uniq, codec.keys_of_words(words.T), words)
+    keys = _checked_group_keys(codec, frontier, src, tt, order, inner, starts)
+    if keys is None:
         return _dedup_by_keys(codec, frontier, hashes, src, tt)
-    return level
+    return Level(order, starts, first, uniq, keys)
 
 
-def _groups_hold_one_key(codec: Codec, frontier: np.ndarray, fw: np.ndarray | None, src: np.ndarray,
-                         tt: np.ndarray, order: np.ndarray, inner: np.ndarray) -> bool:
-    """Whether the candidates of every hash group share one key.
+def _exact_hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(order, starts, first, group hashes)`` by a stable argsort (runs of sorted hashes merge cheaply)."""
+    order = np.argsort(hashes, kind="stable")
+    sorted_h = hashes[order]
+    is_first = _run_starts(sorted_h)
+    starts = np.flatnonzero(is_first)
+    return order, starts, order[starts], sorted_h[starts]
 
-    ``order`` sorts the candidates by hash; ``inner[j]`` is True where sorted position ``j``
-    is in the group of ``j - 1``; ``fw`` are the frontier's native words (WordsCodec) or None.
 
-    Each candidate is compared with the one before it in sorted order (equal neighbours
-    within a group make the whole group equal: no gather of the group's key), in blocks
-    of ``CHECK_BLOCK``.
+def _run_starts(sorted_values: np.ndarray) -> np.ndarray:
+    """Where each run of equal values starts, bool of shape (n,)."""
+    is_first = np.empty(sorted_values.shape[0], dtype=bool)
+    if is_first.shape[0]:
+        is_first[0] = True
+        np.not_equal(sorted_values[1:], sorted_values[:-1], out=is_first[1:])
+    return is_first
+
+
+def _hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(order, starts, first, group hashes, is_first)``: candidates grouped by hash, by index within a group.
+
+    Sorts ``(hash with its low bits replaced by the candidate's index)`` as plain uint64
+    values (numpy's vectorised sort, about 3x faster than an argsort): the low bits give
+    the order, candidates of one group come in increasing index (``first`` is each group's
+    first) and groups in increasing hash. Two different hashes equal in their high bits
+    would interleave: then (rare: about 4e-3 per level of a million distinct candidates)
+    the groups come from an argsort instead.
     """
-    wc = codec if isinstance(codec, WordsCodec) else None
-    for lo in range(1, order.shape[0], CHECK_BLOCK):  # in blocks: bounded temporaries
-        hi = min(lo + CHECK_BLOCK, order.shape[0])
-        if not inner[lo:hi].any():
-            continue
-        part = order[lo - 1:hi]  # one position of overlap: each position is compared with the one before
-        if fw is not None and wc is not None:
-            every = fw[src[part]] + wc.delta_native[tt[part]]
-            differ = (every[1:] != every[:-1]).any(axis=1)
-        else:
-            every = codec.successors(frontier, src[part], tt[part])
-            differ = every[1:] != every[:-1]
-        if bool((differ & inner[lo:hi]).any()):
-            return False
-    return True
+    n = hashes.shape[0]
+    bits = max(1, (n - 1).bit_length())
+    if bits > MAX_INDEX_BITS:
+        return _argsort_hash_groups(hashes)
+    low = np.uint64((1 << bits) - 1)
+    packed = hashes & ~low
+    packed |= np.arange(n, dtype=np.uint64)
+    packed.sort()
+    order = (packed & low).astype(np.intp)
+    sorted_h = hashes.take(order)
+    is_first = _run_starts(sorted_h)
+    packed >>= np.uint64(bits)
+    if bool((is_first[1:] & (packed[1:] == packed[:-1])).any()):  # two hashes share their high bits
+        return _argsort_hash_groups(hashes)
+    del packed
+    starts = np.flatnonzero(is_first)
+    return order, starts, order[starts], sorted_h[starts], is_first
+
+
+def _argsort_hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_hash_groups` by an argsort of the hashes (``first``: each group's smallest index)."""
+    order = np.argsort(hashes)
+    sorted_h = hashes[order]
+    is_first = _run_starts(sorted_h)
+    starts = np.flatnonzero(is_first)
+    first = np.minimum.reduceat(order, starts) if starts.shape[0] else starts
+    return order, starts, first, sorted_h[starts], is_first
+
+
+def _blocks(order: np.ndarray, starts: np.ndarray) -> list[tuple[int, int, int, int]]:
+    """``(lo, hi, g_lo, g_hi)``: sorted positions ``[lo, hi)`` in blocks, the groups starting in each."""
+    n = order.shape[0]
+    bounds = np.arange(0, n + CHECK_BLOCK, CHECK_BLOCK).clip(max=n)
+    at = np.searchsorted(starts, bounds).tolist()
+    edges = bounds.tolist()
+    return [(edges[i], edges[i + 1], at[i], at[i + 1]) for i in range(len(edges) - 1) if edges[i] < edges[i + 1]]
+
+
+def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt: np.ndarray, order: np.ndarray,
+                         inner: np.ndarray, starts: np.ndarray) -> np.ndarray | None:
+    """Each group's key as native words, shape (n_words, n_groups), or None if a group holds two keys.
+
+    ``fw`` are the frontier's native words (n_words, k); ``order`` sorts the candidates by
+    hash; ``inner[j]`` is True where sorted position ``j`` is in the group of ``j - 1``.
+    Each candidate is compared with the one before it in sorted order (equal neighbours
+    within a group make the whole group equal), one word at a time on 1-D arrays.
+    """
+    n_words = fw.shape[0]
+    step = np.ascontiguousarray(codec.delta_native.T)  # (n_words, n_t)
+    out = np.empty((n_words, starts.shape[0]), dtype=np.int64)
+    last = np.zeros(n_words, dtype=np.int64)  # each word of the previous block's last candidate
+    for lo, hi, g_lo, g_hi in _blocks(order, starts):
+        part = order[lo:hi]
+        s = src[part].astype(np.intp)
+        t = tt[part].astype(np.intp)
+        at = starts[g_lo:g_hi] - lo
+        inn = inner[lo:hi]
+        check = bool(inn.any())
+        differ = np.zeros(hi - lo, dtype=bool) if check else None
+        for w in range(n_words):
+            v = fw[w].take(s)
+            v += step[w].take(t)
+            out[w, g_lo:g_hi] = v[at]
+            if differ is not None:
+                differ[0] |= v[0] != last[w]  # position lo against the block before (masked out if a start)
+                differ[1:] |= v[1:] != v[:-1]
+            last[w] = v[-1]
+        if differ is not None and bool((differ & inn).any()):
+            return None
+    return out
+
+
+def _checked_group_keys(codec: Codec, frontier: np.ndarray, src: np.ndarray, tt: np.ndarray, order: np.ndarray,
+                        inner: np.ndarray, starts: np.ndarray) -> np.ndarray | None:
+    """:func:`_checked_group_words` for the codecs with 1-D keys (PairCodec, RowCodec): the groups' keys."""
+    out = np.empty(starts.shape[0], dtype=codec.key_dtype)
+    last: np.ndarray | None = None
+    for lo, hi, g_lo, g_hi in _blocks(order, starts):
+        part = order[lo:hi]
+        every = codec.successors(frontier, src[part], tt[part])
+        out[g_lo:g_hi] = every[starts[g_lo:g_hi] - lo]
+        inn = inner[lo:hi]
+        if bool(inn.any()):
+            if lo > 0 and bool(inn[0]) and last is not None and bool(every[0] != last[0]):
+                return None
+            if bool((inn[1:] & (every[1:] != every[:-1])).any()):
+                return None
+        last = every[-1:]
+    return out
 
 
 def _dedup_by_keys(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.ndarray,
                    tt: np.ndarray) -> Level:
-    """:func:`_dedup` on the full keys (after a hash collision within the level)."""
+    """:func:`dedup_level` on the full keys (after a hash collision within the level)."""
     keys = codec.successors(frontier, src, tt)
     order = np.argsort(keys, kind="stable")
     sorted_keys = keys[order]
@@ -107,11 +211,50 @@ def _dedup_by_keys(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: 
         is_first[0] = True
         is_first[1:] = sorted_keys[1:] != sorted_keys[:-1]
     first = order[is_first]
-    return Level(order, np.flatnonzero(is_first), first, hashes[first], sorted_keys[is_first])
+    group_keys = sorted_keys[is_first]
+    words = frontier_words_of(codec, group_keys) if isinstance(codec, WordsCodec) else None
+    return Level(order, np.flatnonzero(is_first), first, hashes[first], group_keys, words)
 
 
-def canonical_order(codec: Codec, keys: np.ndarray) -> np.ndarray:
-    """Indices that put ``keys`` (of ``codec``) in canonical order: markings compared from the last place."""
-    if not codec.canonical:
+def canonical_order(codec: Codec, keys: np.ndarray, words: np.ndarray | None = None) -> np.ndarray:
+    """Indices that put ``keys`` (of ``codec``) in canonical order: markings compared from the last place.
+
+    The same permutation as a stable argsort of the keys in canonical order (ties keep their
+    order). ``words`` (WordsCodec only, optional): the keys' native words, shape
+    (n_words, k), as in :attr:`Level.words`.
+    """
+    if keys.shape[0] < 2:
+        return np.arange(keys.shape[0])
+    if isinstance(codec, RowCodec):  # rows of small integers: the last place is the most significant digit
+        rows = codec.decode(keys, None)
+        return _lexsort_varying([rows[:, p] for p in range(rows.shape[1] - 1, -1, -1)], keys.shape[0])
+    if not codec.canonical:  # pragma: no cover - every codec but RowCodec keeps keys in canonical order
         return np.lexsort(codec.decode(keys, np.int64).T)
+    if isinstance(codec, WordsCodec):
+        w = frontier_words_of(codec, keys) if words is None else words
+        return _lexsort_varying(_digits16(list(w), 62), keys.shape[0])
+    if isinstance(codec, PairCodec):  # real part (the last places) first, then the imaginary part
+        pair = [keys.real.astype(np.int64), keys.imag.astype(np.int64)]
+        return _lexsort_varying(_digits16(pair, 52), keys.shape[0])
     return np.argsort(keys, kind="stable")
+
+
+def _digits16(words: list[np.ndarray], bits: int) -> list[np.ndarray]:
+    """Non-negative int64 words (most significant first, each below ``2**bits``) as uint16 digits, same order."""
+    digits = []
+    for word in words:
+        for shift in range(16 * ((bits - 1) // 16), -1, -16):
+            digits.append((word >> shift).astype(np.uint16))
+    return digits
+
+
+def _lexsort_varying(digits: list[np.ndarray], k: int) -> np.ndarray:
+    """Stable lexicographic order of ``digits`` (most significant first), skipping constant digits.
+
+    Digits of 16 bits or fewer are sorted by numpy's radix sort, several times faster than
+    comparing void keys.
+    """
+    varying = [d for d in digits if d.shape[0] and d.min() != d.max()]
+    if not varying:
+        return np.arange(k)
+    return np.lexsort(varying[::-1])
