@@ -25,6 +25,8 @@ engine when a value would overflow (:meth:`widened`).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -131,6 +133,10 @@ def field_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> lis
         return tight_bounds(net, start)
 
 
+#: Most LPs solved in one solver call (as one block-diagonal LP) by :func:`field_bounds`.
+BATCH = 8
+
+
 class _CertificateCover:
     """Place bounds from few certified LPs: ``max m(p)`` s.t. ``m = m0 + C^T x >= 0``, ``m <= K``, ``x >= 0``.
 
@@ -155,7 +161,9 @@ class _CertificateCover:
         self.upper: list[int | None] = list(self.caps)  # the least proved bound so far
         self.lower = list(self.start)  # a proved lower bound on floor(LP optimum): reachable, or LP-feasible
         self.settled = [False] * n_p
-        self.n_lps = 0
+        self.n_lps = 0  # LPs solved
+        self.n_calls = 0  # solver calls (a batch of LPs is one)
+        self.batch = BATCH
         adds = np.asarray((self.inc > 0).any(axis=0)).tolist()  # False everywhere when there are no transitions
         for p in range(n_p):
             if not adds[p]:  # no transition adds tokens: the start value bounds it
@@ -163,51 +171,97 @@ class _CertificateCover:
             self._settle(p, force=not adds[p])
 
     def bounds(self) -> list[int | None]:
-        """Solve for unsettled places until none is left; the bounds, per place."""
-        for p in self._order():
-            if not self.settled[p]:
-                self._solve(p)
-        return [None if u is None else max(u, s) for u, s in zip(self.upper, self.start, strict=True)]
+        """Solve for unsettled places until none is left; the bounds, per place.
 
-    def _order(self) -> list[int]:
-        """Places in the order their LPs are tried."""
-        return list(range(len(self.settled)))
+        Places go in index order; the LPs of a batch are solved as one block-diagonal LP
+        (one solver call: scipy's overhead per call is most of a small LP's cost), batches
+        doubling from one up to ``BATCH`` while every block has an optimum.
+        """
+        n_p = len(self.settled)
+        size, nxt = 1, 0
+        while nxt < n_p:
+            batch: list[int] = []
+            while nxt < n_p and len(batch) < size:
+                p, nxt = nxt, nxt + 1
+                if not self.settled[p]:
+                    self._try_pairs(p)
+                if not self.settled[p]:
+                    batch.append(p)
+            if batch:
+                self._solve(batch)
+            size = min(2 * size, self.batch)
+        return [None if u is None else max(u, s) for u, s in zip(self.upper, self.start, strict=True)]
 
     def _settle(self, q: int, force: bool = False) -> None:
         u = self.upper[q]
         if force or (u is not None and field_width(u) == field_width(max(self.lower[q], self.start[q]))):
             self.settled[q] = True
 
-    def _solve(self, p: int) -> None:
+    def _solve(self, batch: list[int]) -> None:
+        """The LPs of ``batch``'s places, as one block-diagonal LP; each alone when one has no optimum."""
         from scipy.optimize import linprog
+        from scipy.sparse import block_diag, csc_matrix
 
+        k = len(batch)
+        self.n_lps += k
+        self.n_calls += 1
+        c = -np.concatenate([self.inc[:, p] for p in batch]).astype(float)
+        a: Any = self.a_ub if k == 1 else block_diag([csc_matrix(self.a_ub)] * k, format="csc")
+        res = linprog(c, A_ub=a, b_ub=np.tile(self.b_ub, k), bounds=(0, None), method="highs",
+                      options={"presolve": False})  # presolve costs more than it saves on LPs this small
+        if res.status == 0 and res.x is not None:
+            x = np.asarray(res.x, dtype=float).reshape(k, -1)
+            y = -np.asarray(res.ineqlin.marginals, dtype=float).reshape(k, -1)
+            for j, p in enumerate(batch):
+                self._use(p, x[j], y[j])
+        elif k > 1:  # some block is unbounded (or the solver failed): each LP alone, and no more batches
+            self.batch = 1
+            for p in batch:
+                self._solve([p])
+        self.settled[batch[0]] = True
+
+    def _use(self, p: int, x: np.ndarray, y: np.ndarray) -> None:
+        """Bounds from the optimum ``x`` (primal) and ``y`` (dual, floats) of ``p``'s LP."""
         from .invariants import certified_dual
 
-        self.n_lps += 1
         obj = self.inc[:, p]
-        res = linprog(-obj.astype(float), A_ub=self.a_ub, b_ub=self.b_ub, bounds=(0, None), method="highs",
-                      options={"presolve": False})  # presolve costs more than it saves on LPs this small
-        if res.status == 0 and res.fun is not None:
-            got = certified_dual(self.a_int, self.b_int, obj, -np.asarray(res.ineqlin.marginals),
-                                 target=int(np.floor(-res.fun + 1e-6)))
-            if got is not None:
-                bound, scaled, lcm = got
-                self._tighten(p, self.start[p] + bound)
-                self._cover(p, scaled, lcm)
-            self._raise_lower(np.asarray(res.x, dtype=float))
+        got = certified_dual(self.a_int, self.b_int, obj, y, target=int(np.floor(float(obj @ x) + 1e-6)))
+        if got is not None:
+            bound, scaled, lcm = got
+            self._tighten(p, self.start[p] + bound)
+            self._cover(self._certificate(p, scaled, lcm))
+        self._raise_lower(x)
         self.settled[p] = True
 
     def _tighten(self, q: int, bound: int) -> None:
         u = self.upper[q]
         self.upper[q] = bound if u is None else min(u, bound)
 
-    def _cover(self, p: int, scaled: np.ndarray, lcm: int) -> None:
-        """Bound every place of the certificate's support (see the class docstring)."""
+    def _try_pairs(self, p: int) -> None:
+        """Bound ``p`` without an LP where ``m(p) + m(q)`` never grows for some ``q`` (checked exactly)."""
+        col = self.inc[:, p]
+        t0 = int(np.argmax(col))  # a transition adding tokens to p: q must lose as many there
+        cand = np.flatnonzero(self.inc[t0] <= -col[t0])
+        ok = cand[((self.inc[:, cand] + col[:, None]) <= 0).all(axis=0)]
+        for q in ok.tolist():
+            z = [0] * len(self.settled)
+            z[p] += 1
+            z[q] += 1
+            self._cover(z)
+            if self.settled[p]:
+                return
+
+    def _certificate(self, p: int, scaled: np.ndarray, lcm: int) -> list[int]:
+        """The sub-invariant ``z = y1 + L e_p - y2`` of the LP's checked dual (see the class docstring)."""
         n_p = len(self.settled)
         z = [int(v) for v in scaled[:n_p].tolist()]
         z[p] += lcm
         for k, q in enumerate(self.capped):
             z[q] -= int(scaled[n_p + k])
+        return z
+
+    def _cover(self, z: list[int]) -> None:
+        """Bound every place of the support of the sub-invariant ``z`` (integers, ``C z <= 0``)."""
         total = sum(zq * s for zq, s in zip(z, self.start, strict=True))
         total -= sum(zq * int(self.caps[q] or 0) for q, zq in enumerate(z) if zq < 0)
         for q, zq in enumerate(z):

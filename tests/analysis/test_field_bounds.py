@@ -135,6 +135,18 @@ def test_a_start_over_a_capacity_takes_the_per_place_path() -> None:
     assert field_bounds(net, start) == tight_bounds(net, start)
 
 
+def test_nets_without_transitions_or_places_and_huge_weights() -> None:
+    lone = build_net([("a", 2), ("b", 0, 4)], [], [])
+    assert field_bounds(lone, _start(lone)) == [2, 0]
+    empty = PetriNet("empty")
+    assert field_bounds(empty, _start(empty)) == []
+    big = 2**50  # HiGHS refuses the coefficient: no LP bound, as on the per-place path
+    net = build_net([("p1", 1), ("p2", 0)], ["t1"], [("p1", "t1"), ("t1", "p2", big)])
+    fast, tight = field_bounds(net, _start(net)), tight_bounds(net, _start(net))
+    assert fast[1] == tight[1] and fast[1] in (big, None)
+    assert fast[0] == 1  # no transition adds to p1: its start value, where the per-place LP failed (None)
+
+
 def test_certified_dual_agrees_with_certified_lp_bound() -> None:
     rng = np.random.default_rng(5)
     for _ in range(50):
