@@ -113,7 +113,8 @@ def field_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> lis
 
     The checked dual of place ``p``'s state-equation LP is a sub-invariant ``z`` (firing
     never increases ``z . m``) that bounds every place of its support, not only ``p``
-    (:class:`_CertificateCover`). A place whose bound from some certificate has the width
+    (:class:`_CertificateCover`); so does a two-place sub-invariant ``m(p) + m(q)``,
+    tried before an LP. A place whose bound from some certificate has the width
     of a proved lower bound on its LP optimum (the start value, the LP's checked primal
     points; any bound <= 1 takes the least width, 1 bit) needs no LP of its own. Every
     bound returned is proved: a certificate checked in exact arithmetic, a capacity, or
@@ -194,7 +195,7 @@ class _CertificateCover:
 
     def _settle(self, q: int, force: bool = False) -> None:
         u = self.upper[q]
-        if force or (u is not None and field_width(u) == field_width(max(self.lower[q], self.start[q]))):
+        if force or (u is not None and field_width(u) == field_width(self.lower[q])):
             self.settled[q] = True
 
     def _solve(self, batch: list[int]) -> None:
@@ -217,8 +218,10 @@ class _CertificateCover:
         elif k > 1:  # some block is unbounded (or the solver failed): each LP alone, and no more batches
             self.batch = 1
             for p in batch:
-                self._solve([p])
-        self.settled[batch[0]] = True
+                if not self.settled[p]:
+                    self._solve([p])
+        else:  # unbounded, or the solver failed: the capacity or a certificate's bound if any, else None
+            self.settled[batch[0]] = True
 
     def _use(self, p: int, x: np.ndarray, y: np.ndarray) -> None:
         """Bounds from the optimum ``x`` (primal) and ``y`` (dual, floats) of ``p``'s LP."""
@@ -283,6 +286,8 @@ class _CertificateCover:
                 m = (np.array(self.start, dtype=np.int64) * denom - rows[:len(self.start)]) // denom
                 self.lower = np.maximum(self.lower, m).tolist()
                 return
+
+
 #: Odd 64-bit multipliers of the linear hashes (fixed: hashes are reproducible run to run).
 _HASH_MULTIPLIERS = np.random.default_rng(0x5EED).integers(0, 1 << 63, size=4096, dtype=np.uint64) * 2 + 1
 
