@@ -66,19 +66,37 @@ def dedup_level(codec: Codec, frontier: np.ndarray, hashes: np.ndarray, src: np.
     if codec.exact_hash:
         order, starts, first, uniq = _exact_hash_groups(hashes)
         return Level(order, starts, first, uniq, uniq.view(np.int64))
-    order, starts, first, uniq, is_first = _hash_groups(hashes)
-    np.logical_not(is_first, out=is_first)  # now: position j is in the group of position j - 1
-    inner = is_first
+    fw = None
     if isinstance(codec, WordsCodec):
         fw = frontier_words_of(codec, frontier) if frontier_words is None else frontier_words
+    level = None
+    packed = _packed_hash_groups(hashes)
+    if packed is not None:  # grouped by the hashes' high bits: a false group fails the check below
+        level = _checked_level(codec, frontier, fw, hashes, src, tt, packed)
+        del packed
+    if level is None:
+        level = _checked_level(codec, frontier, fw, hashes, src, tt, _argsort_hash_groups(hashes))
+    return _dedup_by_keys(codec, frontier, hashes, src, tt) if level is None else level
+
+
+#: ``(order, starts, first, inner)`` of a grouping of the candidates: ``order`` sorts them into
+#: groups, group ``g`` starting at sorted position ``starts[g]``, ``first[g]`` its smallest
+#: candidate; ``inner[j]`` is True where sorted position ``j`` is in the group of ``j - 1``.
+Groups = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _checked_level(codec: Codec, frontier: np.ndarray, fw: np.ndarray | None, hashes: np.ndarray, src: np.ndarray,
+                   tt: np.ndarray, groups: Groups) -> Level | None:
+    """The level of ``groups`` if each group holds one key (checked on the keys), else None."""
+    order, starts, first, inner = groups
+    if isinstance(codec, WordsCodec):
+        assert fw is not None  # given for a WordsCodec
         words = _checked_group_words(codec, fw, src, tt, order, inner, starts)
         if words is None:
-            return _dedup_by_keys(codec, frontier, hashes, src, tt)
-        return Level(order, starts, first, uniq, codec.keys_of_words(words.T), words)
+            return None
+        return Level(order, starts, first, hashes.take(first), codec.keys_of_words(words.T), words)
     keys = _checked_group_keys(codec, frontier, src, tt, order, inner, starts)
-    if keys is None:
-        return _dedup_by_keys(codec, frontier, hashes, src, tt)
-    return Level(order, starts, first, uniq, keys)
+    return None if keys is None else Level(order, starts, first, hashes.take(first), keys)
 
 
 def _exact_hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -99,43 +117,44 @@ def _run_starts(sorted_values: np.ndarray) -> np.ndarray:
     return is_first
 
 
-def _hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``(order, starts, first, group hashes, is_first)``: candidates grouped by hash, by index within a group.
+def _packed_hash_groups(hashes: np.ndarray) -> Groups | None:
+    """Candidates grouped by the high bits of their hashes, in increasing index within a group.
 
-    Sorts ``(hash with its low bits replaced by the candidate's index)`` as plain uint64
+    Sorts the hashes with their low bits replaced by the candidate's index as plain uint64
     values (numpy's vectorised sort, about 3x faster than an argsort): the low bits give
-    the order, candidates of one group come in increasing index (``first`` is each group's
-    first) and groups in increasing hash. Two different hashes equal in their high bits
-    would interleave: then (rare: about 4e-3 per level of a million distinct candidates)
-    the groups come from an argsort instead.
+    the order, groups come in increasing hash and ``first`` is each group's first
+    candidate. Two different hashes equal in their high bits share a group, which then
+    holds two keys (rare: about 4e-3 per level of a million distinct candidates); the
+    caller's check on the keys finds it. None past ``2**MAX_INDEX_BITS`` candidates.
     """
     n = hashes.shape[0]
     bits = max(1, (n - 1).bit_length())
     if bits > MAX_INDEX_BITS:
-        return _argsort_hash_groups(hashes)
+        return None
     low = np.uint64((1 << bits) - 1)
     packed = hashes & ~low
     packed |= np.arange(n, dtype=np.uint64)
     packed.sort()
-    order = (packed & low).astype(np.intp)
-    sorted_h = hashes.take(order)
-    is_first = _run_starts(sorted_h)
-    packed >>= np.uint64(bits)
-    if bool((is_first[1:] & (packed[1:] == packed[:-1])).any()):  # two hashes share their high bits
-        return _argsort_hash_groups(hashes)
-    del packed
+    is_first = np.empty(n, dtype=bool)
+    if n:
+        is_first[0] = True
+        np.greater(packed[1:] ^ packed[:-1], low, out=is_first[1:])  # the high bits differ
     starts = np.flatnonzero(is_first)
-    return order, starts, order[starts], sorted_h[starts], is_first
+    packed &= low
+    order = packed.view(np.int64)  # the indices (below 2**MAX_INDEX_BITS)
+    inner = np.logical_not(is_first, out=is_first)
+    return order, starts, order[starts], inner
 
 
-def _argsort_hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`_hash_groups` by an argsort of the hashes (``first``: each group's smallest index)."""
+def _argsort_hash_groups(hashes: np.ndarray) -> Groups:
+    """Candidates grouped by their full hashes, by an argsort (``first``: each group's smallest index)."""
     order = np.argsort(hashes)
     sorted_h = hashes[order]
     is_first = _run_starts(sorted_h)
+    del sorted_h
     starts = np.flatnonzero(is_first)
     first = np.minimum.reduceat(order, starts) if starts.shape[0] else starts
-    return order, starts, first, sorted_h[starts], is_first
+    return order, starts, first, np.logical_not(is_first, out=is_first)
 
 
 def _blocks(order: np.ndarray, starts: np.ndarray) -> list[tuple[int, int, int, int]]:

@@ -20,21 +20,23 @@ KINDS = {
 CLASSES = {"packed": PackedCodec, "pair": PairCodec, "words": WordsCodec, "safe_words": WordsCodec, "rows": RowCodec}
 
 
-def random_level(kind: str, rng: np.random.Generator, n_frontier: int = 300, n_t: int = 12,
-                 active: int = 6) -> tuple[Codec, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+Candidates = tuple[Codec, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def random_level(kind: str, rng: np.random.Generator, n_frontier: int = 300, n_t: int = 12) -> Candidates:
     """A codec of ``kind``, a frontier of distinct markings and their candidates, many of them equal.
 
-    The markings differ in ``active`` places only (values within the fields), and the
+    The markings differ in a few active places only (values within the fields), and the
     transitions move tokens among those places, so different (state, transition) pairs
     often reach one marking. Candidates come in a random order. Returns
     ``(codec, frontier keys, frontier rows, hashes, src, tt)``.
     """
     bits = KINDS[kind]
     n_p = len(bits)
-    top = 1 if kind == "safe_words" else 3
+    top, active = (1, 12) if kind == "safe_words" else (3, 5)
     places = rng.choice(n_p, size=active, replace=False)
     incidence = np.zeros((n_t, n_p), dtype=np.int64)
-    incidence[:, places] = rng.integers(-1, 2, size=(n_t, active))
+    incidence[:, places] = rng.integers(-1, 2, size=(n_t, active)) * (rng.random((n_t, active)) < 0.4)
     codec = codec_for(incidence, bits, [True] * n_p)
     assert isinstance(codec, CLASSES[kind])
     base = rng.integers(0, top + 1, size=n_p)
@@ -130,7 +132,7 @@ def test_a_collision_on_a_block_edge_is_found(monkeypatch, kind):
     a, b = singles[:2]
     forged = hashes.copy()
     forged[b] = hashes[a]
-    order, starts, *_ = dedup._hash_groups(forged)
+    order, *_ = dedup._packed_hash_groups(forged)
     at = int(np.flatnonzero(forged[order] == hashes[a])[0])  # the forged pair: sorted positions at, at + 1
     monkeypatch.setattr(dedup, "CHECK_BLOCK", at + 1)
     level = dedup.dedup_level(codec, keys, forged, src, tt)
@@ -144,6 +146,24 @@ def test_the_packed_hash_sort_falls_back_when_high_bits_tie(monkeypatch):
     low = hashes & np.uint64(0xFF)
     level = dedup.dedup_level(codec, keys, low, src, tt)  # all high bits zero: every hash ties there
     assert_level_matches(codec, level, rows, low, src, tt)
+
+
+def test_hashes_tied_in_high_bits_are_regrouped_by_the_full_hash(monkeypatch):
+    """Distinct 24-bit hashes: the packed sort's groups hold several keys, the argsort's are right (no key sort)."""
+    rng = np.random.default_rng(3)
+    codec, keys, rows, hashes, src, tt = random_level("words", rng)
+    short = hashes >> np.uint64(40)
+    n_markings = len(reference_groups(rows, np.asarray(codec.incidence), src, tt))
+    assert np.unique(short).shape[0] == n_markings  # no collision of the full (short) hashes
+
+    def no_key_sort(*args: object) -> None:
+        raise AssertionError("regrouped by the keys")
+
+    monkeypatch.setattr(dedup, "_dedup_by_keys", no_key_sort)
+    level = dedup.dedup_level(codec, keys, short, src, tt)
+    assert_level_matches(codec, level, rows, short, src, tt)
+    _, starts, _, _ = dedup._packed_hash_groups(short)
+    assert starts.shape[0] < n_markings  # the packed sort alone would have merged markings
 
 
 def canonical_reference(rows: np.ndarray) -> list[int]:
