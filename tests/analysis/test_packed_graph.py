@@ -139,15 +139,20 @@ def _public_components(g):
     return int(count), labels.astype(np.int32)
 
 
-@pytest.mark.parametrize("multiplier", [1, 0])
+#: Weak hashes: all multipliers 1 (the hash is the sum of the pieces: many collisions, and every
+#: hash below 2**32, so every stored 32-bit part is equal), 0 (every hash equal), and one odd
+#: constant (the collisions of 1, spread over the high bits).
+WEAK_MULTIPLIERS = [1, 0, 0x9E3779B97F4A7C15]
+
+
+@pytest.mark.parametrize("multiplier", WEAK_MULTIPLIERS)
 @pytest.mark.parametrize("n, size", [(40, 1), (33, 3)])  # PairCodec, WordsCodec
 def test_hash_collisions_keep_the_graph_exact(monkeypatch, multiplier, n, size):
-    """With a weak hash (all multipliers 1: many collisions; 0: every hash equal) the graph is unchanged."""
+    """With a weak hash the graph is unchanged (the store resolves runs of equal hashes in bulk)."""
     net = parallel_buffers(n, size)
-    limit = 400 if multiplier == 0 else 20_000  # every hash equal: each lookup scans the store
-    expected = explore_on("scalar", net, max_states=limit)
+    expected = explore_on("scalar", net, max_states=20_000)
     monkeypatch.setattr(packing, "_HASH_MULTIPLIERS", np.full(4096, multiplier, dtype=np.uint64))
-    got = explore_on("vector", net, max_states=limit)
+    got = explore_on("vector", net, max_states=20_000)
     assert not got._codec.exact_hash
     assert_same_graph(got, expected)
 
