@@ -328,14 +328,32 @@ def _check_expanded(run_ids: np.ndarray, who: np.ndarray, left: np.ndarray, righ
         a = b
 
 
+#: States merged at a time (bounds the temporaries of a merge; the result is allocated once).
+MERGE_BLOCK = 1 << 16
+
+
 def _merge(ka: np.ndarray, ia: np.ndarray, kb: np.ndarray, ib: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Merge two sorted runs of stored hashes with their ids (equal hashes may repeat).
 
-    A stable argsort of the two runs end to end is a timsort that finds the two runs and
-    merges them in linear time.
+    Both runs are cut at the same values (every ``MERGE_BLOCK``-th of the longer run) and
+    each pair of pieces is merged by a stable argsort of the two end to end: a timsort,
+    which finds the two sorted pieces and merges them in linear time. The temporaries are
+    those of one block, not of the whole merge.
     """
-    keys = np.concatenate([ka, kb])
-    order = np.argsort(keys, kind="stable")
-    keys = keys[order]
-    ids = np.concatenate([ia, ib])[order]
+    if ka.shape[0] < kb.shape[0]:
+        ka, ia, kb, ib = kb, ib, ka, ia
+    cut_a = np.arange(MERGE_BLOCK, ka.shape[0], MERGE_BLOCK)
+    cut_b = np.searchsorted(kb, ka[cut_a])  # b's values below each cut value go before it
+    ends_a = [*cut_a.tolist(), ka.shape[0]]
+    ends_b = [*cut_b.tolist(), kb.shape[0]]
+    keys = np.empty(ka.shape[0] + kb.shape[0], dtype=ka.dtype)
+    ids = np.empty(keys.shape[0], dtype=np.result_type(ia.dtype, ib.dtype))
+    a0 = b0 = 0
+    for a1, b1 in zip(ends_a, ends_b, strict=True):
+        block = np.concatenate([ka[a0:a1], kb[b0:b1]])
+        order = np.argsort(block, kind="stable")
+        out = slice(a0 + b0, a1 + b1)
+        keys[out] = block[order]
+        ids[out] = np.concatenate([ia[a0:a1], ib[b0:b1]])[order]
+        a0, b0 = a1, b1
     return keys, ids
