@@ -41,8 +41,10 @@ CHUNK_CELLS = 1 << 22
 #: Freed parts at least this large are given back to the system at once (:mod:`._memory`).
 TRIM_BYTES = 1 << 22
 
-#: States after which the packed fields are resized from the state-equation LP bounds.
+#: States after which the packed fields are resized from the state-equation LP bounds ...
 LP_AFTER_STATES = 20_000
+#: ... or the frontier size at the hand-over from which they are sized at once (no recoding later).
+LP_AT_FRONTIER = 1_000
 
 
 def concat_consuming(parts: list[np.ndarray], dtype: npt.DTypeLike, total: int | None = None) -> np.ndarray:
@@ -253,7 +255,8 @@ def explore(  # noqa: C901
             expanded_upto=head.expanded_upto, parent=head.parent, parent_transition=head.parent_transition,
             level_offsets=head.level_offsets, stop_reason=head.stop_reason, found=head.found)
     # hand-over: recode the explored states for the numpy engine, keeping their ids
-    if lp_pending and head.level_offsets[-1] >= LP_AFTER_STATES:  # large already: size the fields now
+    n_head, wide_front = int(head.level_offsets[-1]), int(head.level_offsets[-1] - head.level_offsets[-2])
+    if lp_pending and (n_head >= LP_AFTER_STATES or wide_front >= LP_AT_FRONTIER):  # large: size the fields now
         lp_pending = False
         bounds = known_bounds(net, start)
     codec = make_codec(net, start, bounds)
@@ -372,7 +375,7 @@ def explore(  # noqa: C901
         dd = dedup_level(codec, frontier, hashes, src, tt)
         del hashes
         ids = store.lookup(dd.hashes, dd.keys, log)
-        new = np.flatnonzero(ids < 0)
+        new = unseen = np.flatnonzero(ids < 0)  # in group order: by hash where dedup sorted by hash
         if new.shape[0] > 1 and not (codec.canonical and codec.exact_hash):  # canonical numbering
             new = new[canonical_order(codec, dd.keys[new])]
         truncated = False
@@ -387,7 +390,12 @@ def explore(  # noqa: C901
         fh = dd.hashes[new]
         log.append(frontier)
         if new.shape[0]:
-            by_hash = new[np.argsort(dd.hashes[new], kind="stable")]
+            unseen_h = dd.hashes[unseen]
+            if truncated or not bool(np.all(unseen_h[1:] >= unseen_h[:-1])):
+                by_hash = new[np.argsort(dd.hashes[new], kind="stable")]
+            else:  # the unseen groups came sorted by hash already
+                by_hash = unseen
+            del unseen_h
             store.add(dd.hashes[by_hash], ids[by_hash].astype(id_dtype))
             parents.append(src[dd.first[new]].astype(id_dtype) + id_dtype(lo))
             parent_ts.append(tt[dd.first[new]])
@@ -396,7 +404,7 @@ def explore(  # noqa: C901
         target_dtype = np.int32 if n_states + n_new < (1 << 31) else np.int64
         order = dd.order
         sorted_targets = ids.astype(target_dtype)[dd.group()] if store_edges or truncated else None
-        del new, ids, dd
+        del new, unseen, ids, dd
         keep_states = k_total
         if truncated:
             assert sorted_targets is not None  # computed when truncated

@@ -23,14 +23,20 @@ MAX_BLOCK = 1 << 16
 _POPCOUNT = np.array([bin(v).count("1") for v in range(256)], dtype=np.int64)
 _BIT_AT = np.array([[b for b in range(8) if v >> b & 1] + [0] * (8 - bin(v).count("1")) for v in range(256)],
                    dtype=np.int64)  # (256, 8): the set bits of each byte value, lowest first
+_BIT_AT_FLAT = _BIT_AT.reshape(-1)
 
 
 def _transpose_bytes(x: np.ndarray) -> np.ndarray:
     """Each uint64 of ``x`` as an 8 x 8 bit matrix (bit ``8 r + c`` is row ``r``, column ``c``) transposed."""
+    t = np.empty_like(x)
     for shift, mask in ((7, 0x00AA00AA00AA00AA), (14, 0x0000CCCC0000CCCC), (28, 0x00000000F0F0F0F0)):
         s, m = np.uint64(shift), np.uint64(mask)
-        t = (x ^ (x >> s)) & m
-        x = x ^ t ^ (t << s)
+        np.right_shift(x, s, out=t)  # in place: t = (x ^ (x >> s)) & m; x ^= t ^ (t << s)
+        t ^= x
+        t &= m
+        x ^= t
+        t <<= s
+        x ^= t
     return x
 
 
@@ -66,13 +72,18 @@ def set_bits(packed: np.ndarray, row_length: int) -> tuple[np.ndarray, np.ndarra
     total = int(counts.sum())
     if total == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    starts = np.cumsum(counts) - counts
-    which = np.repeat(np.arange(at.shape[0]), counts)
-    nth = np.arange(total) - starts[which]
-    byte_at = at[which]
-    bit = _BIT_AT[values[which], nth]
+    if total > at.shape[0]:  # some bytes hold several bits: one entry per bit
+        which = np.repeat(np.arange(at.shape[0]), counts)
+        starts = np.cumsum(counts) - counts
+        nth = np.arange(total) - starts[which]
+        at = at[which]
+        bit = _BIT_AT_FLAT[(values[which].astype(np.int64) << 3) | nth]
+    else:
+        bit = _BIT_AT_FLAT[values.astype(np.int64) << 3]
     n_bytes = row_length // 8
-    return byte_at // n_bytes, (byte_at % n_bytes) * 8 + bit
+    if n_bytes & (n_bytes - 1) == 0:  # a power of two: shifts, not divisions
+        return at >> (n_bytes.bit_length() - 1), ((at & (n_bytes - 1)) << 3) | bit
+    return at // n_bytes, (at % n_bytes) * 8 + bit
 
 
 def _word_layout(codec: Codec) -> tuple[np.ndarray, np.ndarray] | None:
@@ -156,13 +167,15 @@ class PlanePlan:
         k = words.shape[0]
         planes = bit_planes(words)
         n_cols = planes.shape[1]
-        enabled = np.full((self.n_t, n_cols), np.uint64(0xFFFFFFFFFFFFFFFF), dtype=np.uint64)
+        width = 1 << max(n_cols - 1, 0).bit_length()  # rows padded to a power of two (shifts, not divisions)
+        enabled = np.zeros((self.n_t, width), dtype=np.uint64)
+        enabled[:, :n_cols] = np.uint64(0xFFFFFFFFFFFFFFFF)
         if k % 64:
-            enabled[:, -1] = np.uint64((1 << (k % 64)) - 1)
+            enabled[:, n_cols - 1] = np.uint64((1 << (k % 64)) - 1)
         for ts, ps in self.ones:
-            enabled[ts] &= planes[ps]
+            enabled[ts, :n_cols] &= planes[ps]
         for ts, ps in self.zeros:
-            enabled[ts] &= ~planes[ps]
+            enabled[ts, :n_cols] &= ~planes[ps]
         enabled[self.dead] = 0
-        t_of, local = set_bits(enabled.view(np.uint8), 64 * n_cols)
+        t_of, local = set_bits(enabled.view(np.uint8), 64 * width)
         return local, t_of
