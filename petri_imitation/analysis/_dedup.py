@@ -9,6 +9,12 @@ candidate's key is built (``key[src] + delta[t]``) and compared with the one bef
 and the key at each group's start is kept. A :class:`WordsCodec` key is built word by word
 on 1-D native arrays (the frontier's words transposed, shape (n_words, k)), which is
 several times faster than gathering and comparing rows of words or big-endian void keys.
+The hashes are sorted as values with the candidate's index in their low bits (faster than
+an argsort); a group that this merges by mistake fails the check, and the level is then
+regrouped by an argsort of the full hashes (then, on a true collision, by the keys).
+
+The canonical order sorts the keys' 16-bit digits (numpy's radix sort) rather than the
+void keys.
 """
 
 from __future__ import annotations
@@ -181,8 +187,8 @@ def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt:
     last = np.zeros(n_words, dtype=np.int64)  # each word of the previous block's last candidate
     for lo, hi, g_lo, g_hi in _blocks(order, starts):
         part = order[lo:hi]
-        s = src[part].astype(np.intp)
-        t = tt[part].astype(np.intp)
+        s = src.take(part).astype(np.intp)
+        t = tt.take(part).astype(np.intp)
         at = starts[g_lo:g_hi] - lo
         inn = inner[lo:hi]
         check = bool(inn.any())
@@ -190,7 +196,7 @@ def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt:
         for w in range(n_words):
             v = fw[w].take(s)
             v += step[w].take(t)
-            out[w, g_lo:g_hi] = v[at]
+            out[w, g_lo:g_hi] = v.take(at)
             if differ is not None:
                 differ[0] |= v[0] != last[w]  # position lo against the block before (masked out if a start)
                 differ[1:] |= v[1:] != v[:-1]

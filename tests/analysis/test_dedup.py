@@ -67,7 +67,7 @@ def assert_level_matches(codec: Codec, level: dedup.Level, rows: np.ndarray, has
     n = src.shape[0]
     assert sorted(level.order.tolist()) == list(range(n))
     assert level.starts.shape[0] == len(ref)  # as many groups as distinct markings
-    ends = np.append(level.starts[1:], n)
+    ends = np.append(level.starts[1:], n)[:level.starts.shape[0]]
     decoded = codec.decode(level.keys, np.int64)
     seen = set()
     for g, (a, b) in enumerate(zip(level.starts.tolist(), ends.tolist(), strict=True)):
@@ -120,6 +120,15 @@ def test_two_markings_forced_onto_one_hash_stay_apart():
     level = dedup.dedup_level(codec, keys, forged, src, tt)
     assert level.starts.shape[0] == len(ref)
     assert_level_matches(codec, level, rows, forged, src, tt)
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+@pytest.mark.parametrize("n", [0, 1])
+def test_levels_of_no_or_one_candidate(kind, n):
+    codec, keys, rows, hashes, src, tt = random_level(kind, np.random.default_rng(8))
+    level = dedup.dedup_level(codec, keys, hashes[:n], src[:n], tt[:n])
+    assert level.order.shape == level.starts.shape == level.keys.shape == (n,)
+    assert_level_matches(codec, level, rows, hashes[:n], src[:n], tt[:n])
 
 
 @pytest.mark.parametrize("kind", ["pair", "safe_words", "rows"])
