@@ -109,20 +109,22 @@ def field_width(bound: int) -> int:
 
 
 def field_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> list[int | None]:
-    """Per place, a proved bound with the field width of :func:`tight_bounds`' bound, from few LPs.
+    """Per place, a proved bound with the field width of :func:`tight_bounds`' bound, from few LPs or none.
 
-    The checked dual of place ``p``'s state-equation LP is a sub-invariant ``z`` (firing
-    never increases ``z . m``) that bounds every place of its support, not only ``p``
-    (:class:`_CertificateCover`); so does a two-place sub-invariant ``m(p) + m(q)``,
-    tried before an LP. A place whose bound from some certificate has the width
-    of a proved lower bound on its LP optimum (the start value, the LP's checked primal
-    points; any bound <= 1 takes the least width, 1 bit) needs no LP of its own. Every
-    bound returned is proved: a certificate checked in exact arithmetic, a capacity, or
-    the start value of a place no transition adds tokens to. The widths are those of
-    ``floor(LP optimum)``, which the per-place LP returns whenever its certificate reaches
-    the float optimum. None where the LP is unbounded (or failed) and no capacity or
-    certificate bounds the place. Nets of more than ``max_places`` places get the
-    capacities only, as in :func:`tight_bounds`; so does a start over a capacity.
+    A sub-invariant ``z`` (integers, firing never increases ``z . m``) bounds every place
+    of its support: ``m(q) <= floor(z . m0 / z_q)``. The certificates come, cheapest first,
+    from the net's minimal P-semiflows (exact Farkas, no scipy), two-place sub-invariants
+    ``m(p) + m(q)``, and the checked duals of the state-equation LPs of places still open
+    (:class:`_CertificateCover`). A place whose least bound has the width of a lower bound
+    on its LP optimum (its start value, or a point of the LP: a greedy walk's, an LP's
+    checked primal; any bound <= 1 takes the least width, 1 bit) needs no LP of its own,
+    and when no place needs one scipy is not even imported (0.4 s and 40 MB). Every bound
+    returned is proved: a certificate checked in exact arithmetic, a capacity, or the start
+    value of a place no transition adds tokens to. The widths are those of ``floor(LP
+    optimum)``, which the per-place LP returns whenever its certificate reaches the float
+    optimum. None where the LP is unbounded (or failed) and no capacity or certificate
+    bounds the place. Nets of more than ``max_places`` places get the capacities only, as
+    in :func:`tight_bounds`; so does a start over a capacity.
     """
     start = np.asarray(start, dtype=np.int64)
     over = any(c is not None and int(s) > c for c, s in zip(net.capacities, start.tolist(), strict=True))
@@ -136,13 +138,20 @@ def field_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> lis
 
 #: Most LPs solved in one solver call (as one block-diagonal LP) by :func:`field_bounds`.
 BATCH = 8
+#: Most steps of the walk that looks for LP points raising a place's lower bound (:meth:`_CertificateCover._walk`).
+WALK_STEPS = 200
+#: Limits of the P-semiflow computation in :func:`field_bounds` (past them: the semiflows found, then LPs).
+SEMIFLOW_LIMITS: dict[str, Any] = {"max_semiflows": 5_000, "max_seconds": 0.2, "max_bytes": 64 << 20}
 
 
 class _CertificateCover:
-    """Place bounds from few certified LPs: ``max m(p)`` s.t. ``m = m0 + C^T x >= 0``, ``m <= K``, ``x >= 0``.
+    """Proved place bounds from sub-invariants, settling each place's field width (see :func:`field_bounds`).
 
-    The LP's rows are ``A x <= b`` with ``A = [-C^T; C^T_K]`` (places, then capacitated
-    places) and ``b = [m0; K - m0]``. A checked dual ``y = (y1, y2) / L`` (integers)
+    ``upper`` is the least proved bound per place, ``lower`` a lower bound on the floor of
+    its LP optimum; a place is settled once both have the same width (or it had its own
+    LP). The LP of place ``p`` is ``max m(p)`` s.t. ``m = m0 + C^T x >= 0``, ``m <= K``,
+    ``x >= 0``, with rows ``A x <= b``, ``A = [-C^T; C^T_K]`` (places, then capacitated
+    places), ``b = [m0; K - m0]``. A checked dual ``y = (y1, y2) / L`` (integers)
     satisfies ``A^T y >= C e_p``, i.e. ``C z <= 0`` for ``z = y1 + L e_p - y2`` (``y2``
     spread over its places): firing never increases ``z . m``. Negative entries of ``z``
     sit on capacitated places, so every reachable ``m`` has ``z+ . m <= z . m0 + z- . K``
@@ -150,6 +159,7 @@ class _CertificateCover:
     """
 
     def __init__(self, net: PetriNet, start: np.ndarray) -> None:
+        self.net = net
         self.inc = np.asarray(net.incidence_matrix, dtype=np.int64)  # (n_transitions, n_places)
         self.start = [int(v) for v in start.tolist()]
         self.caps = list(net.capacities)
@@ -158,9 +168,12 @@ class _CertificateCover:
         self.a_int = np.vstack([-self.inc.T, self.inc.T[self.capped]])  # (n_places + n_capped, n_transitions)
         self.b_int = self.start + [int(self.caps[p] or 0) - self.start[p] for p in self.capped]
         self.a_ub = self.a_int.astype(float)
+        self._inc_max = int(np.abs(self.inc).max(initial=0))
+        self._moving = self.inc[(self.inc != 0).any(axis=1)]  # transitions that change the marking
+        self._cap_row = np.array([np.iinfo(np.int64).max if c is None else c for c in self.caps], dtype=np.int64)
         self.b_ub = np.array(self.b_int, dtype=float)
         self.upper: list[int | None] = list(self.caps)  # the least proved bound so far
-        self.lower = list(self.start)  # a proved lower bound on floor(LP optimum): reachable, or LP-feasible
+        self.lower = list(self.start)  # a lower bound on floor(LP optimum): reachable, or LP-feasible
         self.settled = [False] * n_p
         self.n_lps = 0  # LPs solved
         self.n_calls = 0  # solver calls (a batch of LPs is one)
@@ -179,6 +192,11 @@ class _CertificateCover:
         doubling from one up to ``BATCH`` while every block has an optimum.
         """
         n_p = len(self.settled)
+        if not all(self.settled):
+            self._cover_semiflows()
+        for q in range(n_p):
+            if not self.settled[q] and self.upper[q] is not None:
+                self._walk(q)
         size, nxt = 1, 0
         while nxt < n_p:
             batch: list[int] = []
@@ -192,6 +210,55 @@ class _CertificateCover:
                 self._solve(batch)
             size = min(2 * size, self.batch)
         return [None if u is None else max(u, s) for u, s in zip(self.upper, self.start, strict=True)]
+
+    def _cover_semiflows(self) -> None:
+        """Bound the places of the net's minimal P-semiflows (each checked again: ``C y = 0``)."""
+        from .invariants import p_semiflows
+
+        index = {pid: i for i, pid in enumerate(self.net.place_ids)}
+        for flow in p_semiflows(self.net, **SEMIFLOW_LIMITS):
+            z = [0] * len(self.settled)
+            for pid, w in flow.vector.items():
+                z[index[pid]] = int(w)
+            if self._sub_invariant(z):
+                self._cover(z)
+
+    def _walk(self, q: int) -> None:
+        """Raise ``q``'s lower bound to its bound's width with points of the LP, found without an LP.
+
+        A greedy integer walk from ``m0``: each step adds one transition's effect ``C[t]``
+        while ``m`` stays in ``0 <= m <= K`` (enabling is not needed: every point is
+        ``m0 + C^T x`` with ``x >= 0``, so it satisfies the LP's constraints), never taking
+        tokens from ``q``, preferring transitions that add to it (seeded choice: the same
+        walk every run). Every point raises every place's lower bound.
+        """
+        u = self.upper[q]
+        assert u is not None
+        need = 1 << (field_width(u) - 1)  # the least count of that width
+        if self._inc_max >= 2**40 or max(self.start, default=0) >= 2**40:
+            return  # counts past int64 along the way: leave it to the LP
+        inc = self._moving
+        keep = inc[:, q] >= 0
+        m = np.array(self.start, dtype=np.int64)
+        rng = np.random.default_rng(q)
+        for _ in range(WALK_STEPS):
+            nxt = m + inc
+            ok = keep & (nxt >= 0).all(axis=1) & (nxt <= self._cap_row).all(axis=1)
+            up = ok & (inc[:, q] > 0)
+            pool = np.flatnonzero(up if up.any() else ok)
+            if pool.size == 0:
+                break
+            m = nxt[pool[int(rng.integers(pool.size))]]
+            self.lower = np.maximum(self.lower, m).tolist()
+            if m[q] >= need:
+                break
+        self._settle(q)
+
+    def _sub_invariant(self, z: list[int]) -> bool:
+        """Whether ``C z <= 0``, in exact arithmetic."""
+        if self._inc_max * sum(abs(v) for v in z) < 2**62:
+            return bool((self.inc.dot(np.array(z, dtype=np.int64)) <= 0).all())
+        return all(v <= 0 for v in self.inc.astype(object).dot(np.array(z, dtype=object)))
 
     def _settle(self, q: int, force: bool = False) -> None:
         u = self.upper[q]

@@ -12,6 +12,7 @@ from petri_imitation.analysis._packing import field_bounds, field_width, known_b
 from petri_imitation.analysis.invariants import certified_dual, certified_lp_bound
 from petri_imitation.analysis.properties import place_bounds
 from petri_imitation.petrinet import PetriNet
+from tests.conftest import ROOT
 from tests.nets import build_net
 from tests.strategies import random_nets
 
@@ -86,23 +87,55 @@ def _count_lps(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     return calls
 
 
-def test_one_certificate_bounds_a_whole_ring(monkeypatch: pytest.MonkeyPatch) -> None:
-    n = 30  # one token around a ring: its only sub-invariant is the sum of all places
+def _ring(n: int, leak: bool) -> PetriNet:
+    """One token around a ring of ``n`` places; ``leak`` adds a transition that takes it out of p0."""
     places = [(f"p{i}", int(i == 0)) for i in range(n)]
     arcs = [a for i in range(n) for a in ((f"p{i}", f"t{i}"), (f"t{i}", f"p{(i + 1) % n}"))]
-    net = build_net(places, [f"t{i}" for i in range(n)], arcs)
+    transitions = [f"t{i}" for i in range(n)]
+    if leak:
+        transitions.append("leak")
+        arcs.append(("p0", "leak"))
+    return build_net(places, transitions, arcs)
+
+
+def test_one_semiflow_bounds_a_whole_ring_without_lp(monkeypatch: pytest.MonkeyPatch) -> None:
+    net = _ring(30, leak=False)  # the sum of all places is its P-semiflow
     calls = _count_lps(monkeypatch)
-    assert field_bounds(net, _start(net)) == [1] * n
+    assert field_bounds(net, _start(net)) == [1] * 30
+    assert calls[0] == 0
+    assert tight_bounds(net, _start(net)) == [1] * 30
+    assert calls[0] == 30  # the per-place LP: one a place
+
+
+def test_one_lp_certificate_bounds_a_whole_leaking_ring(monkeypatch: pytest.MonkeyPatch) -> None:
+    net = _ring(30, leak=True)  # no P-semiflow; the sum of all places is the only sub-invariant
+    calls = _count_lps(monkeypatch)
+    assert field_bounds(net, _start(net)) == [1] * 30
     assert calls[0] == 1
-    assert tight_bounds(net, _start(net)) == [1] * n
-    assert calls[0] == 1 + n  # the per-place LP: one a place
 
 
-def test_a_place_without_incoming_tokens_needs_no_lp(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_bound_wider_than_one_bit_is_settled_by_a_point_of_the_lp(monkeypatch: pytest.MonkeyPatch) -> None:
+    # a gains no tokens (bound 3); b's bound 6 comes from the semiflow 2a + b, its width (3 bits)
+    # is settled by the walk's point m = (0, 6) of the LP: no LP is solved
     net = build_net([("a", 3), ("b", 0)], ["t"], [("a", "t"), ("t", "b", 2)])
     calls = _count_lps(monkeypatch)
     assert field_bounds(net, _start(net)) == [3, 6]
-    assert calls[0] == 1  # only b's
+    assert calls[0] == 0
+
+
+def test_no_scipy_import_when_no_lp_is_needed() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np; from tests.nets import build_net; "
+            "from petri_imitation.analysis._packing import field_bounds; "
+            "net = build_net([('a', 1), ('b', 0), ('c', 0)], ['t', 'u', 'v'], "
+            "[('a', 't'), ('t', 'b'), ('b', 'u'), ('u', 'c'), ('c', 'v'), ('v', 'a')]); "
+            "b = field_bounds(net, np.asarray(net.initial_marking.tokens)); "
+            "print(b == [1, 1, 1], 'scipy' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                          cwd=str(ROOT))
+    assert done.stdout.split() == ["True", "False"]
 
 
 def test_unbounded_place_is_none_and_the_others_are_bounded() -> None:
@@ -142,9 +175,9 @@ def test_nets_without_transitions_or_places_and_huge_weights() -> None:
     assert field_bounds(empty, _start(empty)) == []
     big = 2**50  # HiGHS refuses the coefficient: no LP bound, as on the per-place path
     net = build_net([("p1", 1), ("p2", 0)], ["t1"], [("p1", "t1"), ("t1", "p2", big)])
-    fast, tight = field_bounds(net, _start(net)), tight_bounds(net, _start(net))
-    assert fast[1] == tight[1] and fast[1] in (big, None)
-    assert fast[0] == 1  # no transition adds to p1: its start value, where the per-place LP failed (None)
+    assert tight_bounds(net, _start(net)) == [None, None]
+    # p1 gains no tokens (its start value); the exact semiflow 2**50 p1 + p2 bounds p2
+    assert field_bounds(net, _start(net)) == [1, big]
 
 
 def test_certified_dual_agrees_with_certified_lp_bound() -> None:
