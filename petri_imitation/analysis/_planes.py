@@ -60,18 +60,21 @@ def bit_planes(words: np.ndarray) -> np.ndarray:
     return planes.reshape(64 * n_words, padded // 64, 8).view(np.uint64)[:, :, 0]
 
 
-def set_bits(packed: np.ndarray, row_length: int) -> tuple[np.ndarray, np.ndarray]:
-    """(row, column) of every set bit of ``packed`` (uint8, shape (rows, row_length // 8)), row-major.
+def set_bits(packed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(row, column) of every set bit of ``packed`` (uint64, shape (rows, n)), row-major.
 
-    Column ``c`` is bit ``c % 8`` of byte ``c // 8`` of the row; both outputs int64.
+    Column ``c`` is bit ``c % 64`` of word ``c // 64`` of the row; both outputs int64. The
+    words are scanned first and only the bytes of non-zero words after (enabled pairs are
+    few and clustered: on Peterson-PT-3 one word in ten is non-zero).
     """
-    flat = packed.reshape(-1)
-    at = np.flatnonzero(flat)
-    values = flat[at]
+    words = packed.reshape(-1)
+    word_at = np.flatnonzero(words)
+    by_byte = words[word_at].view(np.uint8)
+    byte_in = np.flatnonzero(by_byte)
+    values = by_byte[byte_in]
+    at = (word_at[byte_in >> 3] << 3) | (byte_in & 7)  # the byte's index in ``packed``'s bytes
     counts = _POPCOUNT[values]
     total = int(counts.sum())
-    if total == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
     if total > at.shape[0]:  # some bytes hold several bits: one entry per bit
         which = np.repeat(np.arange(at.shape[0]), counts)
         starts = np.cumsum(counts) - counts
@@ -80,7 +83,7 @@ def set_bits(packed: np.ndarray, row_length: int) -> tuple[np.ndarray, np.ndarra
         bit = _BIT_AT_FLAT[(values[which].astype(np.int64) << 3) | nth]
     else:
         bit = _BIT_AT_FLAT[values.astype(np.int64) << 3]
-    n_bytes = row_length // 8
+    n_bytes = 8 * packed.shape[1]
     if n_bytes & (n_bytes - 1) == 0:  # a power of two: shifts, not divisions
         return at >> (n_bytes.bit_length() - 1), ((at & (n_bytes - 1)) << 3) | bit
     return at // n_bytes, (at % n_bytes) * 8 + bit
@@ -165,17 +168,26 @@ class PlanePlan:
         ``words`` (k, n_words) int64 as :func:`words_of` gives them, ``k <= MAX_BLOCK``.
         """
         k = words.shape[0]
-        planes = bit_planes(words)
+        planes = bit_planes(words)  # zero past k
         n_cols = planes.shape[1]
         width = 1 << max(n_cols - 1, 0).bit_length()  # rows padded to a power of two (shifts, not divisions)
-        enabled = np.zeros((self.n_t, width), dtype=np.uint64)
-        enabled[:, :n_cols] = np.uint64(0xFFFFFFFFFFFFFFFF)
-        if k % 64:
-            enabled[:, n_cols - 1] = np.uint64((1 << (k % 64)) - 1)
-        for ts, ps in self.ones:
-            enabled[ts, :n_cols] &= planes[ps]
-        for ts, ps in self.zeros:
-            enabled[ts, :n_cols] &= ~planes[ps]
+        if width != n_cols:
+            padded = np.zeros((planes.shape[0], width), dtype=np.uint64)
+            padded[:, :n_cols] = planes
+            planes = padded
+        first_t, first_p = self.ones[0] if self.ones else (np.zeros(0, dtype=np.int64),) * 2
+        if first_t.shape[0] == self.n_t:  # every transition has an input: start from its first plane
+            enabled = planes[first_p]
+        else:  # transitions without inputs start from the block's markings
+            enabled = np.zeros((self.n_t, width), dtype=np.uint64)
+            enabled[:, :n_cols] = np.uint64(0xFFFFFFFFFFFFFFFF)
+            if k % 64:
+                enabled[:, n_cols - 1] = np.uint64((1 << (k % 64)) - 1)
+            enabled[first_t] = planes[first_p]
+        for ts, ps in self.ones[1:]:
+            enabled[ts] &= planes[ps]
+        for ts, ps in self.zeros:  # padding stays clear: a transition with an input has it there
+            enabled[ts] &= ~planes[ps]
         enabled[self.dead] = 0
-        t_of, local = set_bits(enabled.view(np.uint8), 64 * width)
+        t_of, local = set_bits(enabled)
         return local, t_of

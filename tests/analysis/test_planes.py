@@ -35,10 +35,13 @@ def test_bit_planes_transpose_every_bit(k, n_words):
 
 
 @pytest.mark.parametrize("density", [0.0, 0.01, 0.3, 1.0])
-def test_set_bits_lists_every_set_bit_row_major(density):
+@pytest.mark.parametrize("n_words", [2, 3])  # rows of a power of two words, and not
+def test_set_bits_lists_every_set_bit_row_major(density, n_words):
     rng = np.random.default_rng(3)
-    dense = rng.random((13, 128)) < density
-    rows, cols = set_bits(np.packbits(dense, axis=1, bitorder="little"), 128)
+    dense = rng.random((13, 64 * n_words)) < density
+    dense[3] = False  # an empty row
+    dense[5, :64] = rng.random(64) < 0.9  # a crowded word
+    rows, cols = set_bits(np.packbits(dense, axis=1, bitorder="little").view(np.uint64))
     want_rows, want_cols = np.nonzero(dense)
     assert np.array_equal(rows, want_rows) and np.array_equal(cols, want_cols)
 
