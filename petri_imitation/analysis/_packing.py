@@ -141,7 +141,7 @@ BATCH = 8
 #: Most steps of the walk that looks for LP points raising a place's lower bound (:meth:`_CertificateCover._walk`).
 WALK_STEPS = 200
 #: Limits of the P-semiflow computation in :func:`field_bounds` (past them: the semiflows found, then LPs).
-SEMIFLOW_LIMITS: dict[str, Any] = {"max_semiflows": 5_000, "max_seconds": 0.2, "max_bytes": 64 << 20}
+SEMIFLOW_LIMITS: dict[str, Any] = {"max_semiflows": 2_000, "max_seconds": 0.2, "max_bytes": 16 << 20}
 
 
 class _CertificateCover:

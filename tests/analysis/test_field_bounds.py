@@ -138,6 +138,39 @@ def test_no_scipy_import_when_no_lp_is_needed() -> None:
     assert done.stdout.split() == ["True", "False"]
 
 
+def test_batched_lps_and_an_unbounded_block_among_them(monkeypatch: pytest.MonkeyPatch) -> None:
+    # leaking rings of three places: no semiflow, no two-place sub-invariant, one LP a ring;
+    # "u" (fed by a source) has no bound and makes the batch it is in fall back to single LPs
+    places: list[tuple[str, int]] = []
+    transitions: list[str] = []
+    arcs: list[tuple[str, str]] = []
+    for r in range(4):
+        if r == 2:
+            places.append(("u", 0))
+            transitions.append("src")
+            arcs.append(("src", "u"))
+        names = [f"r{r}p{i}" for i in range(3)]
+        places += [(p, int(i == 0)) for i, p in enumerate(names)]
+        for i, p in enumerate(names):
+            transitions.append(f"r{r}t{i}")
+            arcs += [(p, f"r{r}t{i}"), (f"r{r}t{i}", names[(i + 1) % 3])]
+        transitions.append(f"r{r}leak")
+        arcs.append((names[0], f"r{r}leak"))
+    net = build_net(places, transitions, arcs)
+    blocks: list[int] = []
+    real = scipy.optimize.linprog
+
+    def recording(c: np.ndarray, **kwargs: object) -> object:
+        blocks.append(len(c) // net.n_transitions)
+        return real(c, **kwargs)
+
+    monkeypatch.setattr(scipy.optimize, "linprog", recording)
+    bounds = field_bounds(net, _start(net))
+    assert bounds == [1] * 6 + [None] + [1] * 6
+    assert max(blocks) > 1  # a batch was solved as one LP
+    assert _widths(bounds) == _widths(tight_bounds(net, _start(net)))
+
+
 def test_unbounded_place_is_none_and_the_others_are_bounded() -> None:
     net = build_net([("idle", 1), ("busy", 0), ("out", 0)], ["start", "finish"],
                     [("idle", "start"), ("start", "busy"), ("busy", "finish"), ("finish", "idle"),
