@@ -4,9 +4,9 @@ The test suite leaves them out for time; this script explores each completely an
 compares every figure of ``expected.json`` (states, edges, bounds, deadlock, liveness,
 safeness, quasi-liveness, stable marking). Each net runs in its own process, twice: the
 full graph with the properties, and a markings-only exploration, so that each peak
-memory figure (``ru_maxrss`` of that process) is the net's own. Time per marking is
-given against Kanban-PT-00005's in the same run (the machine may be shared: compare
-ratios, not seconds).
+memory figure (``ru_maxrss`` of that process) is the net's own. Time per marking (wall
+and CPU time of the exploration) is given against Kanban-PT-00005's in the same run (the
+machine may be shared: compare ratios, not seconds).
 
     python analysis/check_mcc_large.py [MODEL ...] [--repeat 3]
 """
@@ -36,11 +36,11 @@ def one(model: str, markings_only: bool) -> dict:
     from petri_imitation.pnml import load
 
     net = load(MCC / model / "model.pnml")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     g = reachability_graph(net, max_states=None, store_edges=not markings_only)
     t1 = time.perf_counter()
     out: dict = {"model": model, "places": net.n_places, "transitions": net.n_transitions,
-                 "states": g.n_states, "edges": g.n_edges, "graph_s": t1 - t0}
+                 "states": g.n_states, "edges": g.n_edges, "graph_s": t1 - t0, "graph_cpu_s": time.process_time() - c0}
     if not markings_only:
         b = place_bounds(g)
         out.update({"max_tokens_in_place": b.max_tokens_in_place, "max_tokens_in_marking": b.max_tokens_in_marking,
@@ -70,9 +70,10 @@ def main(models: list[str], repeat: int) -> int:
             light[m].append(_run(m, True))
     failures = 0
     kanban_us = [r["graph_s"] / r["states"] * 1e6 for r in runs["Kanban-PT-00005"]]
-    print("| net (places, transitions) | markings | edges | graph s | us/marking | x Kanban | peak MB "
-          "(graph) | budget MB | peak MB (markings only) | budget MB | oracle |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+    kanban_cpu = [r["graph_cpu_s"] / r["states"] * 1e6 for r in runs["Kanban-PT-00005"]]
+    print("| net (places, transitions) | markings | edges | graph s | us/marking | x Kanban | CPU us/marking "
+          "| x Kanban (CPU) | peak MB (graph) | budget MB | peak MB (markings only) | budget MB | oracle |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
     for m in models:
         expected = json.loads((MCC / m / "expected.json").read_text())
         r = runs[m][0]
@@ -81,13 +82,17 @@ def main(models: list[str], repeat: int) -> int:
         failures += bool(bad)
         us = [x["graph_s"] / x["states"] * 1e6 for x in runs[m]]
         ratio = statistics.median(u / k for u, k in zip(us, kanban_us, strict=True))
+        cpu = [x["graph_cpu_s"] / x["states"] * 1e6 for x in runs[m]]
+        cpu_ratio = statistics.median(u / k for u, k in zip(cpu, kanban_cpu, strict=True))
         n = r["states"]
         print(f"| {m} ({r['places']}, {r['transitions']}) | {n:,} | {r['edges']:,} | "
               f"{statistics.median(x['graph_s'] for x in runs[m]):.2f} | {statistics.median(us):.2f} | "
-              f"{ratio:.2f} | {statistics.median(x['peak_mb'] for x in runs[m]):.0f} | {150 + 150 * n / 1e6:.0f} | "
+              f"{ratio:.2f} | {statistics.median(cpu):.2f} | {cpu_ratio:.2f} | "
+              f"{statistics.median(x['peak_mb'] for x in runs[m]):.0f} | {150 + 150 * n / 1e6:.0f} | "
               f"{statistics.median(x['peak_mb'] for x in light[m]):.0f} | {150 + 40 * n / 1e6:.0f} | "
               f"{'OK' if not bad else 'MISMATCH ' + str(bad)} |")
-    print(f"(medians of {repeat} interleaved runs; 'x Kanban' is the median of the per-round ratios)")
+    print(f"(medians of {repeat} interleaved runs; 'x Kanban' is the median of the per-round ratios; "
+          "CPU is the process's CPU time, which a shared machine disturbs less than wall time)")
     return 1 if failures else 0
 
 
