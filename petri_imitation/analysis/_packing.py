@@ -185,18 +185,22 @@ class _CertificateCover:
             self._settle(p, force=not adds[p])
 
     def bounds(self) -> list[int | None]:
-        """Solve for unsettled places until none is left; the bounds, per place.
+        """Settle every place, cheapest certificates first; the bounds, per place.
 
-        Places go in index order; the LPs of a batch are solved as one block-diagonal LP
-        (one solver call: scipy's overhead per call is most of a small LP's cost), batches
-        doubling from one up to ``BATCH`` while every block has an optimum.
+        The P-semiflows, then a walk for each place bounded but not settled, then, in index
+        order, two-place sub-invariants and the LPs of the places still open. The LPs of a
+        batch are solved as one block-diagonal LP (one solver call: scipy's overhead per
+        call is most of a small LP's cost), batches doubling from one up to ``BATCH`` while
+        every block has an optimum.
         """
         n_p = len(self.settled)
         if not all(self.settled):
             self._cover_semiflows()
         for q in range(n_p):
             if not self.settled[q] and self.upper[q] is not None:
-                self._walk(q)
+                self._settle(q)  # an earlier walk may have raised its lower bound
+                if not self.settled[q]:
+                    self._walk(q)
         size, nxt = 1, 0
         while nxt < n_p:
             batch: list[int] = []
@@ -229,14 +233,14 @@ class _CertificateCover:
         A greedy integer walk from ``m0``: each step adds one transition's effect ``C[t]``
         while ``m`` stays in ``0 <= m <= K`` (enabling is not needed: every point is
         ``m0 + C^T x`` with ``x >= 0``, so it satisfies the LP's constraints), never taking
-        tokens from ``q``, preferring transitions that add to it (seeded choice: the same
-        walk every run). Every point raises every place's lower bound.
+        tokens from ``q``, preferring transitions that add to it (choice seeded by ``q``:
+        the same walk every run), at most ``WALK_STEPS`` steps. Every point raises every
+        place's lower bound.
         """
         u = self.upper[q]
-        assert u is not None
+        if u is None or self._inc_max >= 2**40 or max(self.start, default=0) >= 2**40:
+            return  # nothing to reach, or counts past int64 along the way: left to the LP
         need = 1 << (field_width(u) - 1)  # the least count of that width
-        if self._inc_max >= 2**40 or max(self.start, default=0) >= 2**40:
-            return  # counts past int64 along the way: leave it to the LP
         inc = self._moving
         keep = inc[:, q] >= 0
         m = np.array(self.start, dtype=np.int64)
