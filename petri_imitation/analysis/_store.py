@@ -2,8 +2,9 @@
 
 :class:`_KeyLog` holds the key of every state, in id order, in fixed-size chunks;
 :class:`_Store` answers "which state has this key" through (hash, id) pairs kept in sorted
-runs (a log-structured merge), 8 bytes a state (12 when the codec's hash is the key
-itself), checking each hash hit on the key itself unless the codec's hash is the key.
+runs (a log-structured merge): 8 bytes a state, a 32-bit part of the hash whose hits are
+checked on the keys in bulk, or 12 bytes when the codec's hash is the key itself (then
+a hit is a match).
 """
 
 from __future__ import annotations
@@ -96,8 +97,8 @@ class _Runs:
 class _Hits:
     """Candidate states of a lookup's queries, to be checked on their keys.
 
-    ``single`` holds (query, state id) pairs; ``ranges`` holds, per run, the queries whose
-    stored hash equals a whole range ``[left, right)`` of the run (several states).
+    ``single_q``/``single_id`` hold (query, state id) pairs; ``ranges`` holds, per run, the
+    queries whose stored hash equals a whole range ``[left, right)`` of the run (several states).
     """
 
     def __init__(self) -> None:
