@@ -29,7 +29,7 @@ from ._packing import MAX_PAIR_WORD_BITS, MAX_WORD_BITS, Codec, PairCodec, RowCo
 CHECK_BLOCK = 1 << 17
 
 #: Most candidate-index bits packed into the low bits of the hashes to sort them as values
-#: (past ~2**20 candidates, two hashes sharing their high bits become likely: argsort then).
+#: (past ~2**21 candidates, two hashes sharing their high bits become likely: argsort then).
 MAX_INDEX_BITS = 20
 
 
@@ -130,8 +130,9 @@ def _packed_hash_groups(hashes: np.ndarray) -> Groups | None:
     values (numpy's vectorised sort, about 3x faster than an argsort): the low bits give
     the order, groups come in increasing hash and ``first`` is each group's first
     candidate. Two different hashes equal in their high bits share a group, which then
-    holds two keys (rare: about 4e-3 per level of a million distinct candidates); the
-    caller's check on the keys finds it. None past ``2**MAX_INDEX_BITS`` candidates.
+    holds two keys (rare: ``d**2 / 2**(65 - b)`` for ``d`` distinct hashes and ``b`` index
+    bits, 3e-3 for a level of 2**20 candidates of which 350,000 distinct); the caller's
+    check on the keys finds it. None past ``2**MAX_INDEX_BITS`` candidates.
     """
     n = hashes.shape[0]
     bits = max(1, (n - 1).bit_length())
