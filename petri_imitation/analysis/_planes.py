@@ -89,7 +89,7 @@ def set_bits(packed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return at // n_bytes, (at % n_bytes) * 8 + bit
 
 
-def _word_layout(codec: Codec) -> tuple[np.ndarray, np.ndarray] | None:
+def word_layout(codec: Codec) -> tuple[np.ndarray, np.ndarray] | None:
     """(word column, bit) of each place's field in the words of :func:`words_of`, or None."""
     if isinstance(codec, WordsCodec):
         return codec.col.astype(np.int64), codec.shift.astype(np.int64)
@@ -102,7 +102,7 @@ def _word_layout(codec: Codec) -> tuple[np.ndarray, np.ndarray] | None:
 
 
 def words_of(codec: Codec, keys: np.ndarray) -> np.ndarray:
-    """The keys' fields as native int64 words, shape (k, n_words), laid out as :func:`_word_layout` says."""
+    """The keys' fields as native int64 words, shape (k, n_words), laid out as :func:`word_layout` says."""
     if isinstance(codec, WordsCodec):
         return codec.native_words(keys)
     if isinstance(codec, PackedCodec):
@@ -115,7 +115,7 @@ class PlanePlan:
     """The enabling test of every transition on bit planes, for a codec of one-bit fields."""
 
     def __init__(self, net: PetriNet, codec: Codec) -> None:
-        layout = _word_layout(codec)
+        layout = word_layout(codec)
         assert layout is not None and self.applies(codec)
         col, bit = layout
         plane_of = col * 64 + bit

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..petrinet.net import PetriNet
+from . import _bit_extremes
 from .reachability import DEFAULT_MAX_STATES, ReachabilityGraph, reachability_graph
 
 #: What the property functions take: a net (explored with the limits given) or its graph.
@@ -532,6 +533,12 @@ def _extremes(g: ReachabilityGraph) -> _Extremes:
     """One pass over the markings, block by block (the dense matrix is never built)."""
     cache = _cache(g)
     if "extremes" in cache:
+        return cache["extremes"]
+    packed = g.packed_keys()
+    if packed is not None and _bit_extremes.applies(packed[0]) and g.n_states:  # safe: read off the words
+        bits = _bit_extremes.bit_extremes(*packed)
+        cache["extremes"] = _Extremes(bits.low, bits.high, bits.low_state, bits.high_state, bits.top_total,
+                                      bits.top_total_state)
         return cache["extremes"]
     n_p = g.net.n_places
     low = np.full(n_p, np.iinfo(np.int64).max, dtype=np.int64)

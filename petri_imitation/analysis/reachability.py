@@ -133,6 +133,12 @@ class ReachabilityGraph:
         held = 0 if self._keys is None else int(self._keys.nbytes)
         return held + (0 if self._rows is None else int(self._rows.nbytes))
 
+    def packed_keys(self) -> tuple[Any, np.ndarray] | None:
+        """(codec, keys) of the packed markings in state order, or None when held only as rows."""
+        if self._keys is None or self._codec is None:
+            return None
+        return self._codec, self._keys
+
     def _row_dtype(self) -> np.dtype:
         if self._rows is not None:
             return self._rows.dtype

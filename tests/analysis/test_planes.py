@@ -133,3 +133,44 @@ def test_plane_plan_applies_to_one_bit_word_codecs_only():
     assert PlanePlan.applies(make_codec(net, start, [1] * net.n_places))
     assert not PlanePlan.applies(make_codec(net, start, [2] * net.n_places))  # two bits a place
     assert not PlanePlan.applies(make_codec(net, start, [None] * net.n_places))  # unknown bounds
+
+
+@pytest.mark.parametrize("n_places", [5, 70, 130])  # one int64, a complex pair, 62-bit words
+def test_bit_extremes_match_the_decoded_rows(n_places):
+    from petri_imitation.analysis._bit_extremes import applies, bit_extremes
+    from petri_imitation.analysis._packing import codec_for
+
+    rng = np.random.default_rng(n_places)
+    codec = codec_for(np.zeros((1, n_places), dtype=np.int64), [1] * n_places, [True] * n_places)
+    assert applies(codec)
+    rows = (rng.random((3000, n_places)) < 0.3).astype(np.int64)
+    rows[:, 0] = 0        # never marked
+    rows[:, 1] = 1        # always marked
+    rows[2500:, 2] = 1    # first marked late (another block than the first when blocks are small)
+    rows[:2500, 2] = 0
+    keys = codec.encode(rows)
+    import petri_imitation.analysis._bit_extremes as bx
+
+    old = bx.BLOCK
+    bx.BLOCK = 1024  # several blocks
+    try:
+        got = bit_extremes(codec, keys)
+    finally:
+        bx.BLOCK = old
+    assert np.array_equal(got.low, rows.min(axis=0)) and np.array_equal(got.high, rows.max(axis=0))
+    assert np.array_equal(got.low_state, rows.argmin(axis=0)) and np.array_equal(got.high_state, rows.argmax(axis=0))
+    totals = rows.sum(axis=1)
+    assert (got.top_total, got.top_total_state) == (int(totals.max()), int(totals.argmax()))
+
+
+def test_place_bounds_of_a_packed_safe_graph_match_the_rows():
+    from petri_imitation.analysis.properties import place_bounds
+
+    net = mutex_ring(25)
+    with engine_path("scalar"):
+        want = place_bounds(reachability_graph(net, max_states=4000))
+    with engine_path("vector"), bounds_at_handover():
+        g = reachability_graph(net, max_states=4000)
+    assert g.packed_keys() is not None
+    assert place_bounds(g) == want
+    assert g.markings_packed  # read off the words: the rows were never decoded
