@@ -116,8 +116,8 @@ DEFAULT_MAX_BYTES = 512 * 2**20
 #: supports (float32), the step's new rows. Measured: 17 on a 2,000-place chain, 19 on an exploding net.
 _BYTES_PER_CELL = 32
 _BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
-#: Multiply-adds of one batch of the adjacency test (a few milliseconds): the deadline is checked between batches.
-_PAIR_WORK = 10_000_000
+#: uint64 words of one batch of the adjacency test's key look-ups (a few ms): the deadline is checked between batches.
+_PAIR_WORK = 1_000_000
 #: Cells of one batch of new rows: the deadline is checked between batches.
 _COMBINE_CELLS = 2_000_000
 
@@ -159,7 +159,8 @@ class _Tableau:
     not yet eliminated (an eliminated column is zero in every live row). A step removes the
     rows it combined and adds the combinations in place, so it costs the rows it touches, not
     the whole tableau; the per-column sign counts (``npos``, ``nneg``) and the supports of ``Y``
-    (``supp``, float32 0/1, for the adjacency test) are kept up to date alongside.
+    (``supp``, bit-packed: shape (m, W) uint64, variable ``i`` is bit ``i % 64`` of word ``i // 64``,
+    for the adjacency test) are kept up to date alongside.
     """
 
     def __init__(self, full: np.ndarray, n: int) -> None:
@@ -169,7 +170,9 @@ class _Tableau:
         self.active = np.ones(full.shape[1] - n, dtype=bool)
         self.npos = (full[:, n:] > 0).sum(axis=0)
         self.nneg = (full[:, n:] < 0).sum(axis=0)
-        self.supp = (full[:, :n] != 0).astype(np.float32)
+        self.supp = _pack(full[:, :n])
+        #: Columns eliminated so far.
+        self.eliminated = 0
 
     @property
     def rows(self) -> np.ndarray:
@@ -212,7 +215,7 @@ class _Tableau:
 
     def _put(self, slots: np.ndarray, rows: np.ndarray) -> None:
         self.buf[slots] = rows
-        self.supp[slots] = rows[:, :self.n] != 0
+        self.supp[slots] = _pack(rows[:, :self.n])
 
     def _append(self, rows: np.ndarray) -> None:
         need = self.m + len(rows)
@@ -220,11 +223,11 @@ class _Tableau:
             capacity = max(need, self.buf.shape[0] * 3 // 2)
             buf = np.empty((capacity, self.buf.shape[1]), dtype=self.buf.dtype)
             buf[:self.m] = self.buf[:self.m]
-            supp = np.empty((capacity, self.n), dtype=np.float32)
+            supp = np.empty((capacity, self.supp.shape[1]), dtype=self.supp.dtype)
             supp[:self.m] = self.supp[:self.m]
             self.buf, self.supp = buf, supp
         self.buf[self.m:need] = rows
-        self.supp[self.m:need] = rows[:, :self.n] != 0
+        self.supp[self.m:need] = _pack(rows[:, :self.n])
         self.m = need
 
     def _drop(self, holes: np.ndarray) -> None:
@@ -309,7 +312,7 @@ def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
     room, reason = budget.room(tab.m - len(pos) - len(neg), rows.shape[1], rows.dtype)
     if budget.late():
         return "max_seconds"
-    pairs, stop = _adjacent_pairs(tab.supp[:tab.m], pos, neg, budget, room, reason)
+    pairs, stop = _adjacent_pairs(tab.supp[:tab.m], pos, neg, budget, room, reason, tab.eliminated)
     if stop is not None:
         return stop
     new = _combine(rows, col, pairs, budget, budget.max_cells(rows.dtype))
@@ -317,6 +320,7 @@ def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
         return "max_seconds"
     tab.replace(np.concatenate([pos, neg]), new)
     tab.active[j] = False
+    tab.eliminated += 1
     tab.settle()
     return None
 
@@ -355,49 +359,129 @@ def _distinct_columns(a: np.ndarray) -> np.ndarray:
 _Pairs = tuple[np.ndarray, np.ndarray]
 
 
-def _pair_blocks(pos: np.ndarray, neg: np.ndarray, block: int) -> Iterator[_Pairs]:
-    """Every (row of ``pos``, row of ``neg``) pair, in blocks of about ``block`` pairs (never all at once)."""
-    neg_chunk = min(len(neg), block)
-    pos_chunk = max(1, block // neg_chunk)
-    for plo in range(0, len(pos), pos_chunk):
-        p = pos[plo:plo + pos_chunk]
-        for nlo in range(0, len(neg), neg_chunk):
-            q = neg[nlo:nlo + neg_chunk]
-            yield np.repeat(p, len(q)), np.tile(q, len(p))
+def _pack(rows: np.ndarray) -> np.ndarray:
+    """Supports of ``rows`` (shape (k, n)) bit-packed: shape (k, ceil(n / 64)) uint64, variable i at bit i % 64."""
+    k, n = rows.shape
+    words = max(1, -(-n // 64))
+    bits = np.zeros((k, words * 64), dtype=bool)
+    bits[:, :n] = rows != 0
+    return np.packbits(bits, axis=1, bitorder="little").view("<u8").reshape(k, words)
+
+
+def _unpack(words: np.ndarray) -> np.ndarray:
+    """The 0/1 matrix of bit-packed supports: shape (k, 64 * W) bool."""
+    return np.unpackbits(np.ascontiguousarray(words).view(np.uint8), axis=1, bitorder="little").astype(bool)
+
+
+def _lowest_bit(words: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index of the lowest set bit of each row of ``words`` (shape (k, W); 0 for a zero row); the words without it."""
+    at = np.argmax(words != 0, axis=1)
+    rows = np.arange(len(words))
+    x = words[rows, at]
+    low = x & (~x + np.uint64(1))  # the lowest set bit alone: a power of two, exact in float64
+    index = at * 64 + np.log2(np.maximum(low, np.uint64(1)).astype(np.float64)).astype(np.int64)
+    rest = words.copy()
+    rest[rows, at] = x & ~low
+    return index, rest
+
+
+def _keys(rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two variables of each (non-empty) support in ``rest``: its two lowest (the same one twice for a single)."""
+    first, without = _lowest_bit(rest)
+    second, _ = _lowest_bit(without)
+    single = ~without.any(axis=1)
+    second[single] = first[single]
+    return first, second
+
+
+def _partners(
+    supp: np.ndarray, s: int, other: np.ndarray, other_t: np.ndarray, max_support: int, budget: _Budget,
+) -> np.ndarray | None:
+    """Positions in ``other`` of the rows ``o`` adjacent to row ``s``: no row but s, o has its support in theirs.
+
+    ``supp`` holds the bit-packed supports (m, W); ``other_t`` is ``other``'s supports transposed and
+    bit-packed: row v holds the rows of ``other`` that have variable v, shape (64 W, ceil(len(other) / 64)).
+    Pairs whose union has more than ``max_support`` variables are rejected at once (see
+    :func:`_adjacent_pairs`). A row r lies inside ``supp[s] | supp[o]`` exactly when
+    ``rest = supp[r] & ~supp[s]`` lies inside ``supp[o]``; a cheap necessary condition is that two
+    variables of ``rest`` (its keys) are in ``supp[o]``, looked up in ``other_t``; only the pairs
+    passing it get the full word test. None when the deadline passes.
+    """
+    rest = supp & ~supp[s]
+    nonempty = rest.any(axis=1)
+    if len(nonempty) - int(nonempty.sum()) > 1:  # some row r != s has its support inside s's: none qualifies
+        return np.zeros(0, dtype=np.int64)
+    union = np.bitwise_count(rest[other]).sum(axis=1) + int(np.bitwise_count(supp[s]).sum())
+    blocked = union > max_support
+    cand = np.flatnonzero(nonempty)
+    chunk = max(1, _PAIR_WORK // other_t.shape[1])
+    for lo in range(0, len(cand), chunk):
+        if budget.late():
+            return None
+        rows = cand[lo:lo + chunk]
+        first, second = _keys(rest[rows])
+        ri, wi = np.nonzero(other_t[first] & other_t[second])
+        if not len(ri):
+            continue
+        hits = _unpack((other_t[first[ri], wi] & other_t[second[ri], wi])[:, None])
+        hi, bit = np.nonzero(hits)
+        ri, oi = ri[hi], wi[hi] * 64 + bit
+        r = rows[ri]
+        inside = ~(rest[r] & ~supp[other[oi]]).any(axis=1) & (r != other[oi])
+        blocked[oi[inside]] = True
+    return np.flatnonzero(~blocked)
 
 
 def _adjacent_pairs(
     supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, budget: _Budget, room: int | None, reason: str,
+    eliminated: int | None = None,
 ) -> tuple[_Pairs, str | None]:
     """Pairs (row of ``pos``, row of ``neg``) whose combination has a minimal support.
 
-    ``supp`` is the support matrix (rows x variables, float32 0/1). A pair qualifies when no
-    other row's support lies inside the union of theirs. Returns the pairs (two index
-    arrays) and None, or a stop reason: ``"max_seconds"`` (checked before every batch of
-    pairs) or ``reason`` once more than ``room`` pairs qualify.
+    ``supp`` is the bit-packed support matrix (rows x words, uint64). A pair qualifies when no
+    other row's support lies inside the union of theirs. The rows of the smaller side are taken
+    one at a time against the whole other side (:func:`_partners`). Returns the pairs (two index
+    arrays) and None, or a stop reason: ``"max_seconds"`` (checked before every row and batch of
+    look-ups) or ``reason`` once more than ``room`` pairs qualify.
+
+    ``eliminated`` (columns eliminated before this one) gives a necessary condition tried first: a
+    qualifying union has at most ``eliminated + 2`` variables. Proof: the new row y is a
+    minimal-support solution of ``y^T A_J = 0`` for the J = ``eliminated + 1`` columns done after
+    this step, with support S the union (both rows are non-negative, combined with positive
+    factors). If ``rank(A_J[S]) < |S| - 1``, the left kernel of ``A_J[S]`` holds some z not
+    parallel to y with a positive entry; ``y - t z`` for ``t = min(y_i / z_i : z_i > 0)`` is then a
+    non-zero, non-negative solution with a smaller support, against minimality. So
+    ``|S| - 1 <= rank(A_J[S]) <= |J|``. (Such pairs also fail the subset test: this only saves its work.)
     """
     empty = np.zeros(0, dtype=np.int64)
     if not (len(pos) and len(neg)):
         return (empty, empty), None
     if room is not None and room < 1:
         return (empty, empty), reason
-    block = max(1, _PAIR_WORK // max(1, supp.size))
-    found_p: list[np.ndarray] = []
-    found_n: list[np.ndarray] = []
+    swap = len(pos) > len(neg)
+    fixed, other = (neg, pos) if swap else (pos, neg)
+    # Renumber the variables, rarest in ``other`` first: the keys (lowest bits) then pass for few rows of other.
+    dense = _unpack(supp)
+    order = np.argsort(dense[other].sum(axis=0), kind="stable")
+    supp = _pack(dense[:, order])
+    other_t = _pack(dense[other][:, order].T)
+    max_support = supp.shape[1] * 64 if eliminated is None else eliminated + 2
+    found_f: list[np.ndarray] = []
+    found_o: list[np.ndarray] = []
     count = 0
-    for bp, bn in _pair_blocks(pos, neg, block):
+    for s in fixed.tolist():
         if budget.late():
             return (empty, empty), "max_seconds"
-        outside_union = 1.0 - np.maximum(supp[bp], supp[bn])
-        # outside[r, q] = number of variables of row r's support outside pair q's union
-        outside = supp @ outside_union.T
-        ok = np.flatnonzero((outside < 0.5).sum(axis=0) == 2)
-        found_p.append(bp[ok])
-        found_n.append(bn[ok])
+        ok = _partners(supp, s, other, other_t, max_support, budget)
+        if ok is None:
+            return (empty, empty), "max_seconds"
+        found_f.append(np.full(len(ok), s, dtype=np.int64))
+        found_o.append(other[ok])
         count += len(ok)
         if room is not None and count > room:
             return (empty, empty), reason
-    return (np.concatenate(found_p), np.concatenate(found_n)), None
+    f, o = np.concatenate(found_f), np.concatenate(found_o)
+    return ((o, f) if swap else (f, o)), None
 
 
 def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget,
