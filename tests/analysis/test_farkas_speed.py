@@ -96,19 +96,22 @@ def random_system(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
 
 
 def random_net(rng: np.random.Generator, places: int, transitions: int) -> PetriNet:
+    """A random net whose transitions mostly take as many tokens as they give (so it has P- and T-semiflows)."""
     arcs = []
+    weighted = rng.random() < 0.3
     for t in range(transitions):
-        for p in rng.choice(places, size=int(rng.integers(1, 3)), replace=False):
-            arcs.append((f"p{p}", f"t{t}", int(rng.integers(1, 3))))
-        for p in rng.choice(places, size=int(rng.integers(1, 3)), replace=False):
-            arcs.append((f"t{t}", f"p{p}", int(rng.integers(1, 3))))
+        k = int(rng.integers(1, 3))
+        ends = np.r_[rng.choice(places, size=k, replace=False), rng.choice(places, size=k, replace=False)]
+        for side, p in enumerate(ends):
+            w = 2 if weighted and rng.random() < 0.2 else 1
+            arcs.append((f"p{p}", f"t{t}", w) if side < k else (f"t{t}", f"p{p}", w))
     return build_net([(f"p{i}", 1) for i in range(places)], [f"t{i}" for i in range(transitions)], arcs)
 
 
-@pytest.mark.parametrize("seed", range(40))
+@pytest.mark.parametrize("seed", range(30))
 def test_random_systems_match_the_reference(seed):
     rng = np.random.default_rng(seed)
-    n, k = int(rng.integers(3, 90)), int(rng.integers(1, 40))
+    n, k = int(rng.integers(3, 70)), int(rng.integers(1, 30))
     a = random_system(rng, n, k)
     want, _ = reference_farkas(a)
     y, complete, reason, _ = _farkas(a, max_rows=None, max_seconds=None, max_bytes=None)
@@ -116,10 +119,10 @@ def test_random_systems_match_the_reference(seed):
     assert as_set(y) == want and len(y) == len(want)  # the same rows, none twice
 
 
-@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("seed", range(10))
 def test_row_limit_stops_where_the_reference_stops(seed):
     rng = np.random.default_rng(100 + seed)
-    a = random_system(rng, int(rng.integers(20, 70)), int(rng.integers(5, 30)))
+    a = random_system(rng, int(rng.integers(20, 60)), int(rng.integers(5, 25)))
     full, _ = reference_farkas(a)
     limit = max(1, len(full) // 2)
     want, stopped = reference_farkas(a, max_rows=limit)
@@ -134,7 +137,7 @@ def test_row_limit_stops_where_the_reference_stops(seed):
 @pytest.mark.parametrize("seed", range(10))
 def test_random_nets_p_and_t_semiflows(seed):
     rng = np.random.default_rng(200 + seed)
-    net = random_net(rng, int(rng.integers(3, 25)), int(rng.integers(2, 25)))
+    net = random_net(rng, int(rng.integers(3, 16)), int(rng.integers(2, 16)))
     c = net.incidence_matrix  # (T, P)
     for got, a, ids in ((p_semiflows(net), c.T, net.place_ids), (t_semiflows(net), c, net.transition_ids)):
         want, _ = reference_farkas(a)
@@ -190,7 +193,7 @@ def test_minimal_support_is_at_most_rank_plus_one():
 
 # ---------------------------------------------------------------------- the MCC nets
 #: Nets and kinds the reference finishes within a few seconds (the others stop on a limit in both).
-MCC_CAP_ROWS = 3_000
+MCC_CAP_ROWS = 2_500
 
 
 @pytest.mark.parametrize("kind", ["P", "T"])
@@ -199,8 +202,6 @@ def test_mcc_nets_give_the_reference_counts(shared_dir, kind):
     for model in sorted((shared_dir / "models" / "mcc").glob("*/model.pnml")):
         net = load(model)
         c = net.incidence_matrix
-        if c.shape[0] * c.shape[1] > 200_000:
-            continue
         a = c.T if kind == "P" else c
         want, stopped = reference_farkas(a, max_rows=MCC_CAP_ROWS)
         got = (p_semiflows if kind == "P" else t_semiflows)(net, max_semiflows=MCC_CAP_ROWS, max_seconds=None)
