@@ -118,6 +118,8 @@ _BYTES_PER_CELL = 32
 _BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
 #: uint64 words of one batch of the adjacency test's key look-ups (a few ms): the deadline is checked between batches.
 _PAIR_WORK = 1_000_000
+#: Steps with at most this many (pos, neg) pairs test them all at once (rows x pairs x words).
+_FEW_PAIRS = 256
 #: Cells of one batch of new rows: the deadline is checked between batches.
 _COMBINE_CELLS = 2_000_000
 
@@ -432,6 +434,20 @@ def _partners(
     return np.flatnonzero(~blocked)
 
 
+def _few_adjacent_pairs(
+    supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, max_support: int, room: int | None, reason: str,
+) -> tuple[_Pairs, str | None]:
+    """:func:`_adjacent_pairs` for a few pairs: every row against every pair's union at once (rows x pairs x words)."""
+    p, q = np.repeat(pos, len(neg)), np.tile(neg, len(pos))
+    union = supp[p] | supp[q]
+    inside = ~(supp[:, None, :] & ~union[None, :, :]).any(axis=2)  # (rows, pairs): p and q are always inside
+    ok = (inside.sum(axis=0) == 2) & (np.bitwise_count(union).sum(axis=1) <= max_support)
+    if room is not None and int(ok.sum()) > room:
+        empty = np.zeros(0, dtype=np.int64)
+        return (empty, empty), reason
+    return (p[ok], q[ok]), None
+
+
 def _adjacent_pairs(
     supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, budget: _Budget, room: int | None, reason: str,
     eliminated: int | None = None,
@@ -458,6 +474,9 @@ def _adjacent_pairs(
         return (empty, empty), None
     if room is not None and room < 1:
         return (empty, empty), reason
+    max_support = supp.shape[1] * 64 if eliminated is None else eliminated + 2
+    if len(pos) * len(neg) <= _FEW_PAIRS:
+        return _few_adjacent_pairs(supp, pos, neg, max_support, room, reason)
     swap = len(pos) > len(neg)
     fixed, other = (neg, pos) if swap else (pos, neg)
     # Renumber the variables, rarest in ``other`` first: the keys (lowest bits) then pass for few rows of other.
@@ -465,7 +484,6 @@ def _adjacent_pairs(
     order = np.argsort(dense[other].sum(axis=0), kind="stable")
     supp = _pack(dense[:, order])
     other_t = _pack(dense[other][:, order].T)
-    max_support = supp.shape[1] * 64 if eliminated is None else eliminated + 2
     found_f: list[np.ndarray] = []
     found_o: list[np.ndarray] = []
     count = 0

@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_limits
 
 from petri_imitation import PetriNet
 from petri_imitation.analysis import invariants, p_semiflows, t_semiflows
@@ -84,6 +85,14 @@ def as_set(y: np.ndarray) -> set[tuple[int, ...]]:
 
 
 # ---------------------------------------------------------------------- random systems
+@pytest.fixture(params=["few-pairs path", "look-up path"])
+def adjacency_path(request, monkeypatch):
+    """The test runs twice: with the all-at-once test for small steps, and with the key look-ups everywhere."""
+    if request.param == "look-up path":
+        monkeypatch.setattr(invariants, "_FEW_PAIRS", 0)
+    return request.param
+
+
 def random_system(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
     """An (n, k) integer matrix whose columns have a few positive and a few negative entries (like a net's)."""
     a = np.zeros((n, k), dtype=np.int64)
@@ -109,6 +118,7 @@ def random_net(rng: np.random.Generator, places: int, transitions: int) -> Petri
 
 
 @pytest.mark.parametrize("seed", range(30))
+@pytest.mark.usefixtures("adjacency_path")
 def test_random_systems_match_the_reference(seed):
     rng = np.random.default_rng(seed)
     n, k = int(rng.integers(3, 70)), int(rng.integers(1, 30))
@@ -120,6 +130,7 @@ def test_random_systems_match_the_reference(seed):
 
 
 @pytest.mark.parametrize("seed", range(10))
+@pytest.mark.usefixtures("adjacency_path")
 def test_row_limit_stops_where_the_reference_stops(seed):
     rng = np.random.default_rng(100 + seed)
     a = random_system(rng, int(rng.integers(20, 60)), int(rng.integers(5, 25)))
@@ -135,6 +146,7 @@ def test_row_limit_stops_where_the_reference_stops(seed):
 
 
 @pytest.mark.parametrize("seed", range(10))
+@pytest.mark.usefixtures("adjacency_path")
 def test_random_nets_p_and_t_semiflows(seed):
     rng = np.random.default_rng(200 + seed)
     net = random_net(rng, int(rng.integers(3, 16)), int(rng.integers(2, 16)))
@@ -145,6 +157,7 @@ def test_random_nets_p_and_t_semiflows(seed):
         assert {tuple(s.vector.get(i, 0) for i in ids) for s in got} == want
 
 
+@pytest.mark.usefixtures("adjacency_path")
 def test_memory_and_time_limits_keep_their_meaning():
     rng = np.random.default_rng(7)
     a = random_system(rng, 80, 40)
@@ -177,6 +190,7 @@ def test_packed_supports_round_trip_and_keys():
         assert (f, s) == (nz[0], nz[1] if len(nz) > 1 else nz[0])
 
 
+@pytest.mark.usefixtures("adjacency_path")
 def test_minimal_support_is_at_most_rank_plus_one():
     """The necessary condition the docstring proves: |support| <= rank(processed columns) + 1."""
     rng = np.random.default_rng(11)
@@ -203,7 +217,8 @@ def test_mcc_nets_give_the_reference_counts(shared_dir, kind):
         net = load(model)
         c = net.incidence_matrix
         a = c.T if kind == "P" else c
-        want, stopped = reference_farkas(a, max_rows=MCC_CAP_ROWS)
+        with threadpool_limits(1):  # the reference's products; threads only slow them on a shared machine
+            want, stopped = reference_farkas(a, max_rows=MCC_CAP_ROWS)
         got = (p_semiflows if kind == "P" else t_semiflows)(net, max_semiflows=MCC_CAP_ROWS, max_seconds=None)
         assert got.complete == (not stopped), model.parent.name
         if stopped:
