@@ -113,13 +113,14 @@ _SMALL = 1 << 40  # int64 rows are combined as a*r + b*s; keep |entries| below t
 #: Default limit on the Farkas tableau's working memory, bytes (see :func:`p_semiflows`).
 DEFAULT_MAX_BYTES = 512 * 2**20
 #: Working bytes per tableau cell: the int64 tableau with room to grow (and its copy while it grows), the
-#: supports (float32), the step's new rows. Measured: 17 on a 2,000-place chain, 19 on an exploding net.
+#: supports, the step's new rows. Measured: 17 on a 2,000-place chain, 19 on an exploding net, with float32
+#: supports; the bit-packed ones take an eighth of a byte a variable, so the figure is kept as a safe bound.
 _BYTES_PER_CELL = 32
 _BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
 #: uint64 words of one batch of the adjacency test's key look-ups (a few ms): the deadline is checked between batches.
 _PAIR_WORK = 1_000_000
-#: Steps with at most this many (pos, neg) pairs test them all at once (rows x pairs x words).
-_FEW_PAIRS = 256
+#: Steps whose (rows x pairs x words) is at most this test all pairs at once (a few ms, a few MB).
+_FEW_PAIRS = 1_000_000
 #: Cells of one batch of new rows: the deadline is checked between batches.
 _COMBINE_CELLS = 2_000_000
 
@@ -475,7 +476,7 @@ def _adjacent_pairs(
     if room is not None and room < 1:
         return (empty, empty), reason
     max_support = supp.shape[1] * 64 if eliminated is None else eliminated + 2
-    if len(pos) * len(neg) <= _FEW_PAIRS:
+    if len(pos) * len(neg) * supp.size <= _FEW_PAIRS:
         return _few_adjacent_pairs(supp, pos, neg, max_support, room, reason)
     swap = len(pos) > len(neg)
     fixed, other = (neg, pos) if swap else (pos, neg)
