@@ -53,8 +53,7 @@ def reference_farkas(a: np.ndarray, max_rows: int | None = None) -> tuple[set[tu
     tab = np.concatenate([np.eye(n, dtype=np.int64), rem], axis=1).astype(object)
     active = list(range(rem.shape[1]))
     while active:
-        signs = np.sign(tab[:, n:].astype(np.int64))
-        npos, nneg = (signs > 0).sum(axis=0), (signs < 0).sum(axis=0)
+        npos, nneg = (tab[:, n:] > 0).sum(axis=0), (tab[:, n:] < 0).sum(axis=0)
         j = min(active, key=lambda c: (npos[c] * nneg[c] - npos[c] - nneg[c], c))
         col = tab[:, n + j]
         pos, neg = np.flatnonzero(col > 0), np.flatnonzero(col < 0)
@@ -172,6 +171,24 @@ def test_memory_and_time_limits_keep_their_meaning():
     assert reason == "max_seconds" and not complete
     assert time.perf_counter() - t0 < 2.0  # stops inside a step, not after it
     assert not (y @ wide).any() and (y >= 0).all()
+
+
+@pytest.mark.usefixtures("adjacency_path")
+def test_entries_past_int64_use_python_integers(monkeypatch):
+    rng = np.random.default_rng(21)
+    a = random_system(rng, 24, 10) * rng.integers(2**20, 2**22, size=(24, 1))  # products past 2**40
+    dtypes = []
+    combine = invariants._combine_batch
+
+    def recording(*args):
+        out = combine(*args)
+        dtypes.append(out.dtype.kind)
+        return out
+
+    monkeypatch.setattr(invariants, "_combine_batch", recording)
+    want, _ = reference_farkas(a)
+    y, complete, _, _ = _farkas(a, max_rows=None, max_seconds=None, max_bytes=None)
+    assert complete and "O" in dtypes and as_set(y) == want
 
 
 # ---------------------------------------------------------------------- the pieces
