@@ -421,18 +421,32 @@ def _partners(
     for lo in range(0, len(cand), chunk):
         if budget.late():
             return None
+        if blocked.all():
+            break
         rows = cand[lo:lo + chunk]
         first, second = _keys(rest[rows])
-        ri, wi = np.nonzero(other_t[first] & other_t[second])
-        if not len(ri):
-            continue
-        hits = _unpack((other_t[first[ri], wi] & other_t[second[ri], wi])[:, None])
-        hi, bit = np.nonzero(hits)
-        ri, oi = ri[hi], wi[hi] * 64 + bit
-        r = rows[ri]
-        inside = ~(rest[r] & ~supp[other[oi]]).any(axis=1) & (r != other[oi])
-        blocked[oi[inside]] = True
+        open_ = _pack(~blocked[None, :])[0]  # the rows of other still in question, bit-packed like other_t's rows
+        hit = other_t[first] & other_t[second] & open_
+        ri, wi = np.nonzero(hit)
+        hi, bit = np.nonzero(_unpack(hit[ri, wi][:, None]))
+        if not _block_inside(rest, supp, rows[ri[hi]], other, wi[hi] * 64 + bit, blocked, budget):
+            return None
     return np.flatnonzero(~blocked)
+
+
+def _block_inside(
+    rest: np.ndarray, supp: np.ndarray, r: np.ndarray, other: np.ndarray, oi: np.ndarray, blocked: np.ndarray,
+    budget: _Budget,
+) -> bool:
+    """Set ``blocked[oi]`` where ``rest[r]`` lies inside ``supp[other[oi]]`` (r != that row); False when late."""
+    step = max(1, _PAIR_WORK // max(1, rest.shape[1]))
+    for lo in range(0, len(r), step):
+        if lo and budget.late():
+            return False
+        rr, oo = r[lo:lo + step], oi[lo:lo + step]
+        inside = ~(rest[rr] & ~supp[other[oo]]).any(axis=1) & (rr != other[oo])
+        blocked[oo[inside]] = True
+    return True
 
 
 def _few_adjacent_pairs(
