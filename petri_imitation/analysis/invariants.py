@@ -121,6 +121,8 @@ _BYTES_PER_OBJECT_CELL = 80  # once entries outgrow int64 they are Python ints
 _PAIR_WORK = 1_000_000
 #: Steps whose (rows x pairs x words) is at most this test all pairs at once (a few ms, a few MB).
 _FEW_PAIRS = 1_000_000
+#: Variables of a row looked up before the full subset test (each one a gather of the other side's bitmaps).
+_KEYS = 2
 #: Cells of one batch of new rows: the deadline is checked between batches.
 _COMBINE_CELLS = 2_000_000
 
@@ -388,45 +390,51 @@ def _lowest_bit(words: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return index, rest
 
 
-def _keys(rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two variables of each (non-empty) support in ``rest``: its two lowest (the same one twice for a single)."""
-    first, without = _lowest_bit(rest)
-    second, _ = _lowest_bit(without)
-    single = ~without.any(axis=1)
-    second[single] = first[single]
-    return first, second
+def _keys(rest: np.ndarray, count: int = _KEYS) -> list[np.ndarray]:
+    """``count`` variables of each non-empty support in ``rest``: its lowest (the lowest again for missing ones)."""
+    first, rest = _lowest_bit(rest)
+    keys = [first]
+    for _ in range(count - 1):
+        spent = ~rest.any(axis=1)
+        key, rest = _lowest_bit(rest)
+        keys.append(np.where(spent, first, key))
+    return keys
 
 
 def _partners(
-    supp: np.ndarray, s: int, other: np.ndarray, other_t: np.ndarray, max_support: int, budget: _Budget,
+    supp: np.ndarray, s: int, other: np.ndarray, other_t: np.ndarray, by_size: np.ndarray, max_support: int,
+    budget: _Budget,
 ) -> np.ndarray | None:
     """Positions in ``other`` of the rows ``o`` adjacent to row ``s``: no row but s, o has its support in theirs.
 
     ``supp`` holds the bit-packed supports (m, W); ``other_t`` is ``other``'s supports transposed and
-    bit-packed: row v holds the rows of ``other`` that have variable v, shape (64 W, ceil(len(other) / 64)).
-    Pairs whose union has more than ``max_support`` variables are rejected at once (see
-    :func:`_adjacent_pairs`). A row r lies inside ``supp[s] | supp[o]`` exactly when
-    ``rest = supp[r] & ~supp[s]`` lies inside ``supp[o]``; a cheap necessary condition is that two
-    variables of ``rest`` (its keys) are in ``supp[o]``, looked up in ``other_t``; only the pairs
-    passing it get the full word test. None when the deadline passes.
+    bit-packed: row v holds the rows of ``other`` that have variable v, shape (64 W, ceil(len(other) / 64));
+    ``by_size`` is every row, smallest support first. Pairs whose union has more than ``max_support``
+    variables are rejected at once (see :func:`_adjacent_pairs`). A row r lies inside ``supp[s] | supp[o]``
+    exactly when ``rest = supp[r] & ~supp[s]`` lies inside ``supp[o]``; a cheap necessary condition is that
+    a few variables of ``rest`` (its keys, the rarest in ``other``) are in ``supp[o]``, looked up in
+    ``other_t``; only the pairs passing it get the full word test. None when the deadline passes.
     """
     rest = supp & ~supp[s]
     nonempty = rest.any(axis=1)
     if len(nonempty) - int(nonempty.sum()) > 1:  # some row r != s has its support inside s's: none qualifies
         return np.zeros(0, dtype=np.int64)
-    union = np.bitwise_count(rest[other]).sum(axis=1) + int(np.bitwise_count(supp[s]).sum())
-    blocked = union > max_support
-    cand = np.flatnonzero(nonempty)
-    chunk = max(1, _PAIR_WORK // other_t.shape[1])
-    for lo in range(0, len(cand), chunk):
+    size = np.bitwise_count(rest).sum(axis=1)  # variables of each row outside s's support
+    blocked = size[other] + int(np.bitwise_count(supp[s]).sum()) > max_support
+    # A row lies inside no union once it has more variables outside s than any o has; small ones first (the
+    # likeliest to lie inside, blocking o early), in chunks growing from 1,024 rows.
+    cand = by_size[(nonempty & (size <= size[other].max()))[by_size]]
+    lo, chunk, cap = 0, 1024, max(1, _PAIR_WORK // other_t.shape[1])
+    while lo < len(cand):
         if budget.late():
             return None
         if blocked.all():
             break
         rows = cand[lo:lo + chunk]
-        first, second = _keys(rest[rows])
-        open_ = _pack(~blocked[None, :])[0]  # the rows of other still in question, bit-packed like other_t's rows
-        hit = other_t[first] & other_t[second] & open_
+        lo, chunk = lo + chunk, min(2 * chunk, cap)
+        hit = _pack(~blocked[None, :])  # the rows of other still in question, bit-packed like other_t's rows
+        for key in _keys(rest[rows]):
+            hit = hit & other_t[key]
         ri, wi = np.nonzero(hit)
         hi, bit = np.nonzero(_unpack(hit[ri, wi][:, None]))
         if not _block_inside(rest, supp, rows[ri[hi]], other, wi[hi] * 64 + bit, blocked, budget):
@@ -444,6 +452,7 @@ def _block_inside(
         if lo and budget.late():
             return False
         rr, oo = r[lo:lo + step], oi[lo:lo + step]
+        rr, oo = rr[~blocked[oo]], oo[~blocked[oo]]
         inside = ~(rest[rr] & ~supp[other[oo]]).any(axis=1) & (rr != other[oo])
         blocked[oo[inside]] = True
     return True
@@ -499,13 +508,14 @@ def _adjacent_pairs(
     order = np.argsort(dense[other].sum(axis=0), kind="stable")
     supp = _pack(dense[:, order])
     other_t = _pack(dense[other][:, order].T)
+    by_size = np.argsort(dense.sum(axis=1), kind="stable")
     found_f: list[np.ndarray] = []
     found_o: list[np.ndarray] = []
     count = 0
     for s in fixed.tolist():
         if budget.late():
             return (empty, empty), "max_seconds"
-        ok = _partners(supp, s, other, other_t, max_support, budget)
+        ok = _partners(supp, s, other, other_t, by_size, max_support, budget)
         if ok is None:
             return (empty, empty), "max_seconds"
         found_f.append(np.full(len(ok), s, dtype=np.int64))

@@ -201,10 +201,10 @@ def test_packed_supports_round_trip_and_keys():
     words = _pack(rows)
     assert words.shape == (50, 3) and words.dtype == np.dtype("<u8")
     assert np.array_equal(_unpack(words)[:, :150], rows != 0) and not _unpack(words)[:, 150:].any()
-    first, second = _keys(words[1:])
-    for r, f, s in zip(rows[1:], first, second, strict=True):
-        nz = np.flatnonzero(r)
-        assert (f, s) == (nz[0], nz[1] if len(nz) > 1 else nz[0])
+    keys = np.stack(_keys(words[1:], 4), axis=1)
+    for r, got in zip(rows[1:], keys, strict=True):
+        nz = np.flatnonzero(r).tolist()
+        assert got.tolist() == (nz + [nz[0]] * 4)[:4]  # the four lowest, the lowest again for the missing
 
 
 @pytest.mark.usefixtures("adjacency_path")
