@@ -8,7 +8,9 @@ combinatorial adjacency test are combined (no other row has its support inside t
 union of the pair's supports). The rows kept are then exactly the minimal-support
 semiflows of the columns eliminated so far, each normalised by the gcd of its
 entries. No floating point is involved; entries are int64 while small and Python
-ints beyond.
+ints beyond. The adjacency test works on bit-packed supports (uint64 words): for each
+row of the smaller side, a few of every other row's variables outside it are looked
+up in bitmaps of the other side, and only the pairs passing get the full subset test.
 
 The LP-based checks (conservative, structurally bounded, place bounds) use
 ``scipy.optimize.linprog`` (HiGHS); each LP answer that claims a certificate is
