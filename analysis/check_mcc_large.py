@@ -8,7 +8,11 @@ memory figure (``ru_maxrss`` of that process) is the net's own. Time per marking
 and CPU time of the exploration) is given against Kanban-PT-00005's in the same run (the
 machine may be shared: compare ratios, not seconds).
 
-    python analysis/check_mcc_large.py [MODEL ...] [--repeat 3]
+    python analysis/check_mcc_large.py [MODEL ...] [--repeat 3] [--analyze]
+
+With ``--analyze`` it times the whole ``petri-imitation analyze NET --json`` command
+instead (exploration, structural analyses and properties: the issue's own measurement),
+each run in its own process, with that process's CPU time and maximum resident memory.
 """
 
 from __future__ import annotations
@@ -96,6 +100,62 @@ def main(models: list[str], repeat: int) -> int:
     return 1 if failures else 0
 
 
+def _analyze(model: str) -> dict:
+    """``petri-imitation analyze <model> --json`` in a child process: its report, wall s, CPU s, max RSS MB."""
+    code = "import sys; from petri_imitation.cli.main import main; sys.exit(main(sys.argv[1:]))"
+    cmd = [sys.executable, "-c", code, "analyze", str(MCC / model / "model.pnml"), "--json"]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
+    t0 = time.perf_counter()
+    child = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env, text=True)
+    out = child.stdout.read() if child.stdout else ""
+    _, status, usage = os.wait4(child.pid, 0)  # this child's own resource usage
+    wall = time.perf_counter() - t0
+    if status != 0:
+        raise RuntimeError(f"analyze {model} exited with status {status}")
+    report = json.loads(out)
+    return {"report": report, "wall_s": wall, "cpu_s": usage.ru_utime + usage.ru_stime,
+            "max_rss_mb": usage.ru_maxrss / 1024}
+
+
+def main_analyze(models: list[str], repeat: int) -> int:
+    """The issue's own measurement: the whole ``analyze --json`` command per net, against Kanban's."""
+    models = models or DEFAULT
+    if "Kanban-PT-00005" not in models:
+        models = ["Kanban-PT-00005", *models]
+    runs: dict[str, list[dict]] = {m: [] for m in models}
+    for _ in range(repeat):  # interleaved rounds
+        for m in models:
+            runs[m].append(_analyze(m))
+    per = {m: [(r["wall_s"] / r["report"]["states"] * 1e6, r["cpu_s"] / r["report"]["states"] * 1e6)
+               for r in rs] for m, rs in runs.items()}
+    print("| net | markings | analyze s | us/marking | x Kanban | CPU us/marking | x Kanban (CPU) | max RSS MB "
+          "| budget MB | stages (s, median) | oracle |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |")
+    failures = 0
+    for m in models:
+        expected = json.loads((MCC / m / "expected.json").read_text())
+        reports = [r["report"] for r in runs[m]]
+        bad = sorted({k for rep in reports for k in ("states", "edges", "deadlock_reachable", "live", "safe",
+                                                     "max_tokens_in_place", "max_tokens_in_marking", "quasi_live",
+                                                     "stable_marking")
+                      if k in expected and rep.get(k) != expected[k]})
+        failures += bool(bad)
+        n = reports[0]["states"]
+        wall = statistics.median(x[0] for x in per[m])
+        cpu = statistics.median(x[1] for x in per[m])
+        ratio = statistics.median(a[0] / k[0] for a, k in zip(per[m], per["Kanban-PT-00005"], strict=True))
+        cpu_ratio = statistics.median(a[1] / k[1] for a, k in zip(per[m], per["Kanban-PT-00005"], strict=True))
+        stages = {k: statistics.median(rep["stage_seconds"].get(k, 0.0) for rep in reports)
+                  for k in reports[0]["stage_seconds"]}
+        print(f"| {m} | {n:,} | {statistics.median(r['wall_s'] for r in runs[m]):.2f} | {wall:.2f} | {ratio:.2f} | "
+              f"{cpu:.2f} | {cpu_ratio:.2f} | {statistics.median(r['max_rss_mb'] for r in runs[m]):.0f} | "
+              f"{150 + 150 * n / 1e6:.0f} | {', '.join(f'{k} {v:.2f}' for k, v in stages.items())} | "
+              f"{'OK' if not bad else 'MISMATCH ' + ', '.join(bad)} |")
+    print(f"(medians of {repeat} interleaved runs of the whole command, each in its own process; 'x Kanban' is "
+          "the median of the per-round ratios)")
+    return 1 if failures else 0
+
+
 if __name__ == "__main__":
     import argparse
 
@@ -103,10 +163,12 @@ if __name__ == "__main__":
     parser.add_argument("models", nargs="*", metavar="MODEL",
                         help=f"MCC model folders under ../shared/models/mcc (default: {', '.join(DEFAULT)})")
     parser.add_argument("--repeat", type=int, default=3, help="rounds, each model once per round (default 3)")
+    parser.add_argument("--analyze", action="store_true",
+                        help="time the whole `petri-imitation analyze --json` command (the issue's measurement)")
     parser.add_argument("--one", metavar="MODEL", help=argparse.SUPPRESS)
     parser.add_argument("--markings-only", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
         print(json.dumps(one(args.one, args.markings_only)))
         sys.exit(0)
-    sys.exit(main(args.models, args.repeat))
+    sys.exit(main_analyze(args.models, args.repeat) if args.analyze else main(args.models, args.repeat))
