@@ -31,6 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..petrinet.net import PetriNet
+from ._quiet import native_stdout_to_stderr
 
 #: Most bits a packed code may use (the sign bit stays clear).
 MAX_PACKED_BITS = 63
@@ -38,6 +39,7 @@ MAX_PACKED_BITS = 63
 _ROW_DTYPES = (np.int8, np.int16, np.int32, np.int64)
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def lp_place_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> list[int | None]:
     """Upper bound of every place over markings reachable from ``start``, from the state equation.
 
@@ -269,6 +271,7 @@ class _CertificateCover:
         if force or (u is not None and field_width(u) == field_width(self.lower[q])):
             self.settled[q] = True
 
+    @native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
     def _solve(self, batch: list[int]) -> None:
         """The LPs of ``batch``'s places, as one block-diagonal LP; each alone when one has no optimum."""
         from scipy.optimize import linprog

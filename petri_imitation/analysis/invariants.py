@@ -29,6 +29,7 @@ from typing import Any, overload
 import numpy as np
 
 from ..petrinet.net import MarkingLike, PetriNet
+from ._quiet import native_stdout_to_stderr
 from .errors import AnalysisError
 
 __all__ = [
@@ -733,6 +734,7 @@ class ConservativeResult:
         return self.conservative
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def is_conservative(net: PetriNet) -> ConservativeResult:
     """Whether a P-semiflow with every entry positive exists (the weighted token count is constant).
 
@@ -805,6 +807,7 @@ class StructuralBoundednessResult:
         return total // self.weights[place]
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> StructuralBoundednessResult:
     """Whether ``net`` is bounded from every initial marking (LP, exact verification).
 
@@ -842,6 +845,7 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
     return StructuralBoundednessResult(False, None, _increasing_vector(net, c, opts))
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def _increasing_vector(net: PetriNet, c: Any, opts: Any) -> dict[str, int] | None:
     """The Farkas alternative: an integer ``x >= 0`` with ``C^T x >= 0``, ``C^T x != 0`` (checked exactly).
 
@@ -870,6 +874,7 @@ def _increasing_vector(net: PetriNet, c: Any, opts: Any) -> dict[str, int] | Non
     return None if x is None else {net.transition_ids[t]: v for t, v in enumerate(x) if v}
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def place_bounds_lp(net: PetriNet, marking: MarkingLike | None = None) -> dict[str, int | None]:
     """Upper bounds on the tokens of each place over the reachable markings, from the state equation.
 

@@ -29,6 +29,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..petrinet.net import MarkingLike, PetriNet
+from ._quiet import native_stdout_to_stderr
 from .errors import AnalysisError
 from .goals import Goal, GoalLike, as_goal
 
@@ -157,6 +158,7 @@ class StateEquationModel:
         return (ok and all(start[i] <= k for i, k in ub) and all(start[i] >= k for i, k in lb)
                 and all(start[i] == k for i, k in self.eq))
 
+    @native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
     def _branch_optimum(
         self, m0: np.ndarray, ub: _Atoms, lb: _Atoms, integer: bool, time_limit: float | None,
     ) -> tuple[str, float | None, np.ndarray | None]:
@@ -251,6 +253,7 @@ def _scaled(fr: list) -> list[int]:
     return [int(f * lcm) for f in fr]
 
 
+@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def farkas_certificate(
     a_ub: np.ndarray, b_ub: np.ndarray, a_eq: np.ndarray | None = None, b_eq: np.ndarray | None = None,
 ) -> list[int] | None:

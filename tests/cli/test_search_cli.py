@@ -83,3 +83,45 @@ def test_search_limit_reports_unknown(tmp_path, capsys):
     dump(net, path)
     data = _json(capsys, ["search", str(path), "--goal", "p2=500", "--max-states", "20", "--json"])
     assert data["reachable"] is None and data["stop_reason"] == "max_states" and data["complete"] is False
+
+
+def _solver_noisy_net() -> PetriNet:
+    """The issue's MILP-failure net: HiGHS prints a line to C-level stdout while solving it."""
+    net = PetriNet("milp")
+    net.add_place("p0", tokens=1)
+    net.add_place("p1", tokens=2)
+    for t in ("t0", "t1", "t3", "t4"):
+        net.add_transition(t)
+    net.add_arc("p0", "t0")
+    net.add_arc("t0", "p0")
+    net.add_arc("p0", "t1", weight=2)
+    net.add_arc("p1", "t1", weight=3)
+    net.add_arc("t1", "p1", weight=3)
+    net.add_arc("p1", "t3", weight=2)
+    net.add_arc("t3", "p0")
+    net.add_arc("p0", "t4")
+    net.add_arc("p1", "t4", weight=2)
+    net.add_arc("t4", "p0", weight=3)
+    return net
+
+
+def test_search_json_stays_json_when_the_solver_prints(tmp_path, capfd):
+    """Whatever the LP/MILP solver writes to file descriptor 1 goes to stderr, not into the JSON."""
+    path = tmp_path / "milp.pnml"
+    dump(_solver_noisy_net(), path)
+    assert main(["search", str(path), "--goal", "p0=0, p1>=2", "--json"]) == 0
+    out = capfd.readouterr().out
+    data = json.loads(out)
+    assert data["reachable"] is False
+
+
+def test_native_stdout_goes_to_stderr_inside_the_guard(capfd):
+    import os
+
+    from petri_imitation.analysis._quiet import native_stdout_to_stderr
+
+    with native_stdout_to_stderr():
+        os.write(1, b"from C\n")
+    os.write(1, b"after\n")
+    got = capfd.readouterr()
+    assert got.out == "after\n" and "from C" in got.err
