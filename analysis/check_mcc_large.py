@@ -55,17 +55,30 @@ def one(model: str, markings_only: bool) -> dict:
     return out
 
 
+def _child_env() -> dict[str, str]:
+    """The environment of a child run: this checkout first on the import path."""
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
+
+
+def _with_kanban(models: list[str]) -> list[str]:
+    """The models to run (the default list when none), Kanban-PT-00005 first unless given."""
+    models = models or DEFAULT
+    return models if "Kanban-PT-00005" in models else ["Kanban-PT-00005", *models]
+
+
+def _ratio_median(values: list[float], kanban: list[float]) -> float:
+    """Median over the rounds of each round's value over Kanban's."""
+    return statistics.median(v / k for v, k in zip(values, kanban, strict=True))
+
+
 def _run(model: str, markings_only: bool) -> dict:
     cmd = [sys.executable, __file__, "--one", model] + (["--markings-only"] if markings_only else [])
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
-    done = subprocess.run(cmd, capture_output=True, text=True, check=True, env=env)
+    done = subprocess.run(cmd, capture_output=True, text=True, check=True, env=_child_env())
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main(models: list[str], repeat: int) -> int:
-    models = models or DEFAULT
-    if "Kanban-PT-00005" not in models:
-        models = ["Kanban-PT-00005", *models]
+    models = _with_kanban(models)
     runs: dict[str, list[dict]] = {m: [] for m in models}
     light: dict[str, list[dict]] = {m: [] for m in models}
     for _ in range(repeat):  # interleaved, so that each round sees the same machine load
@@ -85,9 +98,9 @@ def main(models: list[str], repeat: int) -> int:
                for i, x in enumerate(runs[m]) for k in KEYS if x[k] != expected[k]}
         failures += bool(bad)
         us = [x["graph_s"] / x["states"] * 1e6 for x in runs[m]]
-        ratio = statistics.median(u / k for u, k in zip(us, kanban_us, strict=True))
+        ratio = _ratio_median(us, kanban_us)
         cpu = [x["graph_cpu_s"] / x["states"] * 1e6 for x in runs[m]]
-        cpu_ratio = statistics.median(u / k for u, k in zip(cpu, kanban_cpu, strict=True))
+        cpu_ratio = _ratio_median(cpu, kanban_cpu)
         n = r["states"]
         print(f"| {m} ({r['places']}, {r['transitions']}) | {n:,} | {r['edges']:,} | "
               f"{statistics.median(x['graph_s'] for x in runs[m]):.2f} | {statistics.median(us):.2f} | "
@@ -104,9 +117,8 @@ def _analyze(model: str) -> dict:
     """``petri-imitation analyze <model> --json`` in a child process: its report, wall s, CPU s, max RSS MB."""
     code = "import sys; from petri_imitation.cli.main import main; sys.exit(main(sys.argv[1:]))"
     cmd = [sys.executable, "-c", code, "analyze", str(MCC / model / "model.pnml"), "--json"]
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))}
     t0 = time.perf_counter()
-    child = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env, text=True)
+    child = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=_child_env(), text=True)
     out = child.stdout.read() if child.stdout else ""
     _, status, usage = os.wait4(child.pid, 0)  # this child's own resource usage
     wall = time.perf_counter() - t0
@@ -119,15 +131,13 @@ def _analyze(model: str) -> dict:
 
 def main_analyze(models: list[str], repeat: int) -> int:
     """The issue's own measurement: the whole ``analyze --json`` command per net, against Kanban's."""
-    models = models or DEFAULT
-    if "Kanban-PT-00005" not in models:
-        models = ["Kanban-PT-00005", *models]
+    models = _with_kanban(models)
     runs: dict[str, list[dict]] = {m: [] for m in models}
     for _ in range(repeat):  # interleaved rounds
         for m in models:
             runs[m].append(_analyze(m))
-    per = {m: [(r["wall_s"] / r["report"]["states"] * 1e6, r["cpu_s"] / r["report"]["states"] * 1e6)
-               for r in rs] for m, rs in runs.items()}
+    wall_us = {m: [r["wall_s"] / r["report"]["states"] * 1e6 for r in rs] for m, rs in runs.items()}
+    cpu_us = {m: [r["cpu_s"] / r["report"]["states"] * 1e6 for r in rs] for m, rs in runs.items()}
     print("| net | markings | analyze s | us/marking | x Kanban | CPU us/marking | x Kanban (CPU) | max RSS MB "
           "| budget MB | stages (s, median) | oracle |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |")
@@ -135,16 +145,13 @@ def main_analyze(models: list[str], repeat: int) -> int:
     for m in models:
         expected = json.loads((MCC / m / "expected.json").read_text())
         reports = [r["report"] for r in runs[m]]
-        bad = sorted({k for rep in reports for k in ("states", "edges", "deadlock_reachable", "live", "safe",
-                                                     "max_tokens_in_place", "max_tokens_in_marking", "quasi_live",
-                                                     "stable_marking")
-                      if k in expected and rep.get(k) != expected[k]})
+        bad = sorted({k for rep in reports for k in KEYS if rep.get(k) != expected[k]})
         failures += bool(bad)
         n = reports[0]["states"]
-        wall = statistics.median(x[0] for x in per[m])
-        cpu = statistics.median(x[1] for x in per[m])
-        ratio = statistics.median(a[0] / k[0] for a, k in zip(per[m], per["Kanban-PT-00005"], strict=True))
-        cpu_ratio = statistics.median(a[1] / k[1] for a, k in zip(per[m], per["Kanban-PT-00005"], strict=True))
+        wall = statistics.median(wall_us[m])
+        cpu = statistics.median(cpu_us[m])
+        ratio = _ratio_median(wall_us[m], wall_us["Kanban-PT-00005"])
+        cpu_ratio = _ratio_median(cpu_us[m], cpu_us["Kanban-PT-00005"])
         stages = {k: statistics.median(rep["stage_seconds"].get(k, 0.0) for rep in reports)
                   for k in reports[0]["stage_seconds"]}
         print(f"| {m} | {n:,} | {statistics.median(r['wall_s'] for r in runs[m]):.2f} | {wall:.2f} | {ratio:.2f} | "
