@@ -634,14 +634,23 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     if bounded is False:
         report.update(_unbounded_figures(net, max_states, deadline))
         clock.done("exploration", stopped=report.get("coverability_complete") is False)
-        counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
-                                           else min(semiflow_seconds, _remaining(deadline) or 0.0))
-        report.update(counts)
-        clock.done("semiflows", stopped=stopped)
-        report["unbounded_witness"] = pump
-        report.update(clock.figures())
-        report["seconds"] = round(time.perf_counter() - t0, 6)
-        return report
+        tail: dict = {"unbounded_witness": pump}
+    else:
+        report.update(_bounded_figures(net, max_states, deadline, bounds, bounded, clock))
+        tail = {"unbounded_places": []}
+    counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
+                                       else min(semiflow_seconds, _remaining(deadline) or 0.0))
+    report.update(counts)
+    clock.done("semiflows", stopped=stopped)
+    report.update(tail)
+    report.update(clock.figures())
+    report["seconds"] = round(time.perf_counter() - t0, 6)
+    return report
+
+
+def _bounded_figures(net: PetriNet, max_states: int | None, deadline: float | None, bounds: list[int | None],
+                     bounded: bool | None, clock: _StageClock) -> dict:
+    """The figures of :func:`analysis_report` read off the reachability graph of a net not shown unbounded."""
     g = reachability_graph(net, max_states=max_states, max_seconds=_remaining(deadline),
                            bounds=bounds)
     clock.done("exploration", stopped=g.stop_reason == "max_seconds")
@@ -653,7 +662,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     home = home_markings(g)
     st = stable_places(g)
     clock.done("graph analyses")
-    report.update({
+    return {
         "states": g.n_states if complete else None,
         "edges": g.n_edges if complete else None,
         "complete": complete,
@@ -676,15 +685,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
         "stable_marking": st.stable_marking,
         "stable_places": st.places if complete else None,
         "place_bounds": b.bounds if complete else None,
-    })
-    counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
-                                       else min(semiflow_seconds, _remaining(deadline) or 0.0))
-    report.update(counts)
-    clock.done("semiflows", stopped=stopped)
-    report["unbounded_places"] = []
-    report.update(clock.figures())
-    report["seconds"] = round(time.perf_counter() - t0, 6)
-    return report
+    }
 
 
 class _StageClock:
