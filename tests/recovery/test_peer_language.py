@@ -38,7 +38,7 @@ def _fires(pn, marking, seq):
 
 
 @pytest.mark.parametrize("break_t2", [False, True])
-def test_language_verdict_agrees_withto_pm4py(task, markings, break_t2):
+def test_language_verdict_agrees_with_pm4py(task, markings, break_t2):
     net, goal, spec = task
     error = {**spec.goal, "green": ObjectState("green", "C", "blue+red", aligned=False)}
     new = extend_with_correction(net, error, spec.goal, failed="t3", before=markings["m3"]).net
