@@ -9,6 +9,7 @@ import pytest
 from petri_imitation.cli.main import main
 from petri_imitation.petrinet import PetriNet, thesis_example_net
 from petri_imitation.pnml import dump
+from tests.nets import build_net
 
 
 @pytest.fixture
@@ -87,22 +88,9 @@ def test_search_limit_reports_unknown(tmp_path, capsys):
 
 def _solver_noisy_net() -> PetriNet:
     """The issue's MILP-failure net: HiGHS prints a line to C-level stdout while solving it."""
-    net = PetriNet("milp")
-    net.add_place("p0", tokens=1)
-    net.add_place("p1", tokens=2)
-    for t in ("t0", "t1", "t3", "t4"):
-        net.add_transition(t)
-    net.add_arc("p0", "t0")
-    net.add_arc("t0", "p0")
-    net.add_arc("p0", "t1", weight=2)
-    net.add_arc("p1", "t1", weight=3)
-    net.add_arc("t1", "p1", weight=3)
-    net.add_arc("p1", "t3", weight=2)
-    net.add_arc("t3", "p0")
-    net.add_arc("p0", "t4")
-    net.add_arc("p1", "t4", weight=2)
-    net.add_arc("t4", "p0", weight=3)
-    return net
+    return build_net([("p0", 1), ("p1", 2)], ["t0", "t1", "t3", "t4"],
+                     [("p0", "t0"), ("t0", "p0"), ("p0", "t1", 2), ("p1", "t1", 3), ("t1", "p1", 3), ("p1", "t3", 2),
+                      ("t3", "p0"), ("p0", "t4"), ("p1", "t4", 2), ("t4", "p0", 3)])
 
 
 def test_search_json_stays_json_when_the_solver_prints(tmp_path, capfd):
