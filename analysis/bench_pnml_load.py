@@ -22,7 +22,6 @@ import argparse
 import cProfile
 import functools
 import gc
-import json
 import platform
 import pstats
 import statistics
@@ -36,6 +35,7 @@ from typing import Any
 from lxml import etree
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from petri_imitation.files import write_json_atomic, write_text_atomic  # noqa: E402
 from petri_imitation.pnml import load  # noqa: E402
 
 HEAD = ('<?xml version="1.0" encoding="UTF-8"?>\n<pnml xmlns="http://www.pnml.org/version-2009/grammar/pnml">\n'
@@ -157,9 +157,8 @@ def main() -> None:
     print(text)
     print(f"\nmedian of {args.repeats}, wall-clock and CPU (process) seconds; {machine}")
     out = Path(__file__).parent / "out"
-    out.mkdir(exist_ok=True)
-    (out / "bench_pnml_load.md").write_text(text + f"\n\nmedian of {args.repeats}; {machine}\n", encoding="utf-8")
-    (out / "bench_pnml_load.json").write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    write_text_atomic(out / "bench_pnml_load.md", text + f"\n\nmedian of {args.repeats}; {machine}\n")
+    write_json_atomic(out / "bench_pnml_load.json", rows)
 
 
 if __name__ == "__main__":
