@@ -35,3 +35,16 @@ def test_a_small_source_is_read_whole_and_cheaply(tmp_path, kind):
 def test_a_stream_past_the_limit_is_refused():
     with pytest.raises(PNMLError, match="bytes"):
         read_source(io.BytesIO(b"x" * 5000), max_bytes=3000)
+
+
+def test_an_open_file_is_read_a_chunk_at_a_time(tmp_path):
+    """An open binary file's read(n) reserves n bytes up front (in-memory streams do not): it is asked a chunk."""
+    path = tmp_path / "n.pnml"
+    path.write_text(TEXT)
+
+    def read_open_file() -> None:
+        with open(path, "rb") as handle:
+            data, _ = read_source(handle, max_bytes=200 << 20)
+        assert b"<pnml" in data
+
+    assert _peak(read_open_file) < 4 << 20  # a megabyte's chunk, not the 200 MB limit
