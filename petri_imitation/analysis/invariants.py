@@ -947,30 +947,8 @@ def certified_lp_bound(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarr
     >>> certified_lp_bound(a, [3, 1], obj, np.array([0.5000000001, 0.4999999999]))
     2
     """
-    y = np.maximum(np.asarray(y, dtype=float), 0.0)
-    nz = np.flatnonzero(y > 1e-12)
-    if nz.size == 0:
-        return 0 if (np.asarray(obj) <= 0).all() else None
-    rows_int = np.asarray(a)[nz]
-    rows = rows_int.astype(object)
-    small = rows_int.dtype != object and int(np.abs(rows_int).max(initial=0)) < 2**20
-    best: int | None = None
-    for denom in (1, 2, 12, 840, 10**6, 10**9):
-        fr = [Fraction(float(v)).limit_denominator(denom) for v in y[nz]]
-        lcm = 1
-        for f in fr:
-            lcm = lcm * f.denominator // math.gcd(lcm, f.denominator)
-        scaled = np.array([int(f * lcm) for f in fr], dtype=object)
-        if small and max(abs(int(v)) for v in scaled) * len(fr) < 2**40:  # exact in int64
-            combo = rows_int.T.astype(np.int64).dot(scaled.astype(np.int64))
-        else:
-            combo = rows.T.dot(scaled)
-        if all(int(v) >= int(o) * lcm for v, o in zip(combo, obj, strict=True)):
-            bound = sum(int(b[int(k)]) * int(u) for k, u in zip(nz, scaled, strict=True)) // lcm
-            best = bound if best is None else min(best, bound)
-            if target is not None and best <= target:
-                break
-    return best
+    got = certified_dual(a, b, obj, y, target)
+    return None if got is None else got[0]
 
 
 def certified_dual(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarray,
@@ -996,6 +974,7 @@ def certified_dual(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarray,
         return (0, np.zeros(m, dtype=np.int64), 1) if (np.asarray(obj) <= 0).all() else None
     rows_int = np.asarray(a)[nz]
     small = rows_int.dtype != object and int(np.abs(rows_int).max(initial=0)) < 2**20
+    rows_obj: np.ndarray | None = None  # the rows as Python ints, made when first needed
     best: tuple[int, np.ndarray, int] | None = None
     for denom in (1, 2, 12, 840, 10**6, 10**9):
         fr = [Fraction(float(v)).limit_denominator(denom) for v in y[nz]]
@@ -1003,15 +982,17 @@ def certified_dual(a: np.ndarray, b: list[int], obj: np.ndarray, y: np.ndarray,
         for f in fr:
             lcm = lcm * f.denominator // math.gcd(lcm, f.denominator)
         scaled = [int(f * lcm) for f in fr]
-        if small and max(abs(v) for v in scaled) * len(fr) < 2**40:  # exact in int64
+        exact64 = small and max(abs(v) for v in scaled) * len(fr) < 2**40  # exact in int64
+        if exact64:
             combo = rows_int.T.astype(np.int64).dot(np.array(scaled, dtype=np.int64)).tolist()
-            full = np.zeros(m, dtype=np.int64)
         else:
-            combo = rows_int.astype(object).T.dot(np.array(scaled, dtype=object)).tolist()
-            full = np.zeros(m, dtype=object)
+            if rows_obj is None:
+                rows_obj = rows_int.astype(object)
+            combo = rows_obj.T.dot(np.array(scaled, dtype=object)).tolist()
         if all(int(v) >= int(o) * lcm for v, o in zip(combo, obj, strict=True)):
             bound = sum(int(b[int(k)]) * u for k, u in zip(nz, scaled, strict=True)) // lcm
             if best is None or bound < best[0]:
+                full = np.zeros(m, dtype=np.int64 if exact64 else object)
                 full[nz] = scaled
                 best = (bound, full, lcm)
             if target is not None and best[0] <= target:
