@@ -143,10 +143,11 @@ class SelfOrganizingMap:
         self._start(data, rng)
         alpha_decay = _decay(self.learning_rate_decay, self.learning_rate, self.final_learning_rate, epochs)
         sigma_decay = _decay(self.sigma_decay, self._sigma0(), self.final_sigma, epochs)
+        sq_norms = np.einsum("ij,ij->i", data, data)
         for _ in range(int(epochs)):
             spread = self._neighbourhood()
             if self.training == "batch":
-                self._batch_epoch(data, spread)
+                self._batch_epoch(data, sq_norms, spread)
             else:
                 self._online_epoch(data[rng.permutation(len(data))], spread)
             self._end_epoch(alpha_decay, sigma_decay)
@@ -257,8 +258,10 @@ class SelfOrganizingMap:
         spread[self._grid_d2 > (3.0 * self.sigma_) ** 2] = 0.0
         return spread
 
-    def _batch_epoch(self, data: NDArray[np.float64], spread: NDArray[np.float64]) -> None:
-        winners = quantise(data, np.einsum("ij,ij->i", data, data), self.weights_).winners
+    def _batch_epoch(
+        self, data: NDArray[np.float64], sq_norms: NDArray[np.float64], spread: NDArray[np.float64]
+    ) -> None:
+        winners = quantise(data, sq_norms, self.weights_).winners
         self.weights_ = batch_step(data, winners, spread, self.weights_)
 
     def _online_epoch(self, data: NDArray[np.float64], spread: NDArray[np.float64]) -> None:
