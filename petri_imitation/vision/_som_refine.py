@@ -60,7 +60,7 @@ def quantise(
     rows = np.arange(len(data))
     winners = np.argmin(score, axis=1)
     d2 = np.maximum(score[rows, winners] + sq_norms, 0.0)
-    if adjacent is None or weights.shape[0] < 2:
+    if adjacent is None:
         return Quantised(winners, d2)
     score[rows, winners] = np.inf
     second = np.argmin(score, axis=1)
