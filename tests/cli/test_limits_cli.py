@@ -83,7 +83,6 @@ def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
 
 def test_max_memory_limit_leaves_room_for_the_address_space_reserved_at_start():
     import mmap
-    import os
 
     from petri_imitation.cli.common import _address_space_for
 
@@ -91,8 +90,7 @@ def test_max_memory_limit_leaves_room_for_the_address_space_reserved_at_start():
     try:
         wanted = (_resident_mb() + 300) << 20
         limit = _address_space_for(wanted)
-        with open("/proc/self/statm") as statm:
-            size, resident = (int(v) * os.sysconf("SC_PAGE_SIZE") for v in statm.read().split()[:2])
+        size, resident = _address_space_and_resident()
     finally:
         reserved.close()
     # A limit on the address space equal to the resident figure asked for would stop the run
@@ -101,11 +99,17 @@ def test_max_memory_limit_leaves_room_for_the_address_space_reserved_at_start():
     assert abs((limit - wanted) - (size - resident)) < 16 << 20
 
 
-def _resident_mb() -> int:
+def _address_space_and_resident() -> tuple[int, int]:
+    """This process's address space and resident set now, bytes (from /proc/self/statm)."""
     import os
 
     with open("/proc/self/statm") as statm:
-        return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") >> 20
+        size, resident = (int(v) * os.sysconf("SC_PAGE_SIZE") for v in statm.read().split()[:2])
+    return size, resident
+
+
+def _resident_mb() -> int:
+    return _address_space_and_resident()[1] >> 20
 
 
 def test_max_memory_below_what_the_program_holds_is_refused(tmp_path, capsys):
