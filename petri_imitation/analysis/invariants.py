@@ -301,8 +301,7 @@ def _mb(max_bytes: int | None) -> str:
 
 def _stop_detail(reason: str, tab: _Tableau, columns: int, budget: _Budget, t0: float) -> str:
     """The words for a stop: which limit, after how much of the elimination."""
-    done = columns - int(tab.active.sum())
-    where = f"after {done:,} of {columns:,} elimination steps, with {tab.m:,} rows"
+    where = f"after {tab.eliminated:,} of {columns:,} elimination steps, with {tab.m:,} rows"
     if reason == "max_seconds":
         return f"stopped by the time limit after {time.perf_counter() - t0:.2f} s, {where}"
     if reason == "max_semiflows":
@@ -477,7 +476,7 @@ def _few_adjacent_pairs(
 
 def _adjacent_pairs(
     supp: np.ndarray, pos: np.ndarray, neg: np.ndarray, budget: _Budget, room: int | None, reason: str,
-    eliminated: int | None = None,
+    eliminated: int,
 ) -> tuple[_Pairs, str | None]:
     """Pairs (row of ``pos``, row of ``neg``) whose combination has a minimal support.
 
@@ -501,7 +500,7 @@ def _adjacent_pairs(
         return (empty, empty), None
     if room is not None and room < 1:
         return (empty, empty), reason
-    max_support = supp.shape[1] * 64 if eliminated is None else eliminated + 2
+    max_support = eliminated + 2
     if len(pos) * len(neg) * supp.size <= _FEW_PAIRS:
         return _few_adjacent_pairs(supp, pos, neg, max_support, room, reason)
     swap = len(pos) > len(neg)
