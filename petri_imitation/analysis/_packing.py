@@ -545,7 +545,11 @@ class PairCodec(_AdditiveCodec):
 
     def hash(self, keys: np.ndarray) -> np.ndarray:
         """Linear hash of the fields (uint64, shape (k,)); firing adds ``delta_hash[t]``."""
-        return self._pieces.hash(np.stack([keys.imag.astype(np.int64), keys.real.astype(np.int64)], axis=1))
+        return self._pieces.hash(self.native_words(keys))
+
+    def native_words(self, keys: np.ndarray) -> np.ndarray:
+        """The keys' two words as int64, shape (k, 2): the imaginary (places before ``split``), then the real."""
+        return np.stack([keys.imag.astype(np.int64), keys.real.astype(np.int64)], axis=1)
 
     def _word(self, keys: np.ndarray, p: int) -> np.ndarray:
         return (keys.imag if p < self.split else keys.real).astype(np.int64)
@@ -671,19 +675,6 @@ class RowCodec:
 MAX_WORD_BITS = 62
 
 
-def _bit_rows(rows: np.ndarray) -> np.ndarray:
-    """Bit ``b`` of word row ``w`` at row ``64 w + b``: shape (64 n_words, k), uint8, from (n_words, k) int64.
-
-    The bytes are regrouped by position first (8 x k per word) and unpacked along a short
-    axis; transposing the (k, 64 n_words) unpacked bits instead is an order of magnitude
-    slower when ``64 n_words`` is a power of two (cache aliasing: 20 ms against 3 ms for
-    12,600 keys of 4 words).
-    """
-    n_words, k = rows.shape
-    by_byte = rows.astype("<i8", copy=False).view(np.uint8).reshape(n_words, k, 8).transpose(0, 2, 1).copy()
-    return np.unpackbits(by_byte[:, :, None, :], axis=2, bitorder="little").reshape(n_words * 64, k)
-
-
 class WordsCodec:
     """Markings packed into ``n_words`` words of at most 62 bits, as one big-endian void key.
 
@@ -727,7 +718,7 @@ class WordsCodec:
 
     def hash(self, keys: np.ndarray) -> np.ndarray:
         """Linear hash of the fields (uint64, shape (k,)); firing adds ``delta_hash[t]``."""
-        return self._pieces.hash(self._words(keys).astype(np.int64))
+        return self._pieces.hash(self.native_words(keys))
 
     def _words(self, keys: np.ndarray) -> np.ndarray:
         """The stored words, shape (k, n_words), big-endian int64, most significant first."""
@@ -748,15 +739,8 @@ class WordsCodec:
         return (w >> int(self.shift[p])) & int(self.mask[p])
 
     def columns(self, keys: np.ndarray, places: list[int]) -> dict[int, np.ndarray]:
-        """``{p: column(keys, p)}`` for many places, the words byte-swapped once.
-
-        One-bit fields (safe places) come out as uint8 rows of one bit unpacking.
-        """
-        words = self._words(keys).astype(np.int64)
-        rows = words.T.copy()  # (n_words, k), each row contiguous
-        if max(self.bits) == 1:
-            bits = _bit_rows(rows)  # (64 n_words, k)
-            return {p: bits[int(self.col[p]) * 64 + int(self.shift[p])] for p in places}
+        """``{p: column(keys, p)}`` for many places, the words byte-swapped once."""
+        rows = self.native_words(keys).T.copy()  # (n_words, k), each row contiguous
         return {p: (rows[int(self.col[p])] >> int(self.shift[p])) & int(self.mask[p]) for p in places}
 
     def native_words(self, keys: np.ndarray) -> np.ndarray:

@@ -103,12 +103,10 @@ def word_layout(codec: Codec) -> tuple[np.ndarray, np.ndarray] | None:
 
 def words_of(codec: Codec, keys: np.ndarray) -> np.ndarray:
     """The keys' fields as native int64 words, shape (k, n_words), laid out as :func:`word_layout` says."""
-    if isinstance(codec, WordsCodec):
-        return codec.native_words(keys)
     if isinstance(codec, PackedCodec):
         return keys.reshape(-1, 1)
-    assert isinstance(codec, PairCodec)  # the planes apply to the three word codecs only
-    return np.stack([keys.imag.astype(np.int64), keys.real.astype(np.int64)], axis=1)
+    assert isinstance(codec, WordsCodec | PairCodec)  # the planes apply to the three word codecs only
+    return codec.native_words(keys)
 
 
 class PlanePlan:
