@@ -15,12 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._packing import Codec
-from ._planes import PlanePlan, word_layout, words_of
+from ._planes import _POPCOUNT, PlanePlan, word_layout, words_of
 
 #: Markings per block (words of one block are live at a time).
 BLOCK = 1 << 16
 
-_BYTE_POPCOUNT = np.array([bin(v).count("1") for v in range(256)], dtype=np.uint8)
+_BYTE_POPCOUNT = _POPCOUNT.astype(np.uint8)  # set bits of each byte value (the table of :mod:`._planes`)
 
 
 @dataclass(frozen=True)
@@ -42,8 +42,8 @@ def applies(codec: Codec | None) -> bool:
 
 def _popcount(words: np.ndarray) -> np.ndarray:
     """Set bits of each row of ``words`` (k, n_words) int64, int64 of shape (k,)."""
-    if hasattr(np, "bitwise_count"):  # numpy >= 2.0
-        return np.bitwise_count(words).sum(axis=1, dtype=np.int64)
+    if hasattr(np, "bitwise_count"):  # numpy >= 2.0; unsigned: it counts a signed value's absolute value
+        return np.bitwise_count(words.view(np.uint64)).sum(axis=1, dtype=np.int64)
     as_bytes = np.ascontiguousarray(words).view(np.uint8).reshape(words.shape[0], -1)
     return _BYTE_POPCOUNT[as_bytes].sum(axis=1, dtype=np.int64)
 

@@ -174,3 +174,12 @@ def test_place_bounds_of_a_packed_safe_graph_match_the_rows():
     assert g.packed_keys() is not None
     assert place_bounds(g) == want
     assert g.markings_packed  # read off the words: the rows were never decoded
+
+
+def test_popcount_counts_every_bit_of_each_word_sign_bit_included():
+    from petri_imitation.analysis._bit_extremes import _popcount
+
+    words = np.random.default_rng(5).integers(-(1 << 62), 1 << 62, size=(200, 3), dtype=np.int64)
+    words[0] = -1  # all 64 bits of every word
+    want = [sum(bin(int(v) & ((1 << 64) - 1)).count("1") for v in row) for row in words.tolist()]
+    assert _popcount(words).tolist() == want
