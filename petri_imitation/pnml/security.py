@@ -14,9 +14,9 @@ from __future__ import annotations
 import io
 import os
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import IO, Any, Protocol, cast
+from typing import IO, Any, AnyStr, Protocol, cast
 
 from lxml import etree
 
@@ -62,8 +62,8 @@ def read_source(
         try:
             with open(path, "rb") as handle:
                 data = handle.read(size + 1)  # read(n) reserves n bytes first: not max_bytes
-                if len(data) > size:  # grew while we looked: read on, up to the limit
-                    data += handle.read(max_bytes + 1 - len(data))
+                if len(data) > size:  # grew while we looked: read on, a chunk at a time, up to the limit
+                    data += _read_chunks(handle.read, max_bytes + 1 - len(data))
         except OSError as exc:
             raise PNMLError(f"cannot read PNML file: {exc.strerror or exc}", path=path) from None
         if len(data) > max_bytes:  # grew while we looked
@@ -81,10 +81,10 @@ def read_source(
     return bytes(stream_data), path
 
 
-def _read_chunks(read: Any, limit: int, chunk: int = 1 << 20) -> bytes | str:
+def _read_chunks(read: Callable[[int], AnyStr], limit: int, chunk: int = 1 << 20) -> AnyStr:
     """Up to ``limit`` bytes (or characters) from ``read``, a megabyte at a time, so that a small
     stream does not reserve ``limit`` bytes at once."""
-    parts: list[Any] = []
+    parts: list[AnyStr] = []
     got = 0
     while got < limit:
         part = read(min(chunk, limit - got))
@@ -93,7 +93,7 @@ def _read_chunks(read: Any, limit: int, chunk: int = 1 << 20) -> bytes | str:
         parts.append(part)
         got += len(part)
     if not parts:
-        return b""
+        return read(0)  # b"" or "", as the stream gives
     return parts[0][:0].join(parts)
 
 

@@ -48,3 +48,14 @@ def test_an_open_file_is_read_a_chunk_at_a_time(tmp_path):
         assert b"<pnml" in data
 
     assert _peak(read_open_file) < 4 << 20  # a megabyte's chunk, not the 200 MB limit
+
+
+def test_a_file_that_grew_since_its_size_was_taken_is_read_whole_in_chunks(tmp_path, monkeypatch):
+    path = tmp_path / "n.pnml"
+    path.write_text(TEXT)
+    monkeypatch.setattr("petri_imitation.pnml.security.os.path.getsize", lambda _: 10)  # the size seen before it grew
+    data, _ = read_source(str(path), max_bytes=200 << 20)
+    assert data == TEXT.encode()
+    assert _peak(lambda: read_source(str(path), max_bytes=200 << 20)) < 4 << 20  # a chunk, not the 200 MB limit
+    with pytest.raises(PNMLError, match="size limit of 20 bytes"):
+        read_source(str(path), max_bytes=20)
