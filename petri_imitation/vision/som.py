@@ -23,11 +23,12 @@ Neural Networks 37 (2013) (the batch map).
 
 from __future__ import annotations
 
+from functools import cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from ._som_refine import Refinement, batch_step, quantise, refine
 from .errors import VisionError
@@ -134,7 +135,7 @@ class SelfOrganizingMap:
         data = _as_samples(X, "fit")
         # The map's matrix products are small (N x D by D x U): on one BLAS thread they take
         # a fraction of the CPU time that spinning up a thread pool for each costs.
-        with threadpool_limits(limits=1, user_api="blas"):
+        with _blas().limit(limits=1, user_api="blas"):
             self._train(data, epochs)
         return self
 
@@ -288,6 +289,12 @@ class SelfOrganizingMap:
         data = _as_samples(X, where)
         self._check_features(data, where)
         return data
+
+
+@cache
+def _blas() -> ThreadpoolController:
+    """The loaded BLAS libraries (numpy's among them), looked up once: a fresh look-up costs about 3 ms per fit."""
+    return ThreadpoolController()
 
 
 def _as_samples(X: ArrayLike, where: str) -> NDArray[np.float64]:
