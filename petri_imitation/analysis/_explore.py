@@ -76,7 +76,6 @@ class Exploration:
 
     codec: Codec | None         # None for a scalar exploration (markings decoded already)
     keys: list[np.ndarray]      # keys of every state in id order, in consecutive parts
-    store: _Store | None        # not kept after the exploration (None)
     out_degree: np.ndarray      # (n_states,) int32, enabled transitions (0 where unexpanded)
     edge_transition: np.ndarray | None
     edge_target: np.ndarray | None
@@ -250,7 +249,7 @@ def explore(  # noqa: C901
                           stop_when=stop_when, bounds=bounds, chunk=chunk)
     if isinstance(head, ScalarResult):
         return Exploration(
-            codec=None, keys=[], store=None, markings=head.markings, out_degree=head.out_degree,
+            codec=None, keys=[], markings=head.markings, out_degree=head.out_degree,
             edge_transition=head.edge_transition, edge_target=head.edge_target, n_edges=head.n_edges,
             expanded_upto=head.expanded_upto, parent=head.parent, parent_transition=head.parent_transition,
             level_offsets=head.level_offsets, stop_reason=head.stop_reason, found=head.found)
@@ -377,7 +376,7 @@ def explore(  # noqa: C901
         ids = store.lookup(dd.hashes, dd.keys, log)
         new = unseen = np.flatnonzero(ids < 0)  # in group order: by hash where dedup sorted by hash
         if new.shape[0] > 1 and not (codec.canonical and codec.exact_hash):  # canonical numbering
-            new = new[canonical_order(codec, dd.keys[new])]
+            new = new[canonical_order(codec, dd.keys[new], None if dd.words is None else dd.words[:, new])]
         truncated = False
         if max_states is not None and n_states + new.shape[0] > max_states:
             new = new[:max(0, max_states - n_states)]
@@ -462,17 +461,15 @@ def explore(  # noqa: C901
     else:
         edge_transition = edge_target = None
     del edge_ts, edge_ds
-    parent_dtype = id_dtype
     return Exploration(
         codec=codec,
         keys=log.take(),
-        store=None,
         out_degree=out_degree,
         edge_transition=edge_transition,
         edge_target=edge_target,
         n_edges=n_edges,
         expanded_upto=expanded_upto,
-        parent=concat_consuming(parents, parent_dtype),
+        parent=concat_consuming(parents, id_dtype),
         parent_transition=concat_consuming(parent_ts, t_dtype),
         level_offsets=offsets,
         stop_reason=stop_reason,

@@ -405,7 +405,6 @@ def reachability_graph(
     if rows is None:
         codec = run.codec
         assert codec is not None  # a numpy exploration returns its keys and their codec
-        run.store = None  # the lookup structure is not kept: index_of sorts the keys when asked
         keys = concat_consuming(run.keys, codec.key_dtype, n_states)
     expanded = np.zeros(n_states, dtype=bool)
     expanded[:run.expanded_upto] = True
