@@ -15,7 +15,8 @@ of the next, row after row, so each row of R and A is read and written once per 
 :func:`run` iterates to convergence without returning to Python.
 
 Shapes: S, R, A (n, n) float64; X (n, d), XT (d, n) float64; ``diff`` (n, n) int8;
-``colsum``, ``row`` (n,) float64; ``decisions`` (n,) bool.
+``colsum``, ``row`` (n,) float64; ``decisions`` (n,) bool. ``codes`` is the tuple
+(X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val) of ``_ap_storage.EncodedSimilarity``.
 """
 
 from __future__ import annotations
@@ -64,6 +65,9 @@ def _float_intrinsic(typingctx: Any, b: Any) -> Any:
 
 _bits = cast(Callable[[float], int], intrinsic(_bits_intrinsic))
 _float = cast(Callable[[int], float], intrinsic(_float_intrinsic))
+
+Codes = tuple[np.ndarray, ...]
+"""What rebuilds S row by row: (X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val)."""
 
 
 @njit(cache=True, nogil=True)
@@ -163,20 +167,10 @@ def noise_and_encode(
 
 
 @njit(cache=True, nogil=True)
-def noisy_row(
-    X: np.ndarray,
-    XT: np.ndarray,
-    norms: np.ndarray,
-    diff: np.ndarray,
-    diagonal: np.ndarray,
-    exc_ptr: np.ndarray,
-    exc_col: np.ndarray,
-    exc_val: np.ndarray,
-    i: int,
-    out: np.ndarray,
-) -> None:
+def noisy_row(codes: Codes, i: int, out: np.ndarray) -> None:
     """Row ``i`` of the noisy S into ``out`` (n,): :func:`base_row`, plus ``diff[i]`` ulps (a difference
     of the float64 bit patterns), the exact exceptions of the row, and the diagonal entry."""
+    X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val = codes
     _dot_row(X, XT, i, out)
     ni, d_row = norms[i], diff[i]
     for j in range(out.shape[0]):
@@ -187,20 +181,10 @@ def noisy_row(
 
 
 @njit(cache=True, nogil=True)
-def decode(
-    X: np.ndarray,
-    XT: np.ndarray,
-    norms: np.ndarray,
-    diff: np.ndarray,
-    diagonal: np.ndarray,
-    exc_ptr: np.ndarray,
-    exc_col: np.ndarray,
-    exc_val: np.ndarray,
-    out: np.ndarray,
-) -> None:
+def decode(codes: Codes, out: np.ndarray) -> None:
     """The whole noisy S into ``out`` (n, n), row by row with :func:`noisy_row`."""
     for i in range(out.shape[0]):
-        noisy_row(X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, i, out[i])
+        noisy_row(codes, i, out[i])
 
 
 @njit(cache=True, nogil=True)
@@ -260,14 +244,7 @@ def responsibility_row(
 @njit(cache=True, nogil=True)
 def step(
     S: np.ndarray,
-    X: np.ndarray,
-    XT: np.ndarray,
-    norms: np.ndarray,
-    diff: np.ndarray,
-    diagonal: np.ndarray,
-    exc_ptr: np.ndarray,
-    exc_col: np.ndarray,
-    exc_val: np.ndarray,
+    codes: Codes,
     row: np.ndarray,
     R: np.ndarray,
     A: np.ndarray,
@@ -283,7 +260,7 @@ def step(
     next responsibilities (if ``do_r``; their column sums into ``colsum_new``), row after row.
 
     S is the stored noisy matrix (n, n), or, when it has no rows, each row is rebuilt from the
-    codes (X .. exc_val) by :func:`noisy_row` into ``row`` (n,)."""
+    ``codes`` by :func:`noisy_row` into ``row`` (n,)."""
     implicit = S.shape[0] == 0
     for i in range(R.shape[0]):
         if do_a:
@@ -291,7 +268,7 @@ def step(
             decisions[i] = (A[i, i] + R[i, i]) > 0.0
         if do_r:
             if implicit:
-                noisy_row(X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, i, row)
+                noisy_row(codes, i, row)
                 responsibility_row(row, R[i], A[i], colsum_new, i, damping, keep)
             else:
                 responsibility_row(S[i], R[i], A[i], colsum_new, i, damping, keep)
@@ -317,14 +294,7 @@ def _held(decisions: np.ndarray, history: np.ndarray, counts: np.ndarray, slot: 
 @njit(cache=True, nogil=True)
 def run(
     S: np.ndarray,
-    X: np.ndarray,
-    XT: np.ndarray,
-    norms: np.ndarray,
-    diff: np.ndarray,
-    diagonal: np.ndarray,
-    exc_ptr: np.ndarray,
-    exc_col: np.ndarray,
-    exc_val: np.ndarray,
+    codes: Codes,
     row: np.ndarray,
     R: np.ndarray,
     A: np.ndarray,
@@ -340,13 +310,11 @@ def run(
     """Iterate (from R = A = 0) until the decisions held for ``history.shape[0]`` iterations with an
     exemplar (scikit-learn's test), at most ``max_iter``; returns (iterations, converged). The last
     decisions are left in ``decisions``; ``history`` (c, n) bool and ``counts`` (n,) int64 start at 0."""
-    step(S, X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, row, R, A, colsum, colsum_next, decisions,
-         damping, keep, False, True)
+    step(S, codes, row, R, A, colsum, colsum_next, decisions, damping, keep, False, True)
     colsum, colsum_next = colsum_next, colsum
     window = history.shape[0]
     for it in range(max_iter):
-        step(S, X, XT, norms, diff, diagonal, exc_ptr, exc_col, exc_val, row, R, A, colsum, colsum_next, decisions,
-             damping, keep, True, it < max_iter - 1)
+        step(S, codes, row, R, A, colsum, colsum_next, decisions, damping, keep, True, it < max_iter - 1)
         colsum, colsum_next = colsum_next, colsum
         held, exemplars = _held(decisions, history, counts, it % window)
         if it >= window and held and exemplars > 0:

@@ -43,7 +43,7 @@ class EncodedSimilarity:
         """The noisy S (n, n), bit for bit."""
         n = self.X.shape[0]
         S = np.empty((n, n))
-        kernel.decode(*self.arrays(), S)
+        kernel.decode(self.arrays(), S)
         return S
 
 

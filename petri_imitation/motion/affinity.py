@@ -196,8 +196,8 @@ class _KernelMessages:
     codes (:meth:`implicit`, ``_ap_storage``: R, A and n^2 int8, about ``2.1 n^2``).
     """
 
-    def __init__(self, source: tuple[np.ndarray, ...], n: int, damping: float, kernel: ModuleType) -> None:
-        self.source, self.kernel = source, kernel
+    def __init__(self, source: tuple[Any, ...], n: int, damping: float, kernel: ModuleType) -> None:
+        self.source, self.kernel = source, kernel  # (S, codes, row) as the kernel steps take them
         self.damping, self.keep = damping, 1.0 - damping
         self.R = np.zeros((n, n))
         self.A = np.zeros((n, n))
@@ -210,15 +210,15 @@ class _KernelMessages:
     def dense(cls, S: np.ndarray, damping: float, kernel: ModuleType) -> _KernelMessages:
         """Over the stored noisy S (n, n)."""
         none2, none1 = np.zeros((0, 0)), np.zeros(0)
-        source = (S, none2, none2, none1, np.zeros((0, 0), np.int8), none1, np.zeros(1, np.int64),
-                  np.zeros(0, np.int32), none1, none1)
-        return cls(source, S.shape[0], damping, kernel)
+        codes = (none2, none2, none1, np.zeros((0, 0), np.int8), none1, np.zeros(1, np.int64),
+                 np.zeros(0, np.int32), none1)
+        return cls((S, codes, none1), S.shape[0], damping, kernel)
 
     @classmethod
     def implicit(cls, encoded: EncodedSimilarity, damping: float, kernel: ModuleType) -> _KernelMessages:
         """Over S rebuilt from ``encoded`` row by row."""
         n = encoded.X.shape[0]
-        messages = cls((np.zeros((0, 0)), *encoded.arrays(), np.empty(n)), n, damping, kernel)
+        messages = cls((np.zeros((0, 0)), encoded.arrays(), np.empty(n)), n, damping, kernel)
         messages.encoded = encoded
         return messages
 

@@ -72,7 +72,7 @@ def test_rebuilt_similarities_are_bit_identical(kind: str, block: int) -> None:
     assert np.array_equal(rebuilt.view(np.int64), dense.view(np.int64))  # every bit, signed zeros included
     row = np.empty(X.shape[0])
     for i in (0, X.shape[0] // 2, X.shape[0] - 1):  # the row the iterations use
-        kernel.noisy_row(*encoded.arrays(), i, row)
+        kernel.noisy_row(encoded.arrays(), i, row)
         assert np.array_equal(row.view(np.int64), dense[i].view(np.int64))
 
 
