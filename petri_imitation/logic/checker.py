@@ -312,23 +312,15 @@ class Checker:
         g = self.graph
         witness: Witness | None
         method = "ltl" if _needs_automata(bound) else ("state" if is_propositional(bound) else "ctl")
-        if not g.complete:
-            # an exhaustive answer is impossible; on-the-fly reachability may still decide
-            kind = _reachability_kind(bound)
-            if kind is not None:
-                target = kind[1] if kind[0] == "EF" else Not(kind[1])
-                hits = np.flatnonzero(self.evaluator(target))
-                if hits.size:
-                    state = int(hits[0])
-                    witness = self._path_witness(self._path_from_start(state),
-                                                 f"reaches a marking where {target} holds")
-                    return CheckResult(original, kind[0] == "EF", True, witness, "on-the-fly",
-                                       g.n_states, stop_reason=g.stop_reason)
-            return CheckResult(original, None, False, None, method, g.n_states, stop_reason=g.stop_reason)
-        self.evaluator.prefetch(bound)  # every column the atoms read, in one pass
         kind = _reachability_kind(bound)
         if kind is not None:  # EF p / AG p at the start: one scan of p over the reachable states
-            return self._reachability_on_graph(original, kind[0], kind[1])
+            self.evaluator.prefetch(bound)  # every column the atoms read, in one pass
+            found = self._reachability_on_graph(original, kind[0], kind[1])
+            if found is not None:
+                return found
+        if not g.complete:  # an exhaustive answer is impossible
+            return CheckResult(original, None, False, None, method, g.n_states, stop_reason=g.stop_reason)
+        self.evaluator.prefetch(bound)
         if isinstance(bound, (All, Exists)) and not _is_ctl(bound):
             # LTL at the top: only the start state matters; build the product from it
             universal = isinstance(bound, All)
@@ -346,15 +338,21 @@ class Checker:
         witness = self.explain(bound, 0, verdict)
         return CheckResult(original, verdict, True, witness, method, g.n_states)
 
-    def _reachability_on_graph(self, original: Formula, kind: str, prop: Formula) -> CheckResult:
-        """``EF prop`` or ``AG prop`` in the start state of a complete graph: a scan of the labels."""
+    def _reachability_on_graph(self, original: Formula, kind: str, prop: Formula) -> CheckResult | None:
+        """``EF prop`` or ``AG prop`` in the start state: a scan of the labels over the states explored.
+
+        On a complete graph the answer; on an incomplete one only a state found decides it
+        (``"on-the-fly"``), else None.
+        """
+        g = self.graph
         target = prop if kind == "EF" else Not(prop)
         hits = np.flatnonzero(self.sat(target))
+        method, stop = ("ctl", None) if g.complete else ("on-the-fly", g.stop_reason)
         if not hits.size:
-            return CheckResult(original, kind == "AG", True, None, "ctl", self.graph.n_states)
+            return CheckResult(original, kind == "AG", True, None, method, g.n_states) if g.complete else None
         state = int(hits[0])  # states are numbered by BFS level: the first is nearest the start
         witness = self._path_witness(self._path_from_start(state), f"reaches a marking where {target} holds")
-        return CheckResult(original, kind == "EF", True, witness, "ctl", self.graph.n_states)
+        return CheckResult(original, kind == "EF", True, witness, method, g.n_states, stop_reason=stop)
 
     # ------------------------------------------------------------------ labelling
     def sat(self, formula: Formula) -> np.ndarray:
