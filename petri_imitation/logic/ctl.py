@@ -96,9 +96,7 @@ class GraphView:
         stamp = self._stamp
         if stamp is None:
             stamp = self._stamp = np.empty(self.n, dtype=np.int64)
-        pos = np.arange(states.size, dtype=np.int64)
-        stamp[states] = pos  # with repeats, one of the positions wins each state
-        return states[stamp[states] == pos]
+        return states[_one_each(states, stamp)]
 
     def predecessors(self, states: np.ndarray) -> np.ndarray:
         """Predecessors of the given states, concatenated (with repeats)."""
@@ -127,6 +125,16 @@ class GraphView:
     def successors_any(self, sat: np.ndarray) -> np.ndarray:
         """Bool vector: some edge leads to a state in ``sat``."""
         return self.successor_counts(sat) > 0
+
+
+def _one_each(values: np.ndarray, stamp: np.ndarray) -> np.ndarray:
+    """Bool mask over ``values``: true at one position of each distinct value (linear time).
+
+    ``stamp`` is scratch space indexed by value (its contents need not be initialised).
+    """
+    pos = np.arange(values.size, dtype=np.int64)
+    stamp[values] = pos  # with repeats, one of the positions wins each value
+    return stamp[values] == pos
 
 
 def row_positions(indptr: np.ndarray, rows: np.ndarray) -> np.ndarray:

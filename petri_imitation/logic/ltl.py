@@ -25,7 +25,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
-from .ctl import GraphView, row_positions
+from .ctl import GraphView, _one_each, row_positions
 from .errors import LogicError
 
 __all__ = ["Buchi", "translate", "reduce", "Product", "nnf", "Lasso"]
@@ -650,16 +650,6 @@ class Product:
             else:  # pragma: no cover
                 raise LogicError(f"internal error: no edge {a} -> {b}")
         return out
-
-
-def _one_each(values: np.ndarray, stamp: np.ndarray) -> np.ndarray:
-    """Bool mask over ``values``: true at one position of each distinct value (linear time).
-
-    ``stamp`` is scratch space indexed by value (its contents need not be initialised).
-    """
-    pos = np.arange(values.size, dtype=np.int64)
-    stamp[values] = pos
-    return stamp[values] == pos
 
 
 def _path_back(pred: np.ndarray, node: int, root: int) -> list[int]:
