@@ -89,15 +89,13 @@ def tight_bounds(net: PetriNet, start: np.ndarray) -> list[int | None]:
     """The tightest bound known before exploring, per place: capacity or LP bound (one LP a place), else None."""
     from .invariants import place_bounds_lp  # the structural analyses' LP (capacities included)
 
-    lp: list[int | None]
+    lp: list[int | None] = [None] * net.n_places  # past 400 places: the capacities only, as lp_place_bounds
     if net.n_places <= 400:
         try:
             got = place_bounds_lp(net, tuple(int(v) for v in start))
             lp = [got.get(pid) for pid in net.place_ids]
         except Exception:  # noqa: BLE001 - any failure there: use ours
             lp = lp_place_bounds(net, start)
-    else:
-        lp = lp_place_bounds(net, start)
     out: list[int | None] = []
     for cap, b, s in zip(net.capacities, lp, start.tolist(), strict=True):
         candidates = [v for v in (cap, b) if v is not None]
