@@ -322,7 +322,7 @@ def _eliminate_one(tab: _Tableau, budget: _Budget) -> str | None:
     pairs, stop = _adjacent_pairs(tab.supp[:tab.m], pos, neg, budget, room, reason, tab.eliminated)
     if stop is not None:
         return stop
-    new = _combine(rows, col, pairs, budget, budget.max_cells(rows.dtype))
+    new = _combine(rows, col, pairs, budget)
     if new is None:
         return "max_seconds"
     tab.replace(np.concatenate([pos, neg]), new)
@@ -529,15 +529,15 @@ def _adjacent_pairs(
     return ((o, f) if swap else (f, o)), None
 
 
-def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget,
-             max_cells: int | None) -> list[np.ndarray] | None:
+def _combine(full: np.ndarray, col: np.ndarray, pairs: _Pairs, budget: _Budget) -> list[np.ndarray] | None:
     """The rows ``cn * full[p] + cp * full[q]`` cancelling ``col`` for each pair, normalised.
 
-    Built in batches of about ``_COMBINE_CELLS`` cells (at most a sixteenth of ``max_cells``), returned
+    Built in batches of about ``_COMBINE_CELLS`` cells (at most a sixteenth of the budget's cells), returned
     as the list of batches; None when the deadline passes between two.
     Switches to Python integers (object arrays) when int64 could overflow.
     """
     p_idx, n_idx = pairs
+    max_cells = budget.max_cells(full.dtype)
     cells = _COMBINE_CELLS if max_cells is None else min(_COMBINE_CELLS, max_cells // 16)
     batch = max(1, cells // max(1, full.shape[1]))
     parts = []
