@@ -62,7 +62,7 @@ def bit_extremes(codec: Codec, keys: np.ndarray) -> BitExtremes:
         for state, reduced, wanted in ((one_state, np.bitwise_or.reduce(words, axis=0), 1),
                                        (zero_state, np.bitwise_and.reduce(words, axis=0), 0)):
             # a bit set in the OR (clear in the AND) is set (clear) in some marking of the block
-            present = ((reduced[col] >> bit) & 1) == 1 if wanted else ((reduced[col] >> bit) & 1) == 0
+            present = ((reduced[col] >> bit) & 1) == wanted
             for p in np.flatnonzero(present & (state < 0)).tolist():
                 column = (words[:, col[p]] >> bit[p]) & 1
                 state[p] = lo + int(np.argmax(column == wanted))
