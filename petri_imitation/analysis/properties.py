@@ -101,8 +101,7 @@ def deadlocks(net_or_graph: NetOrGraph, *, max_states: int | None = DEFAULT_MAX_
     dead = g.dead_states()
     if dead.size:
         first = int(dead[0])  # lowest id = shallowest: BFS numbers states by depth
-        row = g.marking_rows(first, first + 1, np.int64)[0]
-        return DeadlockResult(True, dead, g.path_to(first), tuple(int(v) for v in row.tolist()), g.complete)
+        return DeadlockResult(True, dead, g.path_to(first), g.marking(first).tokens, g.complete)
     return DeadlockResult(False if g.complete else None, dead, None, None, g.complete)
 
 
