@@ -844,11 +844,11 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
     return StructuralBoundednessResult(False, None, _increasing_vector(net, c, opts))
 
 
-@native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
 def _increasing_vector(net: PetriNet, c: Any, opts: Any) -> dict[str, int] | None:
     """The Farkas alternative: an integer ``x >= 0`` with ``C^T x >= 0``, ``C^T x != 0`` (checked exactly).
 
-    ``c`` is the sparse incidence matrix (T x P, int64) of :func:`_sparse_incidence`.
+    ``c`` is the sparse incidence matrix (T x P, int64) of :func:`_sparse_incidence`. Called from
+    :func:`structurally_bounded` only, whose guard keeps the solver's prints off standard output.
     """
     from scipy.optimize import linprog
     from scipy.sparse import csr_matrix
