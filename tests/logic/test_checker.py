@@ -151,3 +151,21 @@ def test_ltl_and_ctl_readings_are_settled_by_syntax_and_equivalents_agree():
         assert v["X false"] is v["A X false"] is v["A (X false or false)"] is False  # LTL: no next step
         assert v["E X true"] is v["E (X true and X true)"]  # LTL equivalents
         assert v["AX false"] is v["not EX true"] and v["EX true"] is v["not AX false"]  # CTL duals
+
+
+def test_reachability_on_an_incomplete_graph_is_decided_only_by_a_state_found():
+    net = PetriNet()
+    net.add_place("p")
+    net.add_transition("gen")
+    net.add_arc("gen", "p")
+    checker = Checker(net, max_states=50, on_the_fly=False)  # the graph is built first, and stops at 50 states
+    found = checker.check("EF p >= 10")
+    assert found.verdict is True and found.complete and found.method == "on-the-fly"
+    assert found.stop_reason == "max_states" and found.witness.transitions == ["gen"] * 10
+    replay(net, found.witness)
+    broken = checker.check("AG p <= 20")
+    assert broken.verdict is False and broken.complete and broken.method == "on-the-fly"
+    assert broken.witness.markings[-1] == [21]
+    for unknown in ("EF p >= 1000", "AG p <= 1000"):  # nothing seen decides it
+        r = checker.check(unknown)
+        assert r.verdict is None and not r.complete and r.stop_reason == "max_states"
