@@ -214,7 +214,10 @@ def test_nets_without_transitions_or_places_and_huge_weights() -> None:
 
 
 def test_certified_dual_agrees_with_certified_lp_bound() -> None:
+    """The returned dual is feasible in exact arithmetic and its bound reaches the float optimum
+    (``certified_lp_bound`` is ``certified_dual``'s first item, so agreement is checked once)."""
     rng = np.random.default_rng(5)
+    checked = 0
     for _ in range(50):
         a = rng.integers(-3, 4, size=(5, 4))
         b = rng.integers(0, 6, size=5).tolist()
@@ -225,12 +228,14 @@ def test_certified_dual_agrees_with_certified_lp_bound() -> None:
         y = -np.asarray(res.ineqlin.marginals)
         target = int(np.floor(-res.fun + 1e-6))
         got = certified_dual(a, b, obj, y, target=target)
-        assert (got is None) == (certified_lp_bound(a, b, obj, y, target=target) is None)
+        assert certified_lp_bound(a, b, obj, y, target=target) == (None if got is None else got[0])
         if got is not None:
             bound, scaled, lcm = got
-            assert bound == certified_lp_bound(a, b, obj, y, target=target) == target
+            assert bound == target
             assert (scaled >= 0).all() and (a.T @ scaled >= lcm * obj).all()
             assert bound == int(np.dot(b, scaled)) // lcm
+            checked += 1
+    assert checked >= 10  # the solver's duals of these small LPs do check
 
 
 def test_widths_match_the_per_place_lp_on_the_mcc_nets(shared_dir) -> None:
