@@ -1,8 +1,9 @@
-"""Large PNML files load in time linear in their size, and completely."""
+"""Large PNML files load with work linear in their size, and completely."""
 
 from __future__ import annotations
 
-import time
+import sys
+from types import FrameType
 
 from petri_imitation.pnml import loads
 
@@ -26,21 +27,31 @@ def chain_text(n_arcs: int) -> str:
     return "".join(parts)
 
 
-def cpu_seconds_to_load(text: str) -> float:
-    best = float("inf")
-    for _ in range(2):
-        start = time.process_time()
+def python_lines_to_load(text: str) -> int:
+    """Python lines executed while loading ``text`` (a count of work that no machine load disturbs)."""
+    executed = 0
+
+    def tracer(frame: FrameType, event: str, arg: object) -> object:
+        nonlocal executed
+        if event == "line":
+            executed += 1
+        return tracer
+
+    sys.settrace(tracer)
+    try:
         net = loads(text)
-        best = min(best, time.process_time() - start)
+    finally:
+        sys.settrace(None)
     assert len(net.arcs) == text.count("<arc ")
-    return best
+    return executed
 
 
-def test_loading_time_grows_linearly():
-    small, large = chain_text(2_000), chain_text(16_000)  # 8 times the arcs
-    ratio = cpu_seconds_to_load(large) / cpu_seconds_to_load(small)
-    # linear work gives about 8; a scan per element (quadratic) gave 64 and more. CPU time, best of two.
-    assert ratio < 24, ratio
+def test_loading_work_grows_linearly():
+    small, large = chain_text(1_000), chain_text(8_000)  # 8 times the arcs
+    ratio = python_lines_to_load(large) / python_lines_to_load(small)
+    # linear work gives 8.0 (measured 7.99); a scan of the arcs per added arc (the old
+    # duplicate-id check) gives 51
+    assert ratio < 10, ratio
 
 
 def test_a_large_file_loads_completely():
