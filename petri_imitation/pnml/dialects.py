@@ -62,8 +62,8 @@ def detect_dialect(namespace: str, net_types: list[str | None], has_token_classe
 
 
 def is_class_counts(text: str) -> bool:
-    """True for PIPE's ``Class,N[,Class,N...]`` form (a plain integer is not)."""
-    return bool(_CLASS_COUNTS.match(text))
+    """True for PIPE's ``Class,N[,Class,N...]`` form (a plain integer is not: answered without the regex)."""
+    return not text.isdigit() and bool(_CLASS_COUNTS.match(text))
 
 
 def parse_class_counts(text: str) -> list[tuple[str, str]]:

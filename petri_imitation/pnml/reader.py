@@ -538,7 +538,7 @@ class _Reader:
         if text is None:
             report.add("{n} labels without <text>", f"{what}: <inscription> without <text>; weight 1")
             return 1
-        if not text.isdigit() and dialects.is_class_counts(text):
+        if dialects.is_class_counts(text):
             item.classes = self.class_counts(text, f"{what}: inscription", child)
             return 1
         return self.integer(text, 1, f"{what}: inscription", child)
@@ -558,7 +558,7 @@ class _Reader:
         if info:
             item.pnml.setdefault("labels", {})["initialMarking"] = info
         if text is not None:
-            if not text.isdigit() and dialects.is_class_counts(text):
+            if dialects.is_class_counts(text):
                 item.classes = self.class_counts(text, f"{what}: initialMarking", el)
                 return 0
             return self.integer(text, 0, f"{what}: initialMarking", el)
