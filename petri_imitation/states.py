@@ -5,9 +5,11 @@ misaligned. The world derives true states from physics, vision perceives them fr
 frames, and a learned task net has one place per object state (its id from :meth:`place_id`,
 its readable meaning from :meth:`describe`). A :data:`Scene` maps each block to its state.
 
-Locations are names of positions along the table, left to right: ``L``, ``CL``, ``C``,
-``CR``, ``R`` (``CL`` and ``CR`` are the two halves of the centre, where two blocks stand
-side by side); the world's layout says where each lies in millimetres. ``support`` is
+Locations are names of positions along the table. The built-in layout names five, left to
+right: ``L``, ``CL``, ``C``, ``CR``, ``R`` (:data:`LOCATIONS`; ``CL`` and ``CR`` are the two
+halves of the centre, where two blocks stand side by side); positions learned from what the
+robot sees take other names. A location name is a letter followed by letters or digits
+(``"?"`` when unknown); whoever names positions says where each lies in millimetres. ``support`` is
 ``"table"`` or the block(s) underneath, sorted and joined by ``+`` (``"blue+red"``).
 """
 
@@ -22,17 +24,19 @@ __all__ = ["ObjectState", "Scene", "LOCATIONS", "TABLE", "scene_key", "describe_
 LOCATIONS: tuple[str, ...] = ("L", "CL", "C", "CR", "R")
 TABLE = "table"
 _UNKNOWN = "?"
-_PLACE_ID = re.compile(r"^(?P<block>[a-z]+)_(?P<loc>[A-Z?]+)_(?P<support>[a-z+]+)(?P<mis>_mis)?$")
+_LOCATION = re.compile(r"[A-Za-z][A-Za-z0-9]*")
+_PLACE_ID = re.compile(r"^(?P<block>[a-z]+)_(?P<loc>[A-Za-z][A-Za-z0-9]*|\?)_(?P<support>[a-z+]+)(?P<mis>_mis)?$")
 
 
 @dataclass(frozen=True, order=True)
 class ObjectState:
     """One block's symbolic state.
 
-    ``block``: the block's name (its colour, e.g. ``"red"``); ``location``: one of
-    :data:`LOCATIONS`, or ``"?"`` when unknown; ``support``: ``"table"`` or the supporting
-    block names joined by ``+`` in sorted order; ``aligned``: False when the block is
-    off-centre on its support or tilted beyond the tolerance of the layer that made it.
+    ``block``: the block's name (its colour, e.g. ``"red"``); ``location``: the name of a
+    position on the table (e.g. one of :data:`LOCATIONS`), or ``"?"`` when unknown;
+    ``support``: ``"table"`` or the supporting block names joined by ``+`` in sorted order;
+    ``aligned``: False when the block is off-centre on its support or tilted beyond the
+    tolerance of the layer that made it.
     """
 
     block: str
@@ -43,8 +47,8 @@ class ObjectState:
     def __post_init__(self) -> None:
         if not re.fullmatch(r"[a-z]+", self.block):
             raise ValueError(f"block name {self.block!r} must be lower-case letters")
-        if self.location not in LOCATIONS and self.location != _UNKNOWN:
-            raise ValueError(f"location {self.location!r} is not one of {', '.join(LOCATIONS)} or '?'")
+        if self.location != _UNKNOWN and not _LOCATION.fullmatch(self.location):
+            raise ValueError(f"location {self.location!r} must be a letter followed by letters or digits, or '?'")
         parts = self.support.split("+")
         if self.support != TABLE and (parts != sorted(parts) or not all(re.fullmatch(r"[a-z]+", p) for p in parts)):
             raise ValueError(f"support {self.support!r} must be 'table' or sorted block names joined by '+'")

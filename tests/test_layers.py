@@ -22,10 +22,11 @@ ALLOWED: dict[str, set[str]] = {
     "files": set(),
     "world": {"petrinet", "states", "files"},
     "robot": {"petrinet", "states", "files"},
-    "vision": {"petrinet", "world", "states", "files"},
+    "embodiment": {"petrinet", "world", "robot", "states", "files"},
+    "vision": {"petrinet", "world", "embodiment", "states", "files"},
     "motion": {"petrinet", "world", "states", "files"},
-    "task": NET_LAYERS | BASE | {"world", "robot", "vision", "motion"},
-    "recovery": NET_LAYERS | BASE | {"world", "robot", "vision", "motion", "task"},
+    "task": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion"},
+    "recovery": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion", "task"},
     "report": {"petrinet", "files"},
 }
 TOP = {"demo", "experiments"}  # may import every library layer, never the CLI
