@@ -81,6 +81,7 @@ nav:
       - vision: reference/vision.md
       - robot: reference/robot.md
       - world: reference/world.md
+      - embodiment: reference/embodiment.md
       - task: reference/task.md
       - recovery: reference/recovery.md
       - report: reference/report.md

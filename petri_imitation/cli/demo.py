@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..demo import DEFAULT_TASK, TASKS, WORLDS, DemoRun, ProgressEvent, run_demo
+from ..demo import CAMERAS, DEFAULT_TASK, TASKS, WORLDS, DemoRun, ProgressEvent, run_demo
 
 __all__ = ["register", "run", "StepPrinter"]
 
@@ -33,8 +33,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--engine", choices=("auto", "dot", "builtin"), default="auto",
                         help="drawing engine: Graphviz when present (auto), Graphviz only, or built-in")
     parser.add_argument("--world", choices=WORLDS, default="physics",
-                        help="where the recovery stages run: the pymunk block world (default) or a world of "
-                             "true object states with the faults set directly (quicker)")
+                        help="where the recovery stages run: the pymunk block world seen through the camera "
+                             "(default) or the fast symbolic world of true object states, faults set directly")
+    parser.add_argument("--camera", choices=CAMERAS, default="normal",
+                        help="the robot's camera (default), or one broken on purpose: frozen on its first frame, "
+                             "or blank; the demo then stops at the first stage that needs what it sees")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(func=run)
 
@@ -87,7 +90,7 @@ def _json(run: DemoRun) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     progress = StepPrinter() if sys.stderr.isatty() and not args.json else None
     result = run_demo(Path(args.out), task=args.task, seed=args.seed, video=not args.no_video,
-                      engine=args.engine, world=args.world, progress=progress)
+                      engine=args.engine, world=args.world, camera=args.camera, progress=progress)
     if args.json:
         from .main import print_json
 

@@ -14,12 +14,12 @@ from pathlib import Path
 
 from ..drawing.render import Engine
 from ..report import Report
-from .context import DEFAULT_TASK, TASKS, WORLDS, DemoContext
+from .context import CAMERAS, DEFAULT_TASK, TASKS, WORLDS, DemoContext
 from .errors import DemoError, StageFailed
 from .pipeline import DemoRun, ProgressCallback, ProgressEvent, Stage, StageResult, StageTiming, run_pipeline
 
 __all__ = [
-    "DEFAULT_TASK", "DemoContext", "DemoError", "DemoRun", "ProgressCallback", "ProgressEvent", "Stage",
+    "CAMERAS", "DEFAULT_TASK", "DemoContext", "DemoError", "DemoRun", "ProgressCallback", "ProgressEvent", "Stage",
     "StageFailed", "StageResult", "StageTiming", "TASKS", "WORLDS", "default_stages", "run_demo", "run_pipeline",
 ]
 
@@ -27,13 +27,14 @@ __all__ = [
 def default_stages(task: str = DEFAULT_TASK) -> tuple[Stage, ...]:
     """The demo's stages, in order, for ``task`` (every task runs the same stages).
 
-    ``engine`` (the thesis example), ``watch`` (demonstrations in the world),
-    ``perceive`` (object states from the camera frames by the SOM; only when the vision
-    layer is installed), ``recognise`` (DMPs and affinity propagation; only when the motion layer is
-    installed), ``learn`` (the task net), ``net``, ``reachability``, ``properties``
-    (the learned net drawn, written as PNML, verified), ``imitate`` (the robot in the
-    world), ``recover`` (an error recovered through the net), ``teach`` (an unknown
-    error taught once, then recovered alone).
+    ``engine`` (the thesis example), ``watch`` (demonstrations in the world, filmed),
+    ``perceive`` (the frames perceived: positions, object states by the SOM without labels,
+    stillness; the demonstrations cut into scenes and motions), ``recognise`` (DMPs and
+    affinity propagation; only when the motion layer is installed), ``learn`` (the task net),
+    ``net``, ``reachability``, ``properties`` (the learned net drawn, written as PNML,
+    verified), ``imitate`` (the robot in the world, through the camera), ``recover`` (an
+    error recovered through the net), ``teach`` (an unknown error taught once, then
+    recovered alone).
     """
     if task not in TASKS:
         raise DemoError(f"unknown task {task!r}; the demo knows {', '.join(TASKS)}")
@@ -42,10 +43,9 @@ def default_stages(task: str = DEFAULT_TASK) -> tuple[Stage, ...]:
     from .motion_stages import MOTION_STAGES
     from .net_stages import NET_STAGES, engine_stage
     from .recovery_stages import RECOVERY_STAGES
-    from .vision_stages import VISION_STAGES
-    from .world_stages import imitate_stage, learn_stage, watch_stage
+    from .world_stages import imitate_stage, learn_stage, perceive_stage, watch_stage
 
-    return (engine_stage, watch_stage, *VISION_STAGES, *MOTION_STAGES, learn_stage, *NET_STAGES, imitate_stage,
+    return (engine_stage, watch_stage, perceive_stage, *MOTION_STAGES, learn_stage, *NET_STAGES, imitate_stage,
             *RECOVERY_STAGES)
 
 
@@ -57,6 +57,7 @@ def run_demo(
     video: bool = True,
     engine: Engine = "auto",
     world: str = "physics",
+    camera: str = "normal",
     stages: Sequence[Stage] | None = None,
     progress: ProgressCallback | None = None,
 ) -> DemoRun:
@@ -70,7 +71,7 @@ def run_demo(
     >>> [t.name for t in run.timings], run.report.html.name
     (['net', 'reachability', 'properties'], 'report.html')
     """
-    context = DemoContext(Path(out), task=task, seed=seed, video=video, engine=engine, world=world)
+    context = DemoContext(Path(out), task=task, seed=seed, video=video, engine=engine, world=world, camera=camera)
     chosen = tuple(stages) if stages is not None else default_stages(task)
     report = Report("petri_imitation demo",
                     subtitle=f"task {task}, seed {seed}; stages: {', '.join(s.name for s in chosen)}")

@@ -11,15 +11,19 @@ from typing import Any
 import numpy as np
 
 from ..drawing.render import Engine
+from ..world.camera import CAMERA_FAULTS
+from ..world.layout import TASKS as CATALOGUE
 from .errors import DemoError
 
-__all__ = ["DemoContext", "TASKS", "DEFAULT_TASK", "WORLDS"]
+__all__ = ["CAMERAS", "DemoContext", "TASKS", "DEFAULT_TASK", "WORLDS"]
 
-#: Tasks the demo knows, by the name ``--task`` takes.
-TASKS = ("two-blocks", "three-blocks")
+#: Tasks the demo knows, by the name ``--task`` takes: the catalogue's (``world.layout.TASKS``), hyphenated.
+TASKS = tuple(name.replace("_", "-") for name in CATALOGUE)
 DEFAULT_TASK = "three-blocks"
 #: Worlds the recovery stages can run in.
 WORLDS = ("physics", "symbolic")
+#: Ways to break the camera on purpose (``--camera``), to see the robot notice.
+CAMERAS = ("normal", *CAMERA_FAULTS)
 
 Advance = Callable[..., None]
 
@@ -41,8 +45,11 @@ class DemoContext:
     engine : {"auto", "dot", "builtin"}
         Drawing engine for nets and graphs.
     world : {"physics", "symbolic"}
-        Where the recovery stages run: the pymunk block world, or the recovery layer's
-        world of true object states (quicker).
+        Where the recovery stages run: the pymunk block world seen through the camera, or the
+        fast symbolic world of true object states.
+    camera : {"normal", "frozen", "blank"}
+        The robot's camera, or one broken on purpose (the demo then fails at the first stage
+        that needs what it sees).
     values : dict
         What stages leave for later ones (e.g. ``values["net"]``).
     """
@@ -53,6 +60,7 @@ class DemoContext:
     video: bool = True
     engine: Engine = "auto"
     world: str = "physics"
+    camera: str = "normal"
     values: dict[str, Any] = field(default_factory=dict)
     _advance: Advance | None = field(default=None, repr=False)
 
@@ -66,6 +74,8 @@ class DemoContext:
             raise DemoError(f"unknown drawing engine {self.engine!r}; use 'auto', 'dot' or 'builtin'")
         if self.world not in WORLDS:
             raise DemoError(f"unknown world {self.world!r}; use {' or '.join(repr(w) for w in WORLDS)}")
+        if self.camera not in CAMERAS:
+            raise DemoError(f"unknown camera {self.camera!r}; use one of {', '.join(CAMERAS)}")
         self.rng = np.random.default_rng(int(self.seed))
 
     def path(self, name: str) -> Path:
@@ -98,4 +108,14 @@ class DemoContext:
     def parameters(self) -> dict[str, Any]:
         """The run's parameters, JSON-ready."""
         return {"task": self.task, "seed": int(self.seed), "video": self.video, "engine": self.engine,
-                "world": self.world, "out": str(self.out)}
+                "world": self.world, "camera": self.camera, "out": str(self.out)}
+
+    @property
+    def camera_fault(self) -> str | None:
+        """The camera fault to apply (None for a working camera)."""
+        return None if self.camera == "normal" else self.camera
+
+    @property
+    def definition(self) -> Any:
+        """The catalogue's task definition for :attr:`task`."""
+        return CATALOGUE[self.task.replace("-", "_")]

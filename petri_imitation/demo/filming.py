@@ -1,7 +1,6 @@
 """Camera frames of the block world for the report: a few keyframes on one sheet and an animated GIF.
 
-A :class:`FrameGrabber` is a world observer (``world.observers``): every ``every`` physics
-steps it renders a clean frame (no perturbation) with the world layer's camera.
+The frames come from the one recorder (:class:`petri_imitation.world.episode.EpisodeRecorder`).
 """
 
 from __future__ import annotations
@@ -14,33 +13,7 @@ import numpy as np
 
 from ..files import write_bytes_atomic
 
-__all__ = ["FrameGrabber", "write_gif", "write_keyframes"]
-
-
-class FrameGrabber:
-    """Keeps a camera frame (RGB uint8, shape (H, W, 3)) and its time every ``every`` world steps."""
-
-    def __init__(self, every: int = 40, *, max_frames: int = 400, random_state: int = 0) -> None:
-        from ..world.camera import Camera
-
-        self.camera = Camera(perturb=0.0, random_state=random_state)
-        self.every = max(1, int(every))
-        self.max_frames = int(max_frames)
-        self.frames: list[np.ndarray] = []
-        self.times_s: list[float] = []
-        self._steps = 0
-
-    def grab(self, world: Any) -> None:
-        """Render one frame now."""
-        if len(self.frames) < self.max_frames:
-            frame = self.camera.render(world)
-            self.frames.append(frame.image)
-            self.times_s.append(float(frame.time_s))
-
-    def __call__(self, world: Any) -> None:
-        self._steps += 1
-        if self._steps % self.every == 0:
-            self.grab(world)
+__all__ = ["write_gif", "write_keyframes"]
 
 
 def _image(frame: np.ndarray) -> Any:

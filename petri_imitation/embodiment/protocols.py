@@ -175,9 +175,20 @@ class Embodiment(Protocol):
     :meth:`truth` is the world's true scene, for scoring code only.
     """
 
-    kind: str
-    body: Body
-    sensor: Sensor
+    @property
+    def kind(self) -> str:
+        """The world's name in every output (``"physical"``, ``"symbolic"``, ...)."""
+        ...
+
+    @property
+    def body(self) -> Body:
+        """What carries out the robot's actions."""
+        ...
+
+    @property
+    def sensor(self) -> Sensor:
+        """What gives the robot its frames."""
+        ...
 
     @property
     def time_s(self) -> float:

@@ -8,10 +8,9 @@ __all__ = ["THESIS_RECOVERY_OPTIONS"]
 
 #: world, hand and perception: where the 3-block task runs and how the robot sees it
 THESIS_RECOVERY_OPTIONS: tuple[Option, ...] = (
-    Option("world", str, "physics", "physics (pymunk block world) or symbolic (true states only)",
-           choices=("physics", "symbolic")),
-    Option("hand", bool, False, "carry with the plain hand instead of the NAO arm (faster)"),
-    Option("perception", str, "vision", "vision (the camera's SOM, fitted on 2 demonstrations, learning "
-           "incrementally) or truth (the world's true states); the symbolic world always uses truth",
-           choices=("vision", "truth")),
+    Option("world", str, "physics", "physics (pymunk block world seen through the camera) or symbolic (the fast "
+           "mode: true states as symbols, faults set outcomes)", choices=("physics", "symbolic")),
+    Option("hand", bool, False, "carry with the plain hand instead of the NAO arms (faster)"),
+    Option("perception", str, "vision", "vision: the camera (the SOM learned from 2 watched demonstrations, "
+           "learning on); the only way the robot knows the physical world", choices=("vision",)),
 )

@@ -1,6 +1,6 @@
 """The shared declaration of the task-learning experiments (``task-2block``, ``task-3block``).
 
-Both run :func:`petri_imitation.task.study.run_task_study` on one task of the world's
+Both run :func:`._imitation_study.run_task_study` on one task of the world's
 layout; only the name, the task, the description and the default number of
 demonstrations differ.
 """
@@ -19,7 +19,7 @@ __all__ = ["task_study_experiment"]
 def _runner(name: str, task: str) -> Callable[..., ExperimentResult]:
     def run(*, seed: int, out: Path, runs: int, demos: int, fps: float, executor: str, perception: str,
             **_: Any) -> ExperimentResult:
-        from ..task.study import run_task_study, summary_line
+        from ._imitation_study import run_task_study, summary_line
 
         data, files = run_task_study(task, seed=seed, out=out, runs=runs, demos=demos, fps=fps,
                                      executor=executor, perception=perception)
@@ -41,8 +41,8 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
             Option("fps", float, 6.0, "camera frames a second when recording the demonstrations"),
             Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand",
                    ("nao", "hand")),
-            Option("perception", str, "truth", "how the robot sees: the world's true states (fast) or the camera",
-                   ("truth", "vision")),
+            Option("perception", str, "vision", "how the robot sees: through the camera (the only way it knows "
+                   "the world)", ("vision",)),
         ),
         default_seed=0,
     )

@@ -1,8 +1,9 @@
 """Experiment ``recovery``: seeded recovery sweeps with a fault mix, over processes or a Dask cluster.
 
 ``petri-imitation experiment recovery --trials N --seed S [--workers K] [--dask ADDRESS]
-[--mix "interference=2,slide=1,misalign=3,..."] [--blunder-rate P] [--perception truth|vision] [--out DIR] [--json]``.
-See :mod:`petri_imitation.recovery.sweep` and :mod:`petri_imitation.recovery.faults`.
+[--mix "interference=2,slide=1,misalign=3,..."] [--blunder-rate P] [--world physics|symbolic] [--hand]
+[--out DIR] [--json]``. By default the robot runs in the physical world with the NAO arms and
+perceives it through the camera. See :mod:`._recovery_sweep` and :mod:`._recovery_faults`.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ._recovery_options import THESIS_RECOVERY_OPTIONS
 from .base import Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
@@ -18,15 +20,15 @@ _MIX = "interference=2,help=1,slide=1,misalign=3,fall=0.5,noise=1"
 
 
 def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str, blunder_rate: float,
-        world: str, perception: str = "truth", **_: Any) -> ExperimentResult:
+        world: str, hand: bool = False, perception: str = "vision", **_: Any) -> ExperimentResult:
     """Run ``trials`` episodes of the 3-block task with faults drawn from ``mix``."""
-    from ..recovery.study import run_sweep_study
+    from ._recovery_study import run_sweep_study
     from .base import ExperimentError
 
     if trials < 1 or workers < 1 or not 0.0 <= blunder_rate <= 1.0:
         raise ExperimentError("--trials and --workers must be at least 1, --blunder-rate within [0, 1]")
     data, files = run_sweep_study(seed=seed, out=out, trials=trials, workers=workers, dask=dask or None, mix=mix,
-                                  blunder_rate=blunder_rate, world=world,
+                                  blunder_rate=blunder_rate, world=world, arm=not hand,
                                   perception=perception)
     taught = data["episodes_teaching_per_variant"]
     summary = (f"{data['trials']} episodes: {data['recoverable_reached_goal']} of {data['recoverable']} recoverable "
@@ -49,11 +51,7 @@ EXPERIMENT = Experiment(
         Option("mix", str, _MIX, "fault kinds and weights kind=w,...; kinds: interference, help, slide, "
                "misalign (or misalign_small/_medium/_large), fall, noise, none"),
         Option("blunder_rate", float, 0.5, "chance that a person's first correction is wrong"),
-        Option("world", str, "physics", "physics (pymunk block world, plain hand) or symbolic (true states, fast)",
-               choices=("physics", "symbolic")),
-        Option("perception", str, "truth", "truth (the world's true states) or vision (the camera's SOM fitted on 2 "
-               "demonstrations, a copy per episode, learning incrementally; physics only)",
-               choices=("truth", "vision")),
+        *THESIS_RECOVERY_OPTIONS,
     ),
     default_seed=0,
 )

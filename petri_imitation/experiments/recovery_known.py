@@ -2,10 +2,9 @@
 
 A person moves blocks while the robot performs t1, into each other valid marking of the
 task; each time the robot finds the marking in the net, plans to the goal and finishes.
-The robot perceives the physical world through its camera by default (``--perception
-vision``: the SOM fitted on two demonstrations, learning incrementally from each still
-frame); ``--perception truth`` uses the world's true object states.
-See :func:`petri_imitation.recovery.study.run_known_study`.
+The robot learns the task by watching a person twice through the camera and perceives the
+physical world through it (the SOM learning on from each still frame); ``--world symbolic``
+is the fast mode. See :func:`._recovery_study.run_known_study`.
 """
 
 from __future__ import annotations
@@ -21,9 +20,8 @@ __all__ = ["EXPERIMENT", "run"]
 
 def run(*, seed: int, out: Path, world: str, hand: bool, perception: str = "vision", **_: Any) -> ExperimentResult:
     """Disturb the outcome of the first action into each other valid marking; finish every time."""
-    from ..recovery.study import run_known_study
+    from ._recovery_study import run_known_study
 
-    perception = perception if world == "physics" else "truth"  # the symbolic world has true states only
     data, files = run_known_study(seed=seed, out=out, world=world, arm=not hand, perception=perception)
     done = sum(c["reached_goal"] and c["world_at_goal"] for c in data["cases"])
     kinds = ", ".join(f"{c['recovery']}" for c in data["cases"])

@@ -4,10 +4,9 @@ The green block is set down misaligned on red and blue (and hides blue from the 
 the robot asks, the person taps it into alignment, the net grows by the error's places,
 ``t3fail`` beside ``t3`` and the correction ``t4``, the extension is verified; a second run
 with the same error recovers alone. The robot perceives the physical world through its
-camera by default (``--perception vision``: the SOM fitted on two demonstrations, learning
-incrementally, so the misaligned green block gets a unit of its own at first sight);
-``--perception truth`` uses the world's true object states.
-See :func:`petri_imitation.recovery.study.run_unknown_study`.
+camera (the SOM learned from two watched demonstrations keeps learning, so the misaligned
+green block gets a unit of its own at first sight); ``--world symbolic`` is the fast mode.
+See :func:`._recovery_study.run_unknown_study`.
 """
 
 from __future__ import annotations
@@ -24,16 +23,15 @@ __all__ = ["EXPERIMENT", "run"]
 def run(*, seed: int, out: Path, world: str, hand: bool, offset_mm: float, perception: str = "vision",
         **_: Any) -> ExperimentResult:
     """Learn the misaligned green block's correction in a first run; recover alone in a second."""
-    from ..recovery.study import run_unknown_study
+    from ._recovery_study import run_unknown_study
 
-    perception = perception if world == "physics" else "truth"  # the symbolic world has true states only
     data, files = run_unknown_study(seed=seed, out=out, world=world, arm=not hand, offset_mm=offset_mm,
                                     perception=perception)
     first, second = data["runs"]
     summary = (f"net {data['places_before']} -> {data.get('places_after')} places, "
                f"{data['transitions_before']} -> {data.get('transitions_after')} transitions; "
                f"first run asked {first['asked']}x, learned {first['taught']}; second run asked {second['asked']}x, "
-               f"fired {' '.join(second['fired'])}, goal {'reached' if second['reached_goal'] else 'NOT reached'}; "
+               f"fired {' '.join(second['fired'])}, goal {'reached' if second['world_at_goal'] else 'NOT reached'}; "
                f"verification {'accepted' if data.get('verification', {}).get('accepted') else 'refused'}")
     return ExperimentResult("recovery-unknown", data, summary, files)
 

@@ -1,7 +1,7 @@
 """Experiment ``task-2block`` (thesis 5.3, tables 5.3 to 5.5, figures 5.2 to 5.6).
 
 2-block task: learn from demonstrations in the world, imitate exactly and from every intermediate state.
-See :mod:`petri_imitation.task.study` for the steps and the files written.
+See :mod:`._imitation_study` for the steps and the files written.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Experiment ``task-3block`` (thesis 5.3, tables 5.6 to 5.8, figures 5.7 to 5.10).
 
 3-block task: learn the concurrent net from both orders, imitate exactly and from every intermediate state.
-See :mod:`petri_imitation.task.study` for the steps and the files written.
+See :mod:`._imitation_study` for the steps and the files written.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Experiment ``task-blocksworld`` (beyond the thesis): PDDL block-stacking plans learned and imitated.
 
-See :mod:`petri_imitation.task.blocksworld_study`. The problems are read from
+See :mod:`._blocksworld_study`. The problems are read from
 ``../shared/data/blocksworld`` (or ``--data DIR``); every ``*.pddl`` there but the domains;
 generated towers of 6 to ``--max-blocks`` blocks are added for the scaling of the times.
 """
@@ -27,8 +27,8 @@ def _problems(data: str) -> list[Path]:
 
 def run(*, seed: int, out: Path, runs: int, data: str, executor: str, max_blocks: int, **_: Any) -> ExperimentResult:
     """Plan, demonstrate, learn and imitate every problem found."""
-    from ..task.blocksworld_study import run_blocksworld_study
     from ..task.errors import TaskError
+    from ._blocksworld_study import run_blocksworld_study
 
     paths = []
     for path in _problems(data):

@@ -1,50 +1,48 @@
-"""Carrying a task net out in a world, with monitoring, recovery, asking for help, learning and verifying.
+"""The one executor: carry a task net out in a world, monitoring, recovering, asking, learning, verifying.
 
-:class:`RecoveringExecutor` plans a shortest firing sequence of the robot's actions to the
-goal, executes one action at a time in a :class:`World`, and compares what it perceives with
-the marking the net expects (:mod:`.monitor`; a mismatch is looked at again, up to
-``reperceive`` times, so that one noisy look is not taken for an error). Then:
+Imitation is this executor with nobody to ask (``helper=None``): the robot plans a shortest
+firing sequence to the goal (:func:`petri_imitation.task.planning.plan_to_goal`), turns its
+first transition into actions from what it perceives (:func:`petri_imitation.task.targets.plan_actions`),
+has its body carry them out, and compares what it perceives next with the marking the net
+expects (:mod:`.monitor`). Everything the robot knows comes from its perception: each look
+takes frames from the world's sensor until the perception reports the scene still (or
+``settle_s`` of world time passed); a look that does not match is looked at again, up to
+``reperceive`` times, so that one noisy look is not taken for an error. Then:
 
 - a known error marking (:mod:`.known`) is recovered by a new plan from it (learned
-  corrections first, :func:`~.known.plan_to_goal`);
-- an unknown one (a state with no place, or a marking the net cannot reach, or one from
-  which the goal cannot be reached) is shown to the :class:`~.help.HelpProvider`; the
-  person's correction extends the net (:mod:`.extension`), and the extension replaces the
+  corrections first);
+- an unknown one (a state with no place, a block not seen, a marking the net cannot reach,
+  or one from which the goal cannot be reached) is shown to the :class:`~.help.HelpProvider`;
+  the person's correction extends the net (:mod:`.extension`), and the extension replaces the
   net only when :func:`~.verify.verify_extension` accepts it. A refused extension is reported
   with its reasons and the person is asked again (``max_asks`` in all); then the robot stops
   safely. The next time the same error happens the net knows it: the robot recovers alone
   with the learned correction (thesis figure 6.7).
+
+The executor never reads the world's true state: scoring code does, after the run
+(:func:`petri_imitation.experiments.scoring.score_run` sets :attr:`RunResult.world_at_goal`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any
 
+from ..embodiment.protocols import Embodiment, Frame, Outcome, Percept, Perception
 from ..petrinet.errors import PetriNetError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
-from ..states import ObjectState, Scene
+from ..states import ObjectState
+from ..task.targets import plan_actions
+from ..task.tasknet import TaskNet
 from .errors import RecoveryError
 from .extension import Extension, extend_with_correction
 from .help import HelpProvider, HelpRequest
-from .known import plan_to_goal, recover_known
-from .monitor import MonitorReport, compare, observe_marking
+from .known import recover_known
+from .monitor import MonitorReport, compare
 from .verify import VerificationReport, verify_extension
 
-__all__ = ["World", "Event", "RunResult", "RecoveringExecutor", "learn_correction"]
-
-
-class World(Protocol):
-    """What the executor needs of a world: do an action, look."""
-
-    def execute(self, net: PetriNet, transition: str) -> None:
-        """Perform the action of ``transition`` (its motion model, its moves)."""
-        ...
-
-    def perceive(self) -> Scene:
-        """The scene as perceived now."""
-        ...
+__all__ = ["Event", "RunResult", "RecoveringExecutor", "learn_correction"]
 
 
 @dataclass(frozen=True)
@@ -62,16 +60,39 @@ class Event:
 
 @dataclass
 class RunResult:
-    """The outcome of one run: whether the goal was reached, why it stopped, the net it ended with."""
+    """The outcome of one run.
+
+    ``reached_goal``: the robot perceives the goal marking; ``world_at_goal``: the world's true
+    scene is the goal scene (set by scoring code after the run; None when not scored); ``reason``: why it stopped;
+    ``task``: the task net it ended with (grown by accepted extensions); ``fired``: transitions
+    in order; ``start``/``final``: the perceived markings (marked places only); ``outcomes``:
+    what the body reported for each action; ``world``: the world's kind.
+    """
 
     reached_goal: bool
     reason: str
-    net: PetriNet
-    goal: Marking
+    task: TaskNet
     fired: list[str]
     events: list[Event]
     extensions: list[tuple[Extension, VerificationReport]]
     asked: int
+    start: dict[str, int] = field(default_factory=dict)
+    final: dict[str, int] = field(default_factory=dict)
+    outcomes: list[dict[str, Any]] = field(default_factory=list)
+    world: str = ""
+    world_at_goal: bool | None = None
+    looks: list[tuple[Frame, Percept]] = field(default_factory=list, repr=False)
+    """The frame and percept of every settled look, in order (what the robot saw when it decided)."""
+
+    @property
+    def net(self) -> PetriNet:
+        """The net the run ended with."""
+        return self.task.net
+
+    @property
+    def goal(self) -> Marking:
+        """The goal marking of :attr:`net`."""
+        return self.task.goal_marking
 
     def count(self, kind: str) -> int:
         """How many events of ``kind`` happened."""
@@ -82,12 +103,18 @@ class RunResult:
         """Extensions accepted in this run."""
         return sum(report.accepted for _, report in self.extensions)
 
+    @property
+    def deviations(self) -> int:
+        """Steps whose perceived marking was not the one the net predicted."""
+        return self.count("known_error") + self.count("unknown_error")
+
     def to_dict(self) -> dict[str, Any]:
-        return {"reached_goal": self.reached_goal, "reason": self.reason, "fired": self.fired,
-                "asked": self.asked, "taught": self.taught,
-                "refused": len(self.extensions) - self.taught,
-                "events": [e.to_dict() for e in self.events],
-                "places": len(self.net.place_ids), "transitions": len(self.net.transition_ids)}
+        return {"reached_goal": self.reached_goal, "world_at_goal": self.world_at_goal, "reason": self.reason,
+                "world": self.world, "fired": self.fired, "start": self.start, "final": self.final,
+                "asked": self.asked, "taught": self.taught, "refused": len(self.extensions) - self.taught,
+                "deviations": self.deviations, "events": [e.to_dict() for e in self.events],
+                "outcomes": self.outcomes, "places": len(self.net.place_ids),
+                "transitions": len(self.net.transition_ids)}
 
 
 class RecoveringExecutor:
@@ -95,95 +122,119 @@ class RecoveringExecutor:
 
     Parameters
     ----------
-    net : PetriNet
-        The task net (object-state places, one token per block); not changed: a grown net
-        is returned in the result.
-    goal : Marking
-        The goal marking of ``net``.
+    task : TaskNet
+        The task net (object-state places, one token per block, goal, learned positions); not
+        changed: a grown net is returned in the result.
     helper : HelpProvider or None
-        Who to ask about unknown errors (None: stop at the first one).
+        Who to ask about unknown errors (None: imitation; stop at the first unknown error).
     max_actions : int
-        Actions executed at most, corrections included.
+        Transitions fired at most, corrections included (default: twice the net's transitions + 2).
     max_asks : int
         Requests for help per unknown error before stopping.
     reperceive : int
         Extra looks at a scene that does not match, to tell noise from an error.
+    settle_s : float
+        Longest world time to wait for the perception to report the scene still, s.
+    look_every_s : float
+        World time between frames while waiting for stillness, s (the camera's 6 fps).
+    dt_s : float
+        Time step of the planned paths, s (the physical world's step).
     max_states : int
         State limit of each exploration.
     """
 
-    def __init__(self, net: PetriNet, goal: Marking, *, helper: HelpProvider | None = None, max_actions: int = 30,
-                 max_asks: int = 3, reperceive: int = 2, max_states: int = 100_000) -> None:
-        self.net = net
-        self.goal = goal
+    def __init__(self, task: TaskNet, *, helper: HelpProvider | None = None, max_actions: int | None = None,
+                 max_asks: int = 3, reperceive: int = 2, settle_s: float = 3.0, look_every_s: float = 1 / 6,
+                 dt_s: float = 1 / 120, max_states: int = 100_000) -> None:
+        self.task = task
         self.helper = helper
-        self.max_actions = max_actions
+        self.max_actions = 2 * task.net.n_transitions + 2 if max_actions is None else max_actions
         self.max_asks = max_asks
         self.reperceive = reperceive
+        self.settle_s = settle_s
+        self.look_every_s = look_every_s
+        self.dt_s = dt_s
         self.max_states = max_states
 
-    def run(self, world: World) -> RunResult:
-        """Carry the task out in ``world`` until the goal, a safe stop or ``max_actions``."""
+    def run(self, world: Embodiment, perception: Perception) -> RunResult:
+        """Carry the task out in ``world``, perceived through ``perception``, until the goal or a stop."""
         if self.max_actions < 1 or self.max_asks < 1 or self.reperceive < 0:
             raise RecoveryError("max_actions and max_asks must be at least 1, reperceive at least 0")
-        return _Run(self, world).go()
+        if not (self.settle_s >= 0 and self.look_every_s > 0 and self.dt_s > 0):
+            raise RecoveryError("settle_s must be >= 0, look_every_s and dt_s positive")
+        return _Run(self, world, perception).go()
 
 
 class _Run:
     """The state of one run."""
 
-    def __init__(self, ex: RecoveringExecutor, world: World) -> None:
-        self.ex, self.world = ex, world
-        self.net = ex.net
-        self.goal_named = dict(zip(ex.net.place_ids, ex.net.marking(ex.goal).tokens, strict=True))
+    def __init__(self, ex: RecoveringExecutor, world: Embodiment, perception: Perception) -> None:
+        self.ex, self.world, self.perception = ex, world, perception
+        self.task = ex.task
         self.events: list[Event] = []
         self.fired: list[str] = []
+        self.outcomes: list[dict[str, Any]] = []
         self.extensions: list[tuple[Extension, VerificationReport]] = []
         self.asked = 0
         self.history: list[Marking] = []
         self.plan: list[str] = []
-        self.scene: dict[str, ObjectState] = {}
+        self.percept: Percept | None = None
+        self.looks: list[tuple[Frame, Percept]] = []
         self.stop_reason = ""
 
     # -------------------------------------------------------------- helpers
     @property
     def goal(self) -> Marking:
-        return self.net.marking({p: self.goal_named.get(p, 0) for p in self.net.place_ids})
+        return self.task.goal_marking
 
     def note(self, kind: str, transition: str | None = None, **detail: Any) -> None:
         self.events.append(Event(len(self.fired), kind, transition, detail))
 
     def result(self, reached: bool, reason: str) -> RunResult:
         self.note("goal" if reached else "stopped", reason=reason)
-        return RunResult(reached, reason, self.net, self.goal, self.fired, self.events, self.extensions, self.asked)
+        final = dict(self.history[-1].named()) if self.history else {}
+        start = dict(self.history[0].named()) if self.history else {}
+        return RunResult(reached, reason, self.task, self.fired, self.events, self.extensions, self.asked,
+                         start, final, self.outcomes, self.world.kind, looks=self.looks)
 
     def look(self) -> dict[str, ObjectState]:
-        self.scene = dict(self.world.perceive())
-        return self.scene
+        """Frames until the perception says all is still (or ``settle_s`` passed); the scene then."""
+        waited = 0.0
+        frame = self.world.sensor.frame()
+        percept = self.perception.perceive(frame)
+        while not percept.still and waited < self.ex.settle_s:
+            self.world.wait(self.ex.look_every_s)
+            waited += self.ex.look_every_s
+            frame = self.world.sensor.frame()
+            percept = self.perception.perceive(frame)
+        self.percept = percept
+        self.looks.append((frame, percept))
+        return percept.scene
 
     def replan(self, start: Marking) -> bool:
-        plan = plan_to_goal(self.net, start, self.goal, max_states=self.ex.max_states)
+        plan = self.task.plan(start, max_states=self.ex.max_states)
         self.plan = plan or []
         return plan is not None
 
     def nominal(self) -> list[Marking]:
         run = list(self.history)
         for t in self.plan:
-            run.append(self.net.fire(run[-1], t))
+            run.append(self.task.net.fire(run[-1], t))
         return run
 
     # -------------------------------------------------------------- the loop
     def start(self) -> bool:
         """Look until the start is known (or ``reperceive`` extra looks), else learn it; False to stop."""
-        first = observe_marking(self.net, self.look())
+        first = self.task.read(self.look())
         for _ in range(self.ex.reperceive):
             if first.known and self.replan(first.marking):
                 break
-            first = observe_marking(self.net, self.look())
+            first = self.task.read(self.look())
         self.history = [first.marking]
         if first.known and self.replan(first.marking):
             return True
-        return self.learn(compare(self.net, self.goal, self.scene, None), None, None)
+        return self.learn(compare(self.task, self.goal, self.percept.scene if self.percept else {}, None), None,
+                          None)
 
     def go(self) -> RunResult:
         if not self.start():
@@ -195,7 +246,7 @@ class _Run:
             if len(self.fired) >= self.ex.max_actions:
                 return self.result(False, f"max_actions={self.ex.max_actions} reached")
             t = self.plan[0]
-            expected = self.net.fire(marking, t)
+            expected = self.task.net.fire(marking, t)
             failure = self.act(t)
             if failure is not None:
                 return self.result(False, failure)
@@ -207,32 +258,39 @@ class _Run:
                 return self.result(False, self.stop_reason)
 
     def act(self, t: str) -> str | None:
-        """Execute ``t`` in the world; the reason when the world could not (grasp missed, no path)."""
+        """Carry ``t`` out in the world; the reason when the body could not (grasp missed, no path)."""
         self.fired.append(t)
         self.note("fired", t)
+        assert self.percept is not None
         try:
-            self.world.execute(self.net, t)
+            actions = plan_actions(self.task, t, self.percept, dt_s=self.ex.dt_s)
         except PetriNetError as exc:
-            return f"{t} could not be carried out: {exc}"
+            return f"{t} could not be planned from what the robot sees: {exc}"
+        for action in actions:
+            outcome: Outcome = self.world.body.carry(action)
+            self.outcomes.append({"transition": t, "block": action.block, "ok": outcome.ok, "cause": outcome.cause,
+                                  **dict(outcome.detail)})
+            if not outcome.ok:
+                return f"{t} could not be carried out: {outcome.cause}"
         return None
 
     def monitor(self, expected: Marking, transition: str) -> MonitorReport:
         looks = [self.look()]
-        report = compare(self.net, expected, looks[0], transition)
+        report = compare(self.task, expected, looks[0], transition)
         while not report.ok and len(looks) <= self.ex.reperceive:
             again = self.look()
             if again == looks[-1]:
                 break
             looks.append(again)
-            report = compare(self.net, expected, again, transition)
+            report = compare(self.task, expected, again, transition)
         if len(looks) > 1:
             self.note("perception_noise", transition, looks=len(looks))
         return report
 
     def recover(self, report: MonitorReport, before: Marking, failed: str) -> bool:
         """Known error: new plan; unknown: learn. False when the robot stops."""
-        if report.observation.known:
-            known = recover_known(self.net, report.observed, self.goal, nominal=self.nominal(),
+        if not report.unknown and not report.unseen:
+            known = recover_known(self.task.net, report.observed, self.goal, nominal=self.nominal(),
                                   step=len(self.history) - 1, max_states=self.ex.max_states)
             if known.known:
                 self.note("known_error", failed, recovery=known.kind, plan=known.plan,
@@ -241,19 +299,20 @@ class _Run:
                 self.plan = list(known.plan or [])
                 return True
         self.note("unknown_error", failed, failure=report.describe(),
-                  unknown=[s.place_id() for s in report.unknown])
+                  unknown=[s.place_id() for s in report.unknown], unseen=list(report.unseen))
         return self.learn(report, before, failed)
 
     # -------------------------------------------------------------- learning
     def learn(self, report: MonitorReport, before: Marking | None, failed: str | None) -> bool:
         """Ask for a correction, extend, verify; True when an accepted extension lets the run go on."""
-        error_scene = dict(self.scene)
+        error_scene = dict(self.percept.scene) if self.percept is not None else {}
         refused: list[str] = []
         for _ in range(self.ex.max_asks):
             if self.ex.helper is None:
-                self.stop_reason = "unknown error and nobody to ask"
+                self.stop_reason = f"unknown error and nobody to ask: {report.describe()}"
                 return False
-            request = HelpRequest(failed, report.expected, error_scene, report.describe(), tuple(refused))
+            request = HelpRequest(failed, report.expected, error_scene, report.describe(), tuple(refused),
+                                  self.task.scene(report.expected))
             self.asked += 1
             self.note("asked", failed)
             try:
@@ -264,7 +323,8 @@ class _Run:
             if correction is None:
                 self.stop_reason = "unknown error and no help came: stopped safely"
                 return False
-            verdict = self.try_extension(error_scene, dict(correction.scene), before, failed, correction.motion)
+            fixed = self.look() if correction.scene is None else dict(correction.scene)
+            verdict = self.try_extension(error_scene, fixed, before, failed, correction.motion)
             if verdict is None:
                 return True
             refused.append(verdict)
@@ -274,35 +334,35 @@ class _Run:
     def try_extension(self, error_scene: dict[str, ObjectState], fixed: dict[str, ObjectState],
                       before: Marking | None, failed: str | None, motion: Any) -> str | None:
         """None when the extension was accepted and the run can go on, else the refusal's reason."""
+        net = self.task.net
         try:
-            ext = extend_with_correction(self.net, error_scene, fixed, failed=failed, before=before, motion=motion)
-        except RecoveryError as exc:
+            ext = extend_with_correction(net, error_scene, fixed, failed=failed, before=before, motion=motion)
+        except PetriNetError as exc:
             self.note("extension_refused", failed, reasons=[str(exc)])
             return str(exc)
-        report = verify_extension(self.net, ext.net, self.goal, ext.error, max_states=self.ex.max_states)
+        report = verify_extension(net, ext.net, self.goal, ext.error, max_states=self.ex.max_states)
         self.extensions.append((ext, report))
         if not report.accepted:
             self.note("extension_refused", failed, reasons=report.reasons, correction=ext.correction)
             return "; ".join(report.reasons)
-        self.net = ext.net
+        self.task = self.task.with_net(ext.net)
         self.note("extension_accepted", failed, failure=ext.failure, correction=ext.correction,
                   new_places=ext.new_places)
-        self.scene = fixed
         self.history.extend([ext.error, ext.target])
         if not self.replan(ext.target):
             return "no plan to the goal from the corrected scene"
         return None
 
 
-def learn_correction(net: PetriNet, goal: Marking, error_scene: Scene, corrected_scene: Scene, *,
-                     motion: Any = None, max_states: int = 100_000) -> tuple[PetriNet, Extension, VerificationReport]:
+def learn_correction(task: TaskNet, error_scene: dict[str, ObjectState], corrected_scene: dict[str, ObjectState], *,
+                     motion: Any = None, max_states: int = 100_000) -> tuple[TaskNet, Extension, VerificationReport]:
     """Learn a correction shown as a separate demonstration, outside any run.
 
     The failed action and the marking before it are found from the net's object states
-    (:func:`~.extension.locate_failure`); the extension is verified. Returns the net to use
-    from now on (the extended net when accepted, ``net`` itself when refused), the
+    (:func:`~.extension.locate_failure`); the extension is verified. Returns the task to use
+    from now on (over the extended net when accepted, ``task`` itself when refused), the
     extension and its report.
     """
-    ext = extend_with_correction(net, dict(error_scene), dict(corrected_scene), motion=motion)
-    report = verify_extension(net, ext.net, goal, ext.error, max_states=max_states)
-    return (ext.net if report.accepted else net), ext, report
+    ext = extend_with_correction(task.net, dict(error_scene), dict(corrected_scene), motion=motion)
+    report = verify_extension(task.net, ext.net, task.goal_marking, ext.error, max_states=max_states)
+    return (task.with_net(ext.net) if report.accepted else task), ext, report

@@ -33,8 +33,8 @@ from ..petrinet.compose import union
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
 from ..states import ObjectState, Scene
+from ..task.planning import FAILURE_OUTCOME, is_failure_outcome, planning_net
 from .errors import RecoveryError
-from .known import FAILURE_OUTCOME, is_failure_outcome, planning_net
 
 __all__ = ["Extension", "extend_with_correction", "locate_failure", "next_transition_id"]
 

@@ -1,14 +1,15 @@
 """Asking a person for help: the interface a robot program implements, and three implementations.
 
 When the robot meets an unknown error it sends a :class:`HelpRequest` to a
-:class:`HelpProvider` and gets back a :class:`Correction` (the scene after the person
-corrected the error, and the demonstrated motion) or None (nobody helps: stop safely).
+:class:`HelpProvider` and gets back a :class:`Correction` (the demonstrated motion, and the
+scene after the correction when the helper tells it; by default the robot looks for itself)
+or None (nobody helps: stop safely).
 
 - :class:`CallbackHelp` wraps any function ``request -> Correction | None``;
 - :class:`ScriptedHelp` is answered by a scripted demonstrator: a function that performs
-  the correction in the world (``request -> motion``), after which the scene is perceived;
+  the correction in the world (``request -> motion``); the robot then perceives the scene;
 - :class:`ConsoleHelp` prompts a person at a console: it writes the request to a text
-  stream, waits for a line on another, then perceives the scene.
+  stream and waits for a line on another; the robot then perceives the scene.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from typing import Any, Protocol, TextIO, runtime_checkable
 from ..petrinet.marking import Marking
 from ..states import Scene, describe_scene
 
-__all__ = ["HelpRequest", "Correction", "HelpProvider", "CallbackHelp", "ScriptedHelp", "ConsoleHelp"]
+__all__ = ["HelpRequest", "Correction", "HelpProvider", "CallbackHelp", "ScriptedHelp", "ConsoleHelp", "Person",
+           "person_help"]
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,8 @@ class HelpRequest:
     """What the robot tells the person: the failed action, what it expected, what it sees.
 
     ``refused`` lists the reasons earlier corrections of this error were refused (empty on
-    the first ask).
+    the first ask); ``wanted`` is the scene the robot expected (``expected`` decoded by the
+    task net).
     """
 
     failed: str | None
@@ -37,6 +40,7 @@ class HelpRequest:
     scene: Scene
     message: str
     refused: tuple[str, ...] = field(default=())
+    wanted: Scene = field(default_factory=dict)
 
     def text(self) -> str:
         """The question, in words."""
@@ -48,9 +52,10 @@ class HelpRequest:
 
 @dataclass(frozen=True)
 class Correction:
-    """The person's answer: the scene after the correction, and its motion model (e.g. a DMP or a trajectory)."""
+    """The person's answer: its motion model (e.g. a DMP or a trajectory), and the scene after the
+    correction when the helper tells it (None: the robot perceives it)."""
 
-    scene: Scene
+    scene: Scene | None = None
     motion: Any = None
     actor: str = "person"
 
@@ -62,6 +67,19 @@ class HelpProvider(Protocol):
     def ask(self, request: HelpRequest) -> Correction | None:
         """Answer one request; None when no help comes."""
         ...
+
+
+class Person(Protocol):
+    """A world's scripted person: ``correct(target)`` puts the blocks into ``target`` and returns what it did
+    (raises ``LookupError`` when it cannot help)."""
+
+    def correct(self, target: Scene) -> Any:
+        ...
+
+
+def person_help(world: Person) -> ScriptedHelp:
+    """The world's scripted person as a help provider: it corrects towards the scene the robot expected."""
+    return ScriptedHelp(lambda request: world.correct(request.wanted))
 
 
 class CallbackHelp:
@@ -78,13 +96,12 @@ class ScriptedHelp:
     """Answered by a scripted demonstrator.
 
     ``demonstrate(request)`` performs the correction in the world and returns its motion
-    (or raises ``LookupError`` when it knows no correction for this error: no help);
-    ``observe()`` then perceives the scene. ``asked`` counts the requests answered.
+    (or raises ``LookupError`` when it knows no correction for this error: no help); the
+    robot then perceives the scene. ``asked`` counts the requests answered.
     """
 
-    def __init__(self, demonstrate: Callable[[HelpRequest], Any], observe: Callable[[], Scene]) -> None:
+    def __init__(self, demonstrate: Callable[[HelpRequest], Any]) -> None:
         self.demonstrate = demonstrate
-        self.observe = observe
         self.asked = 0
 
     def ask(self, request: HelpRequest) -> Correction | None:
@@ -93,19 +110,17 @@ class ScriptedHelp:
         except LookupError:
             return None
         self.asked += 1
-        return Correction(dict(self.observe()), motion, actor="scripted demonstrator")
+        return Correction(None, motion, actor="scripted demonstrator")
 
 
 class ConsoleHelp:
     """Prompts a person: writes the request to ``output``, reads a line from ``input``.
 
     An empty line or ``y`` means "corrected, look now"; ``n`` or end of input means no
-    help. ``observe()`` perceives the scene after the correction.
+    help. The robot then perceives the scene after the correction.
     """
 
-    def __init__(self, observe: Callable[[], Scene], input: TextIO | None = None,
-                 output: TextIO | None = None) -> None:
-        self.observe = observe
+    def __init__(self, input: TextIO | None = None, output: TextIO | None = None) -> None:
         self.input = input
         self.output = output
 
@@ -117,4 +132,4 @@ class ConsoleHelp:
         answer = inp.readline()
         if not answer or answer.strip().lower() in ("n", "no"):
             return None
-        return Correction(dict(self.observe()), None, actor="person at the console")
+        return Correction(None, None, actor="person at the console")

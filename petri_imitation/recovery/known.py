@@ -25,54 +25,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ..analysis import all_shortest_firing_sequences, reachability_graph
+from ..analysis import reachability_graph
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
+from ..task.planning import FAILURE_OUTCOME, is_failure_outcome, plan_to_goal, planning_net
 
 __all__ = [
     "FAILURE_OUTCOME", "KnownRecovery", "RECOVERY_KINDS", "classify_recovery", "is_failure_outcome",
     "plan_to_goal", "planning_net", "recover_known",
 ]
 
-FAILURE_OUTCOME = "failure_outcome"
 RECOVERY_KINDS = ("nominal", "input_conditioning", "forward", "backward", "alternate_path")
-
-
-def is_failure_outcome(net: PetriNet, transition: str) -> bool:
-    """True for transitions that stand for a failing outcome of an action, not for an action."""
-    return net.transition(transition).meta.get("kind") == FAILURE_OUTCOME
-
-
-def planning_net(net: PetriNet) -> PetriNet:
-    """A copy of ``net`` without its failure-outcome transitions: the actions the robot can plan with."""
-    plan = net.copy()
-    for t in net.transition_ids:
-        if is_failure_outcome(net, t):
-            plan.remove_transition(t)
-    return plan
-
-
-def plan_to_goal(net: PetriNet, start: Marking, goal: Marking, *, max_states: int = 100_000,
-                 max_seconds: float | None = 10.0) -> list[str] | None:
-    """A shortest sequence of actions from ``start`` to ``goal`` that does learned corrections first.
-
-    Among the shortest firing sequences of :func:`planning_net` (up to 200 of them), the one
-    whose first correction (``meta["kind"] == "correction"``) comes earliest: an error is put
-    right, as the person showed, before the task goes on (a correction shown in one state of
-    the other blocks may not work in another). None when the goal cannot be reached.
-    """
-    plan = planning_net(net)
-    found = all_shortest_firing_sequences(plan, goal, start, max_states=max_states, max_seconds=max_seconds,
-                                          max_sequences=200)
-    if not found.reachable:
-        return None
-    corrections = {t for t in plan.transition_ids if plan.transition(t).meta.get("kind") == "correction"}
-
-    def first_correction(seq: list[str]) -> int:
-        return next((i for i, t in enumerate(seq) if t in corrections), len(seq))
-
-    candidates: list[list[str]] = [list(seq) for seq in found.sequences] or [list(found.sequence or [])]
-    return min(candidates, key=first_correction)
 
 
 def classify_recovery(nominal: Sequence[Marking], step: int, observed: Marking) -> str:

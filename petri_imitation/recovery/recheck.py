@@ -19,7 +19,7 @@ from ..logic.formulas import Formula
 from ..petrinet.errors import NotEnabledError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
-from .actions import place_state
+from ..task.tasknet import state_from_meta
 from .known import planning_net
 
 __all__ = ["recheck_extension"]
@@ -49,7 +49,7 @@ def recheck_extension(old: PetriNet, new: PetriNet, goal: Marking, error: Markin
         problems.append("a dead marking other than the goal")
     blocks: dict[str, list[str]] = {}
     for pid in new.place_ids:
-        blocks.setdefault(place_state(new, pid).block, []).append(pid)
+        blocks.setdefault(state_from_meta(pid, new.place(pid).meta).block, []).append(pid)
     for block, places in sorted(blocks.items()):
         one = All(Globally(Compare("=", Tokens(tuple(places)), Tokens((), 1))))
         if check(new, one, max_states=100_000).verdict is not True:

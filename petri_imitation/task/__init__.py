@@ -6,10 +6,15 @@
 - :mod:`.tasknet`: the learned task net, its meanings, goal, tables and PNML round trip;
 - :mod:`.motions`: action labels and exemplar motion models carried by transitions;
 - :mod:`.recognition`: DMP features and affinity propagation over the observed motions;
-- :mod:`.demonstration`, :mod:`.observe`, :mod:`.vision_mode`: demonstrations in the world,
-  recorded and cut into observations (true states or the camera);
-- :mod:`.body`, :mod:`.imitation`: executing a task net in the world with the NAO arm;
-- :mod:`.study`, :mod:`.blocksworld`, :mod:`.blocksworld_study`: the experiments.
+- :mod:`.watch`, :mod:`.observe`: demonstrations watched through the camera, perceived and cut
+  into observations;
+- :mod:`.planning`: the one planner (shortest plans to the goal, learned corrections first);
+- :mod:`.targets`: actions from a transition and the percept (grasp and placement targets from
+  perceived positions);
+- :mod:`.plans`, :mod:`.blocksworld`: symbolic demonstrations from plans and block-stacking problems.
+
+The executor that carries a task net out is the recovery layer's (imitation is recovery with
+nobody to ask); the studies live in :mod:`petri_imitation.experiments`.
 
 World-facing modules import the world, robot, vision and motion layers inside functions, so
 the symbolic core needs none of them.

@@ -21,11 +21,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..petrinet.net import PetriNet
 from ..states import TABLE, ObjectState
 from .errors import TaskError
 
-__all__ = ["Problem", "Move", "read_problem", "generated_problem", "plan", "placements", "SPOTS", "block_specs"]
+__all__ = ["Problem", "Move", "read_problem", "generated_problem", "random_problem", "plan", "placements", "SPOTS",
+           "block_specs", "goal_scene"]
 
 SPOTS: tuple[str, ...] = ("L", "CL", "CR", "R")
 """Table spots a tower can stand on, left to right."""
@@ -132,6 +135,44 @@ def generated_problem(n_blocks: int) -> Problem:
     return Problem(f"tower-{n_blocks}", blocks, on, goal, {b: b for b in blocks})
 
 
+def _towers(blocks: list[str], rng: Any, spots: int) -> dict[str, str]:
+    """Each block's support when ``blocks`` (in this order) are dealt into 1 .. ``spots`` random towers."""
+    k = int(rng.integers(1, min(spots, len(blocks)) + 1))
+    cuts = sorted(int(c) for c in rng.choice(np.arange(1, len(blocks)), size=k - 1, replace=False)) if k > 1 else []
+    on: dict[str, str] = {}
+    for tower in np.split(np.array(blocks), cuts):
+        for depth, block in enumerate(tower):
+            on[str(block)] = TABLE if depth == 0 else str(tower[depth - 1])
+    return on
+
+
+def random_problem(n_blocks: int, seed: int, *, max_height: int = 3) -> Problem:
+    """A seeded random task of ``n_blocks`` blocks of distinct colours (:data:`petri_imitation.world.layout.PALETTE`):
+    random start and goal arrangements of towers on the table's spots, no tower taller than
+    ``max_height`` (what the arms reach), the goal differing from the start. Its goal names where every
+    block ends, on a block or on the table."""
+    from ..world.layout import PALETTE
+
+    if not 2 <= n_blocks <= len(PALETTE):
+        raise TaskError(f"a random task has 2 to {len(PALETTE)} blocks (one colour each), not {n_blocks}")
+    rng = np.random.default_rng([seed, n_blocks])
+    blocks = [str(b) for b in rng.permutation(sorted(PALETTE))[:n_blocks]]
+    for _ in range(1000):
+        start = _towers(list(rng.permutation(blocks)), rng, len(SPOTS))
+        goal = _towers(list(rng.permutation(blocks)), rng, len(SPOTS))
+        if start != goal and max(_height(start), _height(goal)) <= max_height:
+            names = tuple(sorted(str(b) for b in blocks))
+            return Problem(f"custom-{n_blocks}-{seed}", names, start, goal, {b: b for b in names})
+    raise TaskError(f"no random task of {n_blocks} blocks with towers of at most {max_height} found")
+
+
+def _height(on: Mapping[str, str]) -> int:
+    def depth(b: str) -> int:
+        return 1 if on[b] == TABLE else 1 + depth(on[b])
+
+    return max(depth(b) for b in on)
+
+
 def _planning_net(problem: Problem) -> PetriNet:
     """The problem as a P/T net: a marking is a blocks-world state, a transition a move."""
     blocks = problem.blocks
@@ -174,7 +215,7 @@ def plan(problem: Problem, *, max_states: int = 2_000_000) -> list[Move]:
     from ..analysis import shortest_firing_sequence
 
     net = _planning_net(problem)
-    goal = {f"on_{b}_{c}": 1 for b, c in problem.goal_on.items()}
+    goal = {(f"ontable_{b}" if c == TABLE else f"on_{b}_{c}"): 1 for b, c in problem.goal_on.items()}
     result = shortest_firing_sequence(net, goal, max_states=max_states)
     if not result.reachable:
         why = result.proof or result.stop_reason
@@ -241,10 +282,21 @@ def block_specs(problem: Problem) -> dict[str, Any]:
     """A 40 mm wooden cube per block, each its own hue (for the camera)."""
     import colorsys
 
-    from ..world.layout import BlockSpec
+    from ..world.layout import PALETTE, BlockSpec
 
     specs = {}
     for k, b in enumerate(problem.blocks):
+        if b in PALETTE:
+            specs[b] = BlockSpec(b, 40.0, 40.0, PALETTE[b])
+            continue
         r, g, bl = colorsys.hsv_to_rgb(k / max(1, len(problem.blocks)), 0.85, 0.8)
         specs[b] = BlockSpec(b, 40.0, 40.0, (int(r * 255), int(g * 255), int(bl * 255)))
     return specs
+
+
+def goal_scene(problem: Problem, moves: list[Move]) -> dict[str, ObjectState]:
+    """Every block's object state after the plan's placements."""
+    scene = initial_scene(problem)
+    for step in placements(problem, moves):
+        scene[step.block] = step.goal_state()
+    return scene

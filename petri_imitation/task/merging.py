@@ -17,7 +17,8 @@ are numbered on (``t4``, ``t5``, ...) and places are renamed ``p1, p2, ...`` in 
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
 from ..petrinet.compose import union
@@ -101,8 +102,13 @@ def merge_task_nets(tasks: Sequence[TaskNet], *, name: str | None = None) -> Tas
 
 
 def learn_task(observations: Sequence[Observation], *, recognise: Recogniser | None = None,
-               name: str = "task") -> TaskNet:
-    """Train one net per demonstration (5.2.1), then merge them (5.2.2)."""
+               name: str = "task", positions_mm: Mapping[str, float] | None = None) -> TaskNet:
+    """Train one net per demonstration (5.2.1), then merge them (5.2.2).
+
+    ``positions_mm``: each named position's x on the table (mm), as the robot's perception
+    learned them; the net keeps them so that the robot can place blocks there.
+    """
     if not observations:
         raise TaskError("no observations to learn from")
-    return merge_task_nets([train([obs], recognise=recognise, name=name) for obs in observations], name=name)
+    task = merge_task_nets([train([obs], recognise=recognise, name=name) for obs in observations], name=name)
+    return replace(task, positions_mm=dict(positions_mm or {}))

@@ -1,8 +1,9 @@
-"""From a recorded demonstration to its observation: scene - motion - scene - ...
+"""From a watched demonstration to its observation: scene - motion - scene - ...
 
-Truth mode (the documented fast mode): the scenes are the world's true states recorded with
-each frame; positions are the blocks' centres. (A vision mode reads both from camera frames
-through :mod:`petri_imitation.vision`; the rules below are the same.)
+A :class:`Recording` is what the robot perceived of a demonstration, frame by frame: each
+block's centre (mm) and each block's object state, from its percepts
+(:meth:`Recording.from_percepts`: a block hidden in a frame keeps its last seen position, a
+block whose state cannot be read keeps its last read state).
 
 Rules:
 
@@ -21,15 +22,63 @@ Rules:
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..embodiment.protocols import Percept
 from ..states import ObjectState, scene_key
-from .demonstration import Recording
 from .errors import TaskError
 from .events import Motion, Observation
 
-__all__ = ["observe", "motion_segments"]
+__all__ = ["Recording", "observe", "motion_segments"]
+
+
+@dataclass
+class Recording:
+    """What was perceived of one demonstration: ``times_s`` (T,), each block's centre and state per frame."""
+
+    blocks: tuple[str, ...]
+    times_s: list[float] = field(default_factory=list)
+    positions: list[dict[str, tuple[float, float]]] = field(default_factory=list)
+    scenes: list[dict[str, ObjectState]] = field(default_factory=list)
+    name: str = "demonstration"
+
+    def positions_mm(self, block: str) -> np.ndarray:
+        """The centre of ``block`` in every frame, shape (T, 2)."""
+        return np.array([frame[block] for frame in self.positions], dtype=float)
+
+    @property
+    def dt_s(self) -> float:
+        """Seconds between frames."""
+        return float(np.median(np.diff(self.times_s))) if len(self.times_s) > 1 else 0.0
+
+    @classmethod
+    def from_percepts(cls, percepts: Sequence[Percept], *, name: str = "demonstration") -> Recording:
+        """The recording of a sequence of percepts, from the first frame where every block was seen and read.
+
+        TaskError when no frame shows every block with its state (a blank camera, say).
+        """
+        blocks = tuple(sorted({b for p in percepts for b in p.blocks}))
+        rec = cls(blocks, name=name)
+        last_xy: dict[str, tuple[float, float]] = {}
+        last_state: dict[str, ObjectState] = {}
+        for percept in percepts:
+            for block, view in percept.blocks.items():
+                if view.centre_mm is not None:
+                    last_xy[block] = (float(view.centre_mm[0]), float(view.centre_mm[1]))
+                if view.state is not None and view.state.block == block and view.state.location != "?":
+                    last_state[block] = view.state
+            if len(last_xy) < len(blocks) or len(last_state) < len(blocks):
+                continue
+            rec.times_s.append(float(percept.time_s))
+            rec.positions.append(dict(last_xy))
+            rec.scenes.append(dict(last_state))
+        if not blocks or len(rec.times_s) < 2:
+            raise TaskError(f"{name}: the camera never saw every block with its state "
+                            f"({len(percepts)} frames, blocks seen: {', '.join(blocks) or 'none'})")
+        return rec
 
 
 def motion_segments(recording: Recording, *, speed_mm_s: float = 15.0, min_still: int = 2) -> list[tuple[int, int]]:

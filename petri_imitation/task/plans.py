@@ -14,8 +14,9 @@ from typing import Any, Protocol
 from ..states import ObjectState
 from .errors import TaskError
 from .events import Observation, symbolic_observation
+from .tasknet import TaskNet
 
-__all__ = ["PlacementLike", "plan_scenes", "plan_observation", "task_observations"]
+__all__ = ["PlacementLike", "definition_task_net", "plan_scenes", "plan_observation", "task_observations"]
 
 
 class PlacementLike(Protocol):
@@ -51,3 +52,20 @@ def task_observations(task: Any, location_x_mm: Mapping[str, float]) -> list[Obs
     """One symbolic observation per order of a world task definition (``task.orders()``)."""
     return [plan_observation(task.initial_scene(), order, location_x_mm, name=f"{task.name}-{k + 1}")
             for k, order in enumerate(task.orders())]
+
+
+def definition_task_net(task: Any, location_x_mm: Mapping[str, float] | None = None) -> TaskNet:
+    """The task net of a task definition of the catalogue (:data:`petri_imitation.world.layout.TASKS`),
+    learned from its symbolic demonstrations, one per order; it keeps ``location_x_mm``
+    (default: the built-in layout's) as the positions it places blocks at.
+
+    >>> from petri_imitation.world.layout import TASKS
+    >>> task = definition_task_net(TASKS["three_blocks"])
+    >>> task.net.transition_ids, task.goal
+    (('t1', 't2', 't3'), ('blue_CR_table', 'green_C_blue+red', 'red_CL_table'))
+    """
+    from ..world.layout import LOCATION_X_MM
+    from .merging import learn_task
+
+    positions = dict(LOCATION_X_MM if location_x_mm is None else location_x_mm)
+    return learn_task(task_observations(task, positions), name=task.name, positions_mm=positions)

@@ -11,7 +11,12 @@ Conventions (``docs/task-learning.md``):
   ``meta["instances"]`` how many demonstrated action instances it stands for;
 - one token per block: a marking marks the place of each block's current state;
 - the net's ``meta["task"]`` holds ``goal`` (list of goal place ids: the final scene),
-  ``blocks`` and ``initial_scenes`` (lists of place ids, one per demonstration).
+  ``blocks``, ``initial_scenes`` (lists of place ids, one per demonstration) and
+  ``positions_mm`` (each named position's x on the table, in mm, as the robot learned it).
+
+The task net owns the one scene/marking codec of the package: :meth:`TaskNet.read` turns a
+perceived scene into a marking and says which states it could not place; :meth:`TaskNet.scene`
+turns a marking back into a scene.
 
 Everything lives in the PetriNet's meta, so :func:`petri_imitation.pnml.dump` writes it and
 :meth:`TaskNet.from_net` rebuilds the task from a loaded file.
@@ -20,16 +25,36 @@ Everything lives in the PetriNet's meta, so :func:`petri_imitation.pnml.dump` wr
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any
 
-from ..analysis import SearchResult, reachability_graph, shortest_firing_sequence
+from ..analysis import reachability_graph
 from ..petrinet.marking import Marking
 from ..petrinet.net import MarkingLike, PetriNet
 from ..states import ObjectState, Scene, parse_place_id
 from .errors import TaskError
+from .planning import plan_to_goal
 
-__all__ = ["TaskNet", "state_meta", "state_from_meta"]
+__all__ = ["SceneReading", "TaskNet", "state_meta", "state_from_meta"]
+
+
+@dataclass(frozen=True)
+class SceneReading:
+    """A perceived scene read against a task net.
+
+    ``marking``: one token in the place of each block's state the net has a place for;
+    ``unplaced``: the states with no place in the net (unknown states), sorted by block;
+    ``missing``: the task's blocks the scene does not hold (not seen, or unreadable).
+    """
+
+    marking: Marking
+    unplaced: tuple[ObjectState, ...] = ()
+    missing: tuple[str, ...] = ()
+
+    @property
+    def known(self) -> bool:
+        """Every block of the task is in a state the net has a place for."""
+        return not self.unplaced and not self.missing
 
 
 def state_meta(state: ObjectState) -> dict[str, Any]:
@@ -69,6 +94,7 @@ class TaskNet:
     net: PetriNet
     goal: tuple[str, ...]
     initial_scenes: tuple[tuple[str, ...], ...] = ()
+    positions_mm: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for place_id in self.goal:
@@ -76,6 +102,7 @@ class TaskNet:
                 raise TaskError(f"goal place {place_id!r} is not a place of net {self.net.id!r}")
         self.goal = tuple(sorted(self.goal))
         self.initial_scenes = tuple(tuple(sorted(s)) for s in self.initial_scenes)
+        self.positions_mm = {str(k): float(v) for k, v in self.positions_mm.items()}
         self._states = {pid: state_from_meta(pid, p.meta) for pid, p in self.net.places.items()}
         self._by_state = {state: pid for pid, state in self._states.items()}
 
@@ -100,22 +127,33 @@ class TaskNet:
         return str(self.net.place(place_id).meta.get("state", self.state_of(place_id).describe()))
 
     # ------------------------------------------------------------------ markings
-    def marking_of(self, scene: Scene) -> Marking:
-        """The marking of a perceived scene: one token in each block's state place.
+    def read(self, scene: Scene) -> SceneReading:
+        """The marking of a perceived ``scene`` and what it could not place (the one codec).
 
-        Raises TaskError naming the blocks whose state has no place (an unknown state).
+        Raises TaskError when a scene entry is not its block's :class:`ObjectState`.
         """
-        unknown = [f"{b}: {s.describe()}" for b, s in sorted(scene.items()) if self.place_of(s) is None]
-        if unknown:
-            raise TaskError(f"states not in the task net: {'; '.join(unknown)}")
-        tokens: dict[str, int] = {}
-        for state in scene.values():
-            pid = self._by_state[state]
-            tokens[pid] = tokens.get(pid, 0) + 1
-        return self.net.marking(tokens)
+        tokens = dict.fromkeys(self.net.place_ids, 0)
+        unplaced = []
+        for block in sorted(scene):
+            state = scene[block]
+            if not isinstance(state, ObjectState) or state.block != block:
+                raise TaskError(f"scene entry {block!r} is {state!r}, not an ObjectState of block {block!r}")
+            pid = self._by_state.get(state)
+            if pid is None:
+                unplaced.append(state)
+            else:
+                tokens[pid] += 1
+        missing = tuple(b for b in self.blocks if b not in scene)
+        return SceneReading(self.net.marking(tokens), tuple(unplaced), missing)
 
-    def scene_of(self, marking: MarkingLike) -> dict[str, ObjectState]:
-        """The scene a marking stands for; TaskError when a block has no token or several."""
+    def scene(self, marking: MarkingLike) -> dict[str, ObjectState]:
+        """The scene a marking stands for; TaskError when a block has no token or several.
+
+        A marking that names its places (of this net, or of an earlier, smaller net of the same
+        task) is read by place id.
+        """
+        if isinstance(marking, Marking) and marking.place_ids is not None:
+            marking = dict(marking.named())
         m = self.net.marking(marking)
         scene: dict[str, ObjectState] = {}
         for pid, count in m.named().items():
@@ -128,6 +166,10 @@ class TaskNet:
             raise TaskError(f"marking {m.named()} leaves blocks {missing} without a state")
         return scene
 
+    def with_net(self, net: PetriNet) -> TaskNet:
+        """The same task over a grown net (e.g. extended by a learned correction)."""
+        return replace(self, net=net)
+
     @property
     def goal_marking(self) -> Marking:
         """The goal as a full marking: one token in each goal place."""
@@ -137,9 +179,10 @@ class TaskNet:
         """True when ``marking`` is the goal marking."""
         return self.net.marking(marking) == self.goal_marking
 
-    def plan(self, start: MarkingLike | None = None, *, max_states: int = 100_000) -> SearchResult:
-        """The shortest firing sequence from ``start`` (default the initial marking) to the goal."""
-        return shortest_firing_sequence(self.net, self.goal_marking, start, max_states=max_states)
+    def plan(self, start: MarkingLike | None = None, *, max_states: int = 100_000) -> list[str] | None:
+        """A shortest plan from ``start`` (default the initial marking) to the goal (see :mod:`.planning`)."""
+        begin = self.net.initial_marking if start is None else start
+        return plan_to_goal(self.net, begin, self.goal_marking, max_states=max_states)
 
     # ------------------------------------------------------------------ analysis
     def reachable_markings(self, *, max_states: int = 1_000_000) -> list[Marking]:
@@ -183,7 +226,8 @@ class TaskNet:
         """The PetriNet with the task stored in ``meta["task"]`` (what PNML writes)."""
         net = self.net.copy()
         net.meta["task"] = {"goal": list(self.goal), "blocks": list(self.blocks),
-                            "initial_scenes": [list(s) for s in self.initial_scenes]}
+                            "initial_scenes": [list(s) for s in self.initial_scenes],
+                            "positions_mm": dict(self.positions_mm)}
         return net
 
     @classmethod
@@ -197,4 +241,7 @@ class TaskNet:
         clean.meta.pop("task", None)
         clean.meta.pop("pnml_report", None)
         scenes = tuple(tuple(s) for s in task.get("initial_scenes", ()))
-        return cls(clean, tuple(task["goal"]), scenes)
+        positions = task.get("positions_mm", {})
+        if not isinstance(positions, Mapping):
+            raise TaskError(f"net {net.id!r}: meta['task']['positions_mm'] is not a mapping of position to x mm")
+        return cls(clean, tuple(task["goal"]), scenes, positions)

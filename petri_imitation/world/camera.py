@@ -23,6 +23,9 @@ to its maximum times ``perturb`` (seeded by the camera's ``random_state`` and th
 The hand occludes blocks for real: ``Frame.occlusion`` is the fraction of each block's pixels
 that the hand covers, and ``Frame.occluded`` lists the blocks covered beyond
 ``occlusion_threshold``.
+
+A camera can be broken on purpose (``fault``, to check that the robot notices): ``"frozen"``
+repeats its first image for ever, ``"blank"`` gives uniform grey images.
 """
 
 from __future__ import annotations
@@ -37,7 +40,11 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import WorldError
 from .physics import BlockWorld
 
-__all__ = ["Camera", "CameraCalibration", "Frame", "Perturbations", "SKIN_RGB", "ROBOT_RGB", "WALL_RGB", "TABLE_RGB"]
+__all__ = ["CAMERA_FAULTS", "Camera", "CameraCalibration", "Frame", "Perturbations", "SKIN_RGB", "ROBOT_RGB",
+           "WALL_RGB", "TABLE_RGB"]
+
+CAMERA_FAULTS = ("frozen", "blank")
+"""Ways a camera can be broken on purpose: the first image for ever, or uniform grey."""
 
 SKIN_RGB = (224, 172, 140)
 ROBOT_RGB = (228, 228, 232)
@@ -162,7 +169,12 @@ class Camera:
         random_state: int = 0,
         perturbations: Perturbations | None = None,
         occlusion_threshold: float = 0.02,
+        fault: str | None = None,
     ) -> None:
+        if fault is not None and fault not in CAMERA_FAULTS:
+            raise WorldError(f"camera fault {fault!r} is not one of {', '.join(CAMERA_FAULTS)}")
+        self.fault = fault
+        self._frozen: NDArray[np.uint8] | None = None
         if not (0 < fps <= 240):
             raise WorldError(f"fps = {fps!r} must be in (0, 240]")
         if not (0 <= perturb <= 3):
@@ -292,6 +304,12 @@ class Camera:
         strengths, channel, direction = self._sample(rng)
         if self.perturb > 0:
             image = self._apply(image, strengths, channel, direction, rng)
+        if self.fault == "blank":
+            image = np.full_like(image, 128)
+        elif self.fault == "frozen":
+            if self._frozen is None:
+                self._frozen = image
+            image = self._frozen.copy()
         occluded = tuple(sorted(n for n, f in occlusion.items() if f > self.occlusion_threshold))
         strengths["occlusion"] = max(occlusion.values(), default=0.0)
         u, v = self.calibration.to_px(*world.hand.position_mm)

@@ -19,17 +19,21 @@ down beside it, turns solid and pushes it sideways until it is centred, then wit
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 
 import numpy as np
 
+from ..states import ObjectState
+from .camera import Camera
+from .episode import Episode, EpisodeRecorder
 from .errors import WorldError
 from .hand_motion import HandTrajectory, HumanStyle, carry_trajectory, minimum_jerk_profile, reach_trajectory
-from .layout import Placement, TaskDefinition, location_x, task
+from .layout import BlockSpec, Placement, TaskDefinition, location_x, task
 from .physics import BlockWorld, Hand
 from .truth import true_states
 
-__all__ = ["Demonstrator", "Activity", "REST_MM", "task_world"]
+__all__ = ["Demonstrator", "Activity", "REST_MM", "film_demonstration", "film_demonstrations", "film_task",
+           "task_world"]
 
 REST_MM = (170.0, 230.0)
 """Where the demonstrator's hand waits between actions (up and to the right, clear of the blocks)."""
@@ -274,3 +278,56 @@ class Demonstrator:
         self.hand.solid = False
         yield from self.follow(self._withdraw())
         yield from self.pause_script()
+
+
+def film_demonstration(world: BlockWorld, placements: Sequence[Placement], camera: Camera, *,
+                       random_state: int | None = None, max_frames: int = 5000) -> Episode:
+    """A person does ``placements`` in ``world`` (changed in place), filmed by ``camera`` at its fps.
+
+    The person is a seeded :class:`Demonstrator` (human-like motion, a small placement error); the
+    episode keeps the camera's frames (what the robot may see) and, beside each, the world's truth
+    (for scoring only).
+    """
+    start = {b: world.block(b).pose().x_mm for b in sorted(world.blocks)}
+    definition = TaskDefinition("demonstration", start, tuple((p,) for p in placements))
+    with EpisodeRecorder(world, camera, max_frames=max_frames) as recorder:
+        Demonstrator(world, random_state=random_state).perform(definition, list(placements))
+    return recorder.episode
+
+
+def film_task(definition: TaskDefinition, *, demos: int, seed: int, jitter_mm: float = 3.0,
+              perturb: float = 0.5, fps: float = 6.0, camera_fault: str | None = None) -> list[Episode]:
+    """``demos`` filmed demonstrations of ``definition``, cycling through the orders the task allows
+    (see :func:`film_demonstrations`)."""
+    return film_demonstrations(definition.initial_scene(), definition.orders(), home_x_mm=definition.initial_x_mm,
+                               demos=demos, seed=seed, jitter_mm=jitter_mm, perturb=perturb, fps=fps,
+                               camera_fault=camera_fault)
+
+
+def film_demonstrations(start: Mapping[str, ObjectState], orders: Sequence[Sequence[Placement]], *,
+                        home_x_mm: Mapping[str, float], demos: int, seed: int, jitter_mm: float = 3.0,
+                        perturb: float = 0.5, fps: float = 6.0, camera_fault: str | None = None,
+                        specs: Mapping[str, BlockSpec] | None = None) -> list[Episode]:
+    """``demos`` filmed demonstrations from the scene ``start``, cycling through ``orders`` of placements.
+
+    For demonstration ``k`` the person sets the blocks out by hand (``home_x_mm`` for blocks in their
+    start state, seeded jitter ``jitter_mm``, seed ``seed * 1000 + k``) and does the placements with
+    seeded human motion; the camera (seeded perturbations at strength ``perturb``, ``fps`` frames a
+    second; ``camera_fault`` breaks it on purpose, see :class:`~.camera.Camera`) films it. ``specs``:
+    the blocks (default the built-in ones).
+    """
+    from .layout import LOCATION_X_MM
+    from .staging import staged_world
+
+    if demos < 1:
+        raise WorldError(f"demos must be at least 1, not {demos}")
+    if not orders:
+        raise WorldError("no order of placements to demonstrate")
+    episodes = []
+    for k in range(demos):
+        base = seed * 1000 + k
+        world = staged_world(dict(start), dict(LOCATION_X_MM), dict(home_x_mm), jitter_mm=jitter_mm,
+                             random_state=base, specs=dict(specs) if specs is not None else None)
+        camera = Camera(fps=fps, perturb=perturb, random_state=base, fault=camera_fault)
+        episodes.append(film_demonstration(world, orders[k % len(orders)], camera, random_state=base + 500))
+    return episodes

@@ -36,6 +36,7 @@ __all__ = [
     "TaskDefinition",
     "BLOCKS",
     "LOCATION_X_MM",
+    "PALETTE",
     "WOOD_DENSITY_G_PER_MM3",
     "WOOD_FRICTION",
     "BLOCK_RESTITUTION",
@@ -82,6 +83,14 @@ BLOCKS: Mapping[str, BlockSpec] = {
     "blue": BlockSpec("blue", 40.0, 40.0, (30, 60, 200)),
 }
 """The toy blocks by name (see the module docstring for the choice of sizes)."""
+
+
+PALETTE: Mapping[str, tuple[int, int, int]] = {
+    "red": (200, 30, 30), "yellow": (215, 190, 20), "green": (30, 160, 50), "cyan": (20, 170, 190),
+    "blue": (30, 60, 200), "magenta": (190, 40, 170),
+}
+"""Paint for toy blocks of distinct colours, hues at least 55 degrees apart (red, yellow, green, cyan,
+blue, magenta): what the world paints; the robot is not told these colours."""
 
 
 @dataclass(frozen=True)

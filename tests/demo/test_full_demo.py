@@ -9,7 +9,6 @@ import pytest
 from petri_imitation import pnml
 from petri_imitation.demo import default_stages, run_demo
 from petri_imitation.demo.motion_stages import motion_layer_present
-from petri_imitation.demo.vision_stages import vision_layer_present
 from petri_imitation.report.browser import check_in_browser, find_chromium
 from petri_imitation.task import load_task_net
 
@@ -22,17 +21,15 @@ def full_run(tmp_path_factory):
 def test_every_stage_ran(full_run):
     names = [t.name for t in full_run.timings]
     assert names == [s.name for s in default_stages("three-blocks")]
-    assert names[:2] == ["engine", "watch"] and names[-3:] == ["imitate", "recover", "teach"]
+    assert names[:3] == ["engine", "watch", "perceive"] and names[-3:] == ["imitate", "recover", "teach"]
     assert ("recognise" in names) == motion_layer_present()
-    assert ("perceive" in names) == vision_layer_present()
 
 
-@pytest.mark.skipif(not vision_layer_present(), reason="the vision layer is not installed")
-def test_object_states_perceived_from_camera_frames(full_run):
+def test_the_robot_learns_from_what_the_camera_shows(full_run):
     data = full_run.results["perceive"].data
-    assert data["frames"] >= 20  # still frames of both demonstrations, hand not over a block
-    assert data["accuracy"] >= 0.9, data  # scored against the world's true states
-    assert (full_run.out / "figures" / "perceived_states.png").is_file()
+    assert data["source"] == "camera" and data["still_frames"] >= 20  # judged still from the frames alone
+    assert data["accuracy"] >= 0.9, data  # scored afterwards against the world's true states
+    assert (full_run.out / "figures" / "perceived_demonstration_1.png").is_file()
 
 
 def test_the_thesis_markings_come_first(full_run):
@@ -51,7 +48,7 @@ def test_learned_net_is_the_three_block_net(full_run):
     reach = full_run.results["reachability"].data
     assert (reach["states"], reach["edges"]) == (5, 5)  # the five markings of thesis table 6.1
     task = load_task_net(full_run.out / "net.pnml")  # the PNML carries the task: goal and meanings
-    assert task.plan().sequence == data["plan"]
+    assert task.plan() == data["plan"]
     assert pnml.load(full_run.out / "net.pnml").n_transitions == 3
 
 
@@ -66,21 +63,34 @@ def test_imitation_recovery_and_teaching(full_run):
     assert imitation["goal_reached"] and imitation["fired"] == full_run.results["learn"].data["plan"]
     recover = full_run.results["recover"].data
     assert recover["world"] == "physics" and full_run.results["teach"].data["world"] == "physics"
-    assert recover["reached_goal"] and recover["asked"] == 0 and len(recover["fired"]) == 4  # first action redone
+    assert recover["world_at_goal"] and recover["asked"] == 0 and len(recover["fired"]) == 4  # first action redone
     teach = full_run.results["teach"].data
     assert teach["first"]["asked"] == 1 and teach["first"]["taught"] == 1
-    assert teach["second"]["asked"] == 0 and teach["second"]["reached_goal"]
+    assert teach["second"]["asked"] == 0 and teach["second"]["world_at_goal"]
     assert teach["verification"]["accepted"]
+    extended = load_task_net(full_run.out / teach["extended_pnml"])  # written beside the first net
+    assert {"t3fail", "t4"} <= set(extended.net.transition_ids) and extended.goal == load_task_net(
+        full_run.out / "net.pnml").goal
+
+
+def test_a_frozen_or_blank_camera_stops_the_demo_where_it_needs_to_see(tmp_path):
+    from petri_imitation.demo import StageFailed
+
+    for camera in ("frozen", "blank"):
+        with pytest.raises(StageFailed, match="'perceive' failed.*(frozen|blank)"):
+            run_demo(tmp_path / camera, task="two-blocks", seed=0, engine="builtin", video=False, camera=camera)
 
 
 def test_report_pictures_and_files(full_run):
     out = full_run.out
     page = (out / "report.html").read_text()
-    for name in ("figures/thesis_net.svg", "figures/demonstration_1.png", "figures/trajectories.png",
+    for name in ("figures/thesis_net.svg", "figures/demonstration_keyframes.png", "figures/demonstration.gif",
+                 "figures/perceived_demonstration_1.png", "figures/demonstration_1.png", "figures/trajectories.png",
                  "figures/net.svg", "figures/reachability_tree.svg", "figures/reachability_graph.svg",
-                 "figures/imitation_keyframes.png", "figures/imitation.gif", "figures/net_extended.svg",
-                 "figures/recovery_keyframes.png", "figures/recovery.gif", "figures/recovered_alone_keyframes.png",
-                 "figures/recovered_alone.gif"):
+                 "figures/imitation_perceived.png", "figures/imitation_keyframes.png", "figures/imitation.gif",
+                 "figures/net_extended.svg", "figures/reachability_tree_extended.svg",
+                 "figures/reachability_tree_from_error.svg", "figures/recovery_keyframes.png",
+                 "figures/recovery.gif", "figures/recovered_alone_keyframes.png", "figures/recovered_alone.gif"):
         assert (out / name).is_file(), name
         assert f'src="{name}"' in page, name
     assert 'href="net.pnml"' in page and "Timings" in page
@@ -92,6 +102,6 @@ def test_report_pictures_and_files(full_run):
                     reason="no Chromium on PATH: apt-get install chromium to run the browser test")
 def test_report_renders_in_chromium(full_run):
     seen = check_in_browser(full_run.report.html)
-    assert len(seen.images) >= 13
+    assert len(seen.images) >= 19
     assert seen.broken == [], seen.images
     assert seen.errors == []

@@ -1,10 +1,10 @@
 """Regression: affinity propagation over the DMP weights of the 3-block task's demonstrated motions.
 
-These six motions (red L -> CL, blue R -> CR, green R -> onto red+blue, in both orders) put two
-candidate exemplars (the two green moves) at a near-tie decided by the tie-breaking noise,
-``eps * s`` with ``|s| ~ 1e10``: an earlier implicit form of the responsibilities, exact in
-arithmetic but rounded differently, found one cluster where scikit-learn finds two (seed 0,
-damping 0.5, the off-diagonal median). The messages must be computed as scikit-learn does."""
+These six motions (red L -> CL, blue R -> CR, green R -> onto red+blue, in both orders, as the
+robot watched them through the camera) put candidate exemplars at near-ties decided by the
+tie-breaking noise, ``eps * s`` with ``|s| ~ 1e10``: an earlier implicit form of the
+responsibilities, exact in arithmetic but rounded differently, found one cluster where
+scikit-learn finds two. The messages must be computed as scikit-learn does."""
 
 from __future__ import annotations
 
@@ -21,20 +21,12 @@ from petri_imitation.motion.similarity import off_diagonal
 
 @pytest.fixture(scope="module")
 def weights() -> np.ndarray:
-    """DMP weights (5 per DoF) of the six motions of the shipped 3-block net's demonstrations, shape (6, 10)."""
-    from petri_imitation.task.demonstration import demonstrate
-    from petri_imitation.task.imitation import staged_world
-    from petri_imitation.task.observe import observe
-    from petri_imitation.world.layout import LOCATION_X_MM, TASKS
+    """DMP weights (5 per DoF) of the six motions the robot watched of the 3-block task, shape (6, 10)."""
+    from tests.learned import learned
 
-    td = TASKS["three_blocks"]
-    features = []
-    for k, order in enumerate(td.orders()):
-        world = staged_world(td.initial_scene(), LOCATION_X_MM, dict(td.initial_x_mm), jitter_mm=3.0,
-                             random_state=k)
-        observation = observe(demonstrate(world, order, random_state=500 + k))
-        features += [DMP(n_basis=5).fit(m.trajectory_mm, m.dt_s).features() for m in observation.motions]
-    return np.array(features)
+    observations = learned("three_blocks", 2, 0).watched.observations
+    return np.array([DMP(n_basis=5).fit(m.trajectory_mm, m.dt_s).features() for o in observations
+                     for m in o.motions])
 
 
 def _sklearn(X: np.ndarray, preference: float, damping: float, seed: int) -> SklearnAP:

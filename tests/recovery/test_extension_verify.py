@@ -109,12 +109,13 @@ def test_bad_correction_input_is_named(task, markings):
 def test_help_providers(task):
     net, _, spec = task
     request = HelpRequest("t3", net.initial_marking, spec.start, "t3 failed")
-    console = ConsoleHelp(lambda: spec.goal, input=io.StringIO("\n"), output=io.StringIO())
-    assert console.ask(request).scene == spec.goal
+    console = ConsoleHelp(input=io.StringIO("\n"), output=io.StringIO())
+    answer = console.ask(request)
+    assert answer is not None and answer.scene is None  # the robot looks for itself afterwards
     assert "Can you show me" in console.output.getvalue()
-    assert ConsoleHelp(lambda: spec.goal, input=io.StringIO("n\n"), output=io.StringIO()).ask(request) is None
+    assert ConsoleHelp(input=io.StringIO("n\n"), output=io.StringIO()).ask(request) is None
 
     def unknown(_request):
         raise LookupError("no correction known")
 
-    assert ScriptedHelp(unknown, lambda: spec.goal).ask(request) is None
+    assert ScriptedHelp(unknown).ask(request) is None

@@ -5,15 +5,9 @@ from __future__ import annotations
 import pytest
 
 from petri_imitation.analysis import deadlocks, reachability_graph
-from petri_imitation.recovery import (
-    RecoveryError,
-    classify_recovery,
-    compare,
-    observe_marking,
-    recover_known,
-    scene_of,
-)
+from petri_imitation.recovery import classify_recovery, compare, recover_known
 from petri_imitation.states import ObjectState
+from petri_imitation.task import TaskError
 
 
 def test_three_block_net_has_the_five_markings_and_one_dead(task, markings):
@@ -25,26 +19,29 @@ def test_three_block_net_has_the_five_markings_and_one_dead(task, markings):
     assert dead.count == 1 and dead.marking == goal.tokens
 
 
-def test_monitor_reads_a_scene_and_names_the_places_that_differ(task, markings):
-    net, _, _ = task
-    scene = scene_of(net, markings["m2"])  # blue moved instead of red
-    report = compare(net, markings["m1"], scene, "t1")
+def test_monitor_reads_a_scene_and_names_the_places_that_differ(three, markings):
+    scene = three.task.scene(markings["m2"])  # blue moved instead of red
+    report = compare(three.task, markings["m1"], scene, "t1")
     assert not report.ok
     assert set(report.missing) == {"red_CL_table", "blue_R_table"}
     assert set(report.unexpected) == {"red_L_table", "blue_CR_table"}
     assert "t1 failed" in report.describe()
-    assert compare(net, markings["m1"], scene_of(net, markings["m1"]), "t1").ok
+    assert compare(three.task, markings["m1"], three.task.scene(markings["m1"]), "t1").ok
 
 
-def test_monitor_reports_states_without_a_place(task):
-    net, _, spec = task
-    scene = dict(spec.start)
+def test_the_codec_reads_states_without_a_place_and_blocks_not_seen(three):
+    scene = dict(three.start)
     scene["red"] = ObjectState("red", "C", "table")
-    obs = observe_marking(net, scene)
-    assert not obs.known and obs.unknown == (ObjectState("red", "C", "table"),)
-    assert sum(obs.marking.tokens) == 2
-    with pytest.raises(RecoveryError, match="not an ObjectState of block 'blue'"):
-        observe_marking(net, {"blue": ObjectState("red", "L")})
+    reading = three.task.read(scene)
+    assert not reading.known and reading.unplaced == (ObjectState("red", "C", "table"),)
+    assert sum(reading.marking.tokens) == 2 and reading.missing == ()
+    del scene["blue"]
+    assert three.task.read(scene).missing == ("blue",)
+    report = compare(three.task, three.task.net.initial_marking, scene)
+    assert not report.ok and report.unseen == ("blue",) and "not seen: blue" in report.describe()
+    with pytest.raises(TaskError, match="not an ObjectState of block 'blue'"):
+        three.task.read({"blue": ObjectState("red", "L")})
+    assert three.task.scene(three.task.read(three.start).marking) == three.start
 
 
 @pytest.mark.parametrize(("observed", "kind"), [

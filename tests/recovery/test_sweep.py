@@ -5,22 +5,22 @@ from __future__ import annotations
 import pytest
 
 from petri_imitation.analysis import reachability_graph
+from petri_imitation.experiments._recovery_faults import draw_faults, parse_mix
+from petri_imitation.experiments._recovery_sweep import recovery_sweep
 from petri_imitation.recovery import RecoveryError
-from petri_imitation.recovery.faults import draw_faults, parse_mix
-from petri_imitation.recovery.sweep import recovery_sweep
 
 MIX = "interference=1,help=1,slide=1,misalign=2,fall=0.5,noise=1"
 
 
 @pytest.fixture
-def sweep_input(task):
-    net, goal, spec = task
+def sweep_input(three):
+    net = three.net
     plan = ["t1", "t2", "t3"]
     run = net.fire_sequence(net.initial_marking, plan)
     g = reachability_graph(net)
     valid = [g.marking(i) for i in range(g.n_states)]
     specs = draw_faults(run, plan, valid, 16, 3, parse_mix(MIX), blunder_rate=0.5)
-    return net, goal, spec.start, specs, run, plan
+    return three.task, specs, run, plan
 
 
 def _strip(episodes):
@@ -55,4 +55,5 @@ def test_dask_and_process_pool_give_the_same_results(sweep_input):
             distributed.Client(cl) as client:
         on_dask = recovery_sweep(*sweep_input, dask=client)
     assert _strip(on_dask.episodes) == _strip(pooled.episodes) == _strip(serial.episodes)
-    assert on_dask.net.structurally_equal(pooled.net)
+    assert on_dask.task.net.structurally_equal(pooled.task.net)
+    assert all(e["world"] == "symbolic" for e in serial.episodes)

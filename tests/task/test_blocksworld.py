@@ -54,7 +54,7 @@ def test_bad_problems_are_refused(tmp_path: Path) -> None:
 
 
 def test_a_shared_problem_is_learned_and_imitated_in_the_world(shared_dir: Path, tmp_path: Path) -> None:
-    from petri_imitation.task.blocksworld_study import run_blocksworld_study
+    from petri_imitation.experiments._blocksworld_study import run_blocksworld_study
 
     path = shared_dir / "data" / "blocksworld" / "nao_stack3.pddl"
     data, files = run_blocksworld_study([path], seed=0, out=tmp_path, runs=1)
@@ -72,7 +72,7 @@ def _physically_possible(problem) -> tuple[int, int]:
     markings = task.reachable_markings()
     assert len(markings) >= len(steps) + 1
     for marking in markings:
-        scene = task.scene_of(marking)
+        scene = task.scene(marking)
         spots = Counter(s.location for s in scene.values() if s.on_table)
         tops = Counter(s.support for s in scene.values() if not s.on_table)
         assert max(spots.values()) == 1 and max(tops.values(), default=1) == 1, marking.named()

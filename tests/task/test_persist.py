@@ -27,8 +27,7 @@ def test_round_trip_keeps_meanings_goal_and_motions(tmp_path: Path) -> None:
         for key in ("action", "block", "motion", "instances"):
             assert loaded.net.transition(tid).meta[key] == transition.meta[key]
     # the saved net alone executes: plan to the goal and roll out each action's motion
-    result = loaded.plan()
-    assert result.reachable and result.sequence == ["t1", "t2", "t3"]
+    assert loaded.plan() == ["t1", "t2", "t3"]
     motion = loaded.net.transition("t3").meta["motion"]
     path_mm = rollout(motion, (150.0, 20.0), (0.0, 60.0))
     assert np.allclose(path_mm[0], (150.0, 20.0)) and np.allclose(path_mm[-1], (0.0, 60.0))

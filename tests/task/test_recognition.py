@@ -11,7 +11,7 @@ from petri_imitation.task import Observation, TaskError
 from petri_imitation.task.events import Motion
 from petri_imitation.task.motions import effect_label
 from petri_imitation.task.recognition import motion_features, recognise_actions, threshold_preferences
-from petri_imitation.task.study import learn_in_world
+from tests.learned import learned
 
 
 def _effects(observations: list[Observation]) -> list[str]:
@@ -19,9 +19,10 @@ def _effects(observations: list[Observation]) -> list[str]:
 
 
 @pytest.mark.parametrize(("task_name", "demos", "seed"),
-                         [("two_blocks", 3, 0), ("three_blocks", 2, 0), ("three_blocks", 2, 1), ("three_blocks", 4, 2)])
-def test_world_motions_of_one_kind_share_one_action_and_kinds_differ(task_name: str, demos: int, seed: int) -> None:
-    _, merged, labelled, clusters = learn_in_world(task_name, demos=demos, seed=seed)
+                         [("two_blocks", 3, 0), ("three_blocks", 2, 0), ("three_blocks", 2, 1), ("three_blocks", 3, 2)])
+def test_watched_motions_of_one_kind_share_one_action_and_kinds_differ(task_name: str, demos: int, seed: int) -> None:
+    seen = learned(task_name, demos, seed).watched
+    merged, labelled, clusters = seen.task, seen.observations, seen.clusters
     effects = _effects(labelled)
     assert clusters.labels == effects  # every kind its own action, named after it
     assert sorted(clusters.exemplar_of) == sorted(set(effects)) and clusters.converged

@@ -71,7 +71,7 @@ def test_three_blocks_from_both_orders() -> None:
     assert len(dead) == 1 and task.is_goal(g.marking(dead[0]))
     # one token per block in every reachable marking, and a P-semiflow per block says why
     for i in range(g.n_states):
-        scene = task.scene_of(g.marking(i))
+        scene = task.scene(g.marking(i))
         assert sorted(scene) == ["blue", "green", "red"]
     flows = p_semiflows(net)
     supports = sorted(sorted(f.support) for f in flows.semiflows)
@@ -114,8 +114,10 @@ def test_bad_observations_are_refused_with_the_step_named() -> None:
         train([])
 
 
-def test_marking_of_an_unknown_state_names_it() -> None:
+def test_reading_an_unknown_state_names_it() -> None:
     task = train(demos("two_blocks"))
     scene = {"red": ObjectState("red", "C"), "blue": ObjectState("blue", "C", "red", aligned=False)}
-    with pytest.raises(TaskError, match="blue block on red at C, misaligned"):
-        task.marking_of(scene)
+    reading = task.read(scene)
+    assert not reading.known and [s.describe() for s in reading.unplaced] == ["blue block on red at C, misaligned"]
+    with pytest.raises(TaskError, match="not an ObjectState of block 'red'"):
+        task.read({"red": ObjectState("blue", "C")})

@@ -1,5 +1,5 @@
-"""Observation from recorded demonstrations and imitation in the block world (a few runs only;
-the success rates are measured by ``petri-imitation experiment task-2block|task-3block``)."""
+"""Observation from watched demonstrations and imitation in the block world, through the camera (a few runs
+only; the success rates are measured by ``petri-imitation experiment task-2block|task-3block``)."""
 
 from __future__ import annotations
 
@@ -8,39 +8,36 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from petri_imitation.experiments.session import physical_world, run_task
 from petri_imitation.states import ObjectState
 from petri_imitation.task import TaskError, load_task_net, rollout, trace_of, train
-from petri_imitation.task.body import WorldBody
-from petri_imitation.task.demonstration import Recording, demonstrate
-from petri_imitation.task.imitation import imitate, staged_world
-from petri_imitation.task.observe import observe
-from petri_imitation.task.recognition import recognise_actions
-from petri_imitation.task.study import SHIPPED, learn_in_world, shipped_task_net
-from petri_imitation.world.layout import LOCATION_X_MM, TASKS
+from petri_imitation.task.observe import Recording, observe
+from petri_imitation.world.layout import TASKS
+from tests.learned import learned
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _world(task_name: str, scene=None, **kw):
-    td = TASKS[task_name]
-    return staged_world(scene or td.initial_scene(), LOCATION_X_MM, dict(td.initial_x_mm), **kw)
-
-
-def test_observed_world_demonstrations_in_both_orders_give_the_concurrent_net() -> None:
+def test_watched_demonstrations_in_both_orders_give_the_concurrent_net() -> None:
     td = TASKS["three_blocks"]
-    observations = []
-    for k, order in enumerate(td.orders()):
-        recording = demonstrate(_world("three_blocks", random_state=k), order, random_state=k, name=f"d{k}")
-        observation = observe(recording)
+    seen = learned("three_blocks", 2, 0)
+    observations = seen.watched.observations
+    for observation, order in zip(observations, td.orders(), strict=True):
         assert [m.block for m in observation.motions] == [p.block for p in order]
         assert observation.final == td.goal_scene()
-        observations.append(observation)
-    labelled, clusters = recognise_actions(observations)
-    assert all(m.exemplar is not None and m.exemplar["kind"] == "dmp" for o in labelled for m in o.motions)
-    task = train(labelled)
+    task = train(observations)
     assert task.net.n_places == 6 and task.net.n_transitions == 3
-    assert [trace_of(task, o) for o in labelled] == [["t1", "t2", "t3"], ["t2", "t1", "t3"]]
+    assert [trace_of(task, o) for o in observations] == [["t1", "t2", "t3"], ["t2", "t1", "t3"]]
     assert len(task.reachable_markings()) == 5
+
+
+def test_the_watched_scenes_are_the_true_ones_and_the_tracks_close_to_the_true_centres() -> None:
+    seen = learned("three_blocks", 2, 0)
+    for episode, recording in zip(seen.episodes, seen.watched.recordings, strict=True):
+        true_scenes = {tuple(sorted(s.items())) for s in episode.scenes}
+        assert {tuple(sorted(s.items())) for s in recording.scenes} <= true_scenes
+        final_true = episode.block_track_mm("red")[-1]
+        assert np.linalg.norm(recording.positions_mm("red")[-1] - final_true) < 5.0
 
 
 def _recording(moves: dict[str, np.ndarray]) -> Recording:
@@ -71,29 +68,44 @@ def test_small_apparent_motions_of_other_blocks_are_occlusion() -> None:
         observe(_recording({"red": red, "blue": both}))
 
 
+def test_a_recording_needs_frames_that_show_every_block() -> None:
+    from petri_imitation.embodiment import Percept
+
+    with pytest.raises(TaskError, match="never saw every block"):
+        Recording.from_percepts([Percept({}, still=True)] * 5, name="blank")
+
+
 def test_exact_and_subset_imitation_in_the_world() -> None:
-    task = load_task_net(ROOT / "pnml_models" / "two_blocks.pnml")  # the saved net alone executes
-    run = imitate(task, WorldBody(_world("two_blocks", jitter_mm=3.0, random_state=1), LOCATION_X_MM))
-    assert run.goal_reached and run.fired == ["t1", "t2"] and run.cause is None
-    middle = task.scene_of(task.net.fire(task.net.initial_marking, "t1"))
-    run = imitate(task, WorldBody(_world("two_blocks", middle), LOCATION_X_MM))
-    assert run.goal_reached and run.fired == ["t2"] and run.start == {"red_C_table": 1, "blue_R_table": 1}
+    seen = learned("two_blocks", 3, 0)
+    task = load_task_net(ROOT / "pnml_models" / "two_blocks.pnml")  # the saved net and the robot's perception
+    td = TASKS["two_blocks"]
+    run, _ = run_task(task, physical_world(td.initial_scene(), td.initial_x_mm, seed=1, executor="hand"),
+                      seen.perception)
+    assert run.world_at_goal and run.reached_goal and run.fired == ["t1", "t2"]
+    middle = task.scene(task.net.fire(task.net.initial_marking, "t1"))
+    run, _ = run_task(task, physical_world(middle, td.initial_x_mm, seed=2, executor="hand"), seen.perception)
+    assert run.world_at_goal and run.fired == ["t2"] and run.start == {"red_C_table": 1, "blue_R_table": 1}
 
 
-def test_an_unknown_start_state_stops_the_run_with_its_cause() -> None:
-    task = load_task_net(ROOT / "pnml_models" / "two_blocks.pnml")
+def test_an_unknown_start_state_stops_imitation_with_its_cause() -> None:
+    seen = learned("two_blocks", 3, 0)
+    task = seen.task
     scene = {"red": ObjectState("red", "L"), "blue": ObjectState("blue", "CR")}
-    run = imitate(task, WorldBody(_world("two_blocks", scene), LOCATION_X_MM))
-    assert not run.goal_reached and run.fired == []
-    assert "unknown start state" in run.cause and "blue block on the table at CR" in run.cause
+    run, _ = run_task(task, physical_world(scene, {}, seed=3, executor="hand"), seen.perception)
+    assert not run.reached_goal and run.fired == [] and not run.world_at_goal
+    assert "nobody to ask" in run.reason and "blue block on the table at CR" in run.reason
 
 
-@pytest.mark.parametrize("task_name", sorted(SHIPPED))
+@pytest.mark.parametrize("task_name", ["two_blocks", "three_blocks"])
 def test_shipped_nets_are_reproduced_by_the_code(task_name: str) -> None:
-    shipped = load_task_net(ROOT / "pnml_models" / SHIPPED[task_name][0])
-    learned = shipped_task_net(task_name)
-    assert learned.net.structurally_equal(shipped.net) and learned.goal == shipped.goal
-    for tid, transition in learned.net.transitions.items():
+    from petri_imitation.experiments._imitation_study import SHIPPED
+
+    file, demos, seed = SHIPPED[task_name]
+    shipped = load_task_net(ROOT / "pnml_models" / file)
+    made = learned(task_name, demos, seed).task  # what shipped_task_net learns, cached for the other tests
+    assert made.net.structurally_equal(shipped.net) and made.goal == shipped.goal
+    assert made.positions_mm == shipped.positions_mm
+    for tid, transition in made.net.transitions.items():
         saved = shipped.net.transition(tid).meta
         assert {k: transition.meta[k] for k in ("action", "block", "instances")} == \
             {k: saved[k] for k in ("action", "block", "instances")}
@@ -101,40 +113,18 @@ def test_shipped_nets_are_reproduced_by_the_code(task_name: str) -> None:
         for start, goal in (((-100.0, 20.0), (0.0, 20.0)), ((165.0, 20.0), (0.0, 60.0))):
             np.testing.assert_allclose(rollout(transition.meta["motion"], start, goal, samples=50),
                                        rollout(saved["motion"], start, goal, samples=50), atol=0.5)
-    for pid in learned.net.place_ids:
-        assert learned.meaning(pid) == shipped.meaning(pid)
-        assert learned.net.place(pid).name == shipped.net.place(pid).name
+    for pid in made.net.place_ids:
+        assert made.meaning(pid) == shipped.meaning(pid)
+        assert made.net.place(pid).name == shipped.net.place(pid).name
 
 
-def test_one_demonstration_of_the_two_block_task_gives_the_merged_structure() -> None:
-    first, merged, _, _ = learn_in_world("two_blocks", demos=2, seed=3)
-    assert first.net.structurally_equal(merged.net)
-    assert merged.net.transition("t1").meta["instances"] == 2
-
-
-def test_the_nao_arm_imitates_the_three_block_task() -> None:
-    executor = pytest.importorskip("petri_imitation.robot.executor")
-    task = load_task_net(ROOT / "pnml_models" / "three_blocks.pnml")
-    body = WorldBody(_world("three_blocks", jitter_mm=3.0, random_state=7), LOCATION_X_MM,
-                     robot=executor.NaoRobot(random_state=7))
-    run = imitate(task, body)
-    assert run.goal_reached, run.cause
+def test_the_nao_arms_imitate_the_three_block_task_through_the_camera() -> None:
+    seen = learned("three_blocks", 2, 0)
+    td = TASKS["three_blocks"]
+    world = physical_world(td.initial_scene(), td.initial_x_mm, seed=7, executor="nao")
+    run, _ = run_task(seen.task, world, seen.perception)
+    assert run.world_at_goal and run.reached_goal, run.reason
     assert run.fired in (["t1", "t2", "t3"], ["t2", "t1", "t3"])
-    assert [e["block"] for e in body.executions] == ["red", "blue", "green"]
-    assert {e["side"] for e in body.executions} == {"left", "right"}  # each block by the arm on its side
-
-
-def test_vision_mode_sees_the_two_block_demonstration_as_the_truth_does() -> None:
-    from petri_imitation.task.vision_mode import CameraPerception, still_features
-
-    td = TASKS["two_blocks"]
-    camera = CameraPerception(random_state=0)
-    recording = demonstrate(_world("two_blocks", jitter_mm=3.0, random_state=2), td.orders()[0], random_state=2,
-                            camera=camera)
-    camera.fit(still_features([recording]))
-    seen, truth = observe(camera.perceived_recording(recording)), observe(recording)
-    assert seen.scenes == truth.scenes
-    assert [m.block for m in seen.motions] == ["red", "blue"]
-    # the camera's trajectories are the seen centroids, close to the true centres
-    for a, b in zip(seen.motions, truth.motions, strict=True):
-        assert np.linalg.norm(a.trajectory_mm[-1] - b.trajectory_mm[-1]) < 5.0
+    assert sorted(e["block"] for e in world.executions) == ["blue", "green", "red"]
+    sides = {e["block"]: e["side"] for e in world.executions}
+    assert sides["red"] == "left" and sides["blue"] == "right"  # each arm reaches both ends of its block's move

@@ -13,7 +13,8 @@ Kinds (``FAULT_KINDS``), each striking one action of the nominal run ``t1 t2 t3`
 - ``misalign_large``: symbolic world: it falls off its supports back to the table at ``R``, its
   start (known); physical world: it slips off red and rests on blue alone (unknown);
 - ``fall``: the moved block falls off the table: physically unrecoverable, the robot stops safely;
-- ``noise``: one look after the action is wrong (a block seen at ``?``), the next look is right;
+- ``noise``: symbolic world: one look after the action is wrong (a block seen at ``?``), the next
+  look is right; physical world: the camera's first frame after the action is blank (a glitch);
 - ``none``: no fault.
 
 A fault's *variant* names what a person would have to teach (``slide:t1``); the same
@@ -28,10 +29,12 @@ from typing import Any
 
 import numpy as np
 
+from ..embodiment.physical import PhysicalWorld
+from ..embodiment.symbolic import Fault, SymbolicWorld
 from ..petrinet.marking import Marking
-from ..states import ObjectState
-from .errors import RecoveryError
-from .symbolic import Outcome, SymbolicWorld, marking_scene
+from ..recovery.errors import RecoveryError
+from ..states import LOCATIONS, ObjectState, parse_place_id
+from ..task.tasknet import TaskNet
 
 __all__ = ["FAULT_KINDS", "TEACHABLE", "FaultSpec", "parse_mix", "draw_faults", "world_for", "physical_world_for",
            "PHYSICAL_OFFSETS_MM"]
@@ -137,11 +140,9 @@ def _interference(rng: np.random.Generator, run: list[Marking], valid: list[Mark
     return FaultSpec("interference", step, "interference", ids)
 
 
-def _outcome(spec: FaultSpec, plan: list[str]) -> Outcome | None:
+def _outcome(spec: FaultSpec) -> Fault | None:
     """The effect of a fault on the action it strikes, as a function of (before, after, transition)."""
     def interfere(before: dict, after: dict, t: str) -> dict:
-        from ..states import parse_place_id
-
         return {s.block: s for s in (parse_place_id(p) for p in spec.target)}
 
     def moved(before: dict, after: dict) -> list[str]:
@@ -165,42 +166,43 @@ def _outcome(spec: FaultSpec, plan: list[str]) -> Outcome | None:
     def fall_off(before: dict, after: dict, t: str) -> dict:
         return {b: s for b, s in after.items() if b not in moved(before, after)}
 
-    table: dict[str, Outcome | None] = {
+    table: dict[str, Fault | None] = {
         "interference": interfere, "slide": slide, "misalign_medium": misalign, "misalign_large": fall_back,
         "fall": fall_off, "misalign_small": None, "noise": None, "none": None, "help": None,
     }
     return table[spec.kind]
 
 
-def physical_world_for(spec: FaultSpec, run: list[Marking], plan: list[str], *, arm: bool = False,
-                       seed: int = 0, camera: Any = None) -> Any:
-    """The physical block world with ``spec``'s fault: a shifted release, a person's rearrangement, a bad look
-    (perceived through ``camera`` when given)."""
-    from .study import physical_world
+def physical_world_for(spec: FaultSpec, task: TaskNet, run: list[Marking], *, seed: int = 0,
+                       executor: str = "hand", offset_mm: float | None = None) -> PhysicalWorld:
+    """The physical block world of ``task`` at its start with ``spec``'s fault: a shifted release
+    (``offset_mm`` overrides the kind's :data:`PHYSICAL_OFFSETS_MM`), a person's rearrangement, a
+    camera glitch."""
+    from ..world.layout import TASKS
+    from .session import physical_world
 
     options: dict[str, Any] = {}
     if spec.kind in PHYSICAL_OFFSETS_MM:
-        shift = PHYSICAL_OFFSETS_MM[spec.kind]
-        if spec.kind == "slide" and _moved_location(run, spec.step) > 2:
+        shift = PHYSICAL_OFFSETS_MM[spec.kind] if offset_mm is None else offset_mm
+        if spec.kind == "slide" and _moved_location(task, run, spec.step) > 2:
             shift = -shift
         options["offsets_mm"] = {spec.step: shift}
     elif spec.kind == "interference":
-        from ..states import parse_place_id
-
         options["arrange"] = {spec.step: {s.block: s for s in (parse_place_id(p) for p in spec.target)}}
     elif spec.kind == "help":
-        options["arrange"] = {spec.step: marking_scene(run[spec.step + 2])}
+        options["arrange"] = {spec.step: task.scene(run[spec.step + 2])}
     elif spec.kind == "noise":
-        options["noise"] = {spec.step + 1: _corrupt(spec.step)}
-    return physical_world(arm, seed, camera, person_blunders=spec.blunders, **options)
+        options["glitch_after"] = {spec.step}
+    name = task.net.name or ""
+    home = TASKS[name].initial_x_mm if name in TASKS else {}
+    return physical_world(task.scene(task.net.initial_marking), home, seed=seed, executor=executor,
+                          person_blunders=spec.blunders, **options)
 
 
-def _moved_location(run: list[Marking], step: int) -> int:
+def _moved_location(task: TaskNet, run: list[Marking], step: int) -> int:
     """Index in LOCATIONS of where the action of ``step`` puts its block (2 = C)."""
-    from ..states import LOCATIONS
-
-    after = marking_scene(run[step + 1])
-    before = marking_scene(run[step])
+    after = task.scene(run[step + 1])
+    before = task.scene(run[step])
     moved = [s for b, s in after.items() if before.get(b) != s]
     return LOCATIONS.index(moved[0].location) if moved and moved[0].location in LOCATIONS else 2
 
@@ -214,15 +216,17 @@ def _corrupt(step: int) -> Callable[[dict[str, ObjectState]], dict[str, ObjectSt
     return corrupt
 
 
-def world_for(spec: FaultSpec, start: Mapping[str, ObjectState], run: list[Marking], plan: list[str]) -> SymbolicWorld:
-    """The world of true states with ``spec``'s fault scheduled (action ``spec.step``, or look ``spec.step + 1``)."""
-    world = SymbolicWorld(dict(start), helper_blunders=spec.blunders)
-    outcome = _outcome(spec, plan)
+def world_for(spec: FaultSpec, task: TaskNet, run: list[Marking]) -> SymbolicWorld:
+    """The symbolic world of ``task`` at its start with ``spec``'s fault scheduled (action ``spec.step``,
+    or frame ``spec.step + 1``)."""
+    faults: dict[int, Fault] = {}
+    noise = {}
+    outcome = _outcome(spec)
     if spec.kind == "help":
-        nxt = marking_scene(run[spec.step + 2])
-        world.outcomes[spec.step] = lambda before, after, t: dict(nxt)
+        nxt = task.scene(run[spec.step + 2])
+        faults[spec.step] = lambda before, after, t: dict(nxt)
     elif outcome is not None:
-        world.outcomes[spec.step] = outcome
+        faults[spec.step] = outcome
     if spec.kind == "noise":
-        world.noise[spec.step + 1] = _corrupt(spec.step)
-    return world
+        noise[spec.step + 1] = _corrupt(spec.step)
+    return SymbolicWorld(task.scene(task.net.initial_marking), faults, noise, person_blunders=spec.blunders)

@@ -1,10 +1,12 @@
 """Beyond the thesis: learn and imitate block-stacking plans of PDDL blocks-world problems.
 
-For each problem: plan with the package's goal search (:func:`.blocksworld.plan`), have the
-world's demonstrator do the plan (recorded, observed in truth mode), recognise the motions,
-train the net from the one demonstration, then imitate it in the world ``runs`` times from
-the start and from every intermediate marking. Times to plan and to learn are reported
-against the number of blocks.
+For each problem: plan with the package's goal search (:func:`petri_imitation.task.blocksworld.plan`),
+have the world's demonstrator do the plan, filmed; the robot learns the net from the frames
+alone (its perception, the motions recognised, the net trained from the one demonstration),
+then imitates it in the world ``runs`` times from the start and from every intermediate
+marking, perceiving through the camera. Times to plan and to learn are reported against the
+number of blocks. (The blocks' colours are given to the perception from the problem's block
+specs.)
 """
 
 from __future__ import annotations
@@ -13,10 +15,18 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..embodiment.physical import PhysicalWorld, frames_of
 from ..files import write_json_atomic, write_text_atomic
-from .blocksworld import Problem, block_specs, initial_scene, placements, plan, read_problem
-from .errors import TaskError
-from .tasknet import TaskNet
+from ..task.blocksworld import Problem, block_specs, initial_scene, placements, plan, read_problem
+from ..task.errors import TaskError
+from ..task.tasknet import TaskNet
+from ..task.watch import watch
+from ..vision.pipeline import Perception
+from ..world.camera import Camera
+from ..world.demonstrator import film_demonstration
+from ..world.physics import BlockWorld
+from ..world.staging import staged_world
+from .session import PERTURB, make_robot, new_perception, run_task
 
 __all__ = ["learn_problem", "run_blocksworld_study"]
 
@@ -27,51 +37,46 @@ def _location_x() -> dict[str, float]:
     return dict(LOCATION_X_MM)
 
 
-def _world(problem: Problem, scene: dict[str, Any], *, seed: int, jitter_mm: float) -> Any:
-    from .imitation import staged_world
-
+def _world(problem: Problem, scene: dict[str, Any], *, seed: int, jitter_mm: float) -> BlockWorld:
     home = {b: _location_x()[s.location] for b, s in initial_scene(problem).items() if s.support == "table"}
     return staged_world(scene, _location_x(), home, jitter_mm=jitter_mm, random_state=seed,
                         specs=block_specs(problem))
 
 
-def learn_problem(problem: Problem, *, seed: int, fps: float = 6.0) -> tuple[TaskNet, dict[str, Any]]:
-    """Plan, demonstrate, observe and learn one problem; the net and the timings (s)."""
-    from .demonstration import demonstrate
-    from .observe import observe
-    from .recognition import recognise_actions
-    from .training import train
-
+def learn_problem(problem: Problem, *, seed: int, fps: float = 6.0) -> tuple[TaskNet, Perception, dict[str, Any]]:
+    """Plan, demonstrate (filmed) and learn one problem from the frames; the net, the perception, the timings (s)."""
     t0 = time.perf_counter()
     moves = plan(problem)
     plan_s = time.perf_counter() - t0
     if not moves:
         raise TaskError(f"{problem.name}: the goal holds at the start; nothing to demonstrate")
     world = _world(problem, initial_scene(problem), seed=seed, jitter_mm=2.0)
-    recording = demonstrate(world, placements(problem, moves), fps=fps, random_state=seed, name=problem.name)
+    episode = film_demonstration(world, placements(problem, moves), Camera(fps=fps, perturb=PERTURB,
+                                                                           random_state=seed), random_state=seed)
     t1 = time.perf_counter()
-    labelled, _ = recognise_actions([observe(recording)], random_state=seed)
-    task = train(labelled, name=problem.name)
+    perception = new_perception(seed, block_specs(problem))
+    task = watch([frames_of(episode)], perception, random_state=seed, names=[problem.name], name=problem.name).task
     learn_s = time.perf_counter() - t1
-    return task, {"plan_s": round(plan_s, 4), "learn_s": round(learn_s, 4), "plan_length": len(moves),
-                  "demonstration_s": round(float(recording.times_s[-1]), 2)}
+    return task, perception, {"plan_s": round(plan_s, 4), "learn_s": round(learn_s, 4), "plan_length": len(moves),
+                              "demonstration_s": round(float(episode.times_s[-1]), 2)}
 
 
-def _episodes(problem: Problem, task: TaskNet, *, runs: int, seed: int, executor: str) -> list[dict[str, Any]]:
-    from ..world.layout import LOCATION_X_MM
-    from .body import WorldBody
-    from .imitation import imitate
-    from .study import make_robot
-
+def _episodes(problem: Problem, task: TaskNet, perception: Perception, *, runs: int, seed: int,
+              executor: str) -> list[dict[str, Any]]:
     markings = task.reachable_markings()
     starts = [("exact", markings[0])] + [("subset", m) for m in markings[1:] if not task.is_goal(m)]
     out = []
     for r in range(runs):
         for k, (kind, marking) in enumerate(starts):
             s = seed * 100_000 + r * 1000 + k
-            world = _world(problem, task.scene_of(marking), seed=s, jitter_mm=2.0)
-            run = imitate(task, WorldBody(world, LOCATION_X_MM, robot=make_robot(executor, s)))
-            out.append({"kind": kind, **run.to_dict(), "seed": s})
+            world = PhysicalWorld(_world(problem, task.scene(marking), seed=s, jitter_mm=2.0),
+                                  robot=make_robot(executor, s), camera=Camera(perturb=PERTURB, random_state=s),
+                                  random_state=s)
+            result, _ = run_task(task, world, perception)
+            row = result.to_dict()
+            row.pop("events")
+            out.append({"kind": kind, **row, "goal_reached": bool(result.world_at_goal), "seed": s,
+                        "cause": None if result.world_at_goal else result.reason})
     return out
 
 
@@ -104,20 +109,20 @@ def _times_figure(rows: list[dict[str, Any]], path: Path) -> Path:
 def run_blocksworld_study(paths: list[Path], *, seed: int, out: Path, runs: int, executor: str = "hand",
                           generated: tuple[int, ...] = ()) -> tuple[dict[str, Any], list[Path]]:
     """Run the study over the PDDL problems ``paths`` and the generated problems of ``generated``
-    blocks (:func:`~.blocksworld.generated_problem`); the JSON data and the files written."""
+    blocks (:func:`petri_imitation.task.blocksworld.generated_problem`); the JSON data and the files written."""
     import warnings
 
     from ..drawing import GraphvizMissingWarning, render_net
-    from .blocksworld import generated_problem
-    from .persist import save_task_net
-    from .study import markdown_table
+    from ..task.blocksworld import generated_problem
+    from ..task.persist import save_task_net
+    from ._imitation_study import markdown_table
 
     out.mkdir(parents=True, exist_ok=True)
     rows, files, failures = [], [], []
     problems = [(read_problem(p), str(p)) for p in paths] + [(generated_problem(n), "generated") for n in generated]
     for problem, source in problems:
-        task, times = learn_problem(problem, seed=seed)
-        episodes = _episodes(problem, task, runs=runs, seed=seed, executor=executor)
+        task, perception, times = learn_problem(problem, seed=seed)
+        episodes = _episodes(problem, task, perception, runs=runs, seed=seed, executor=executor)
         where = problem.name if source == "generated" else f"{Path(source).parent.name}_{Path(source).stem}"
         stem = f"blocksworld_{where}"
         save_task_net(task, out / f"{stem}.pnml")

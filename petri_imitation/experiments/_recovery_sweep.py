@@ -1,9 +1,11 @@
 """Seeded recovery sweeps: many episodes of a task with faults, in parallel over processes or on a Dask cluster.
 
-An episode runs the task net once in the world of true states (:mod:`.symbolic`) with one
-fault (:mod:`.faults`), a scripted demonstrator to ask, and the executor of :mod:`.executor`.
-Episodes are pure functions of their job (net, fault, start), so the same seeds give the same
-results on one process, on a process pool and on a Dask cluster.
+An episode runs the task net once with one fault (:mod:`._recovery_faults`), a scripted person to
+ask, and the one executor: in the physical world (the pymunk block world, the NAO arms or the
+plain hand, perceived through the camera by a copy of the perception learned from the
+demonstrations) or in the fast symbolic world (named so in every output). Episodes are pure
+functions of their job (task, fault, seed), so the same seeds give the same results on one
+process, on a process pool and on a Dask cluster.
 
 Knowledge carries over as a robot's would: the first episode of each teachable fault
 variant (in episode order) runs first, one after another, each with the net learned so far;
@@ -13,22 +15,21 @@ unknown fault variant needs a person once, and later episodes with it recover al
 
 from __future__ import annotations
 
-import copy
 import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..embodiment.protocols import Embodiment, Perception
+from ..embodiment.symbolic import SymbolicPerception
 from ..petrinet.marking import Marking
-from ..petrinet.net import PetriNet
-from ..states import ObjectState
-from .errors import RecoveryError
-from .executor import RecoveringExecutor
-from .faults import FAULT_KINDS, TEACHABLE, FaultSpec, physical_world_for, world_for
-from .recheck import recheck_extension
-from .symbolic import scripted_help
+from ..recovery.errors import RecoveryError
+from ..recovery.help import person_help
+from ..recovery.recheck import recheck_extension
+from ..task.tasknet import TaskNet
+from ._recovery_faults import FAULT_KINDS, TEACHABLE, FaultSpec, physical_world_for, world_for
 
 __all__ = ["EpisodeJob", "run_episode", "recovery_sweep", "SweepResult", "OUTCOMES"]
 
@@ -37,20 +38,20 @@ OUTCOMES = ("recovered_alone", "taught", "recovered_after_teaching", "tolerated"
 
 @dataclass(frozen=True)
 class EpisodeJob:
-    """Everything one episode needs (picklable): its index, fault, net, goal tokens, start scene, nominal run."""
+    """Everything one episode needs (picklable): its index, fault, task net, nominal run and plan, and
+    for the physical world the executor (``"nao"`` or ``"hand"``) and the learned perception."""
 
     index: int
     spec: FaultSpec
-    net: PetriNet
-    goal: tuple[int, ...]
-    start: dict[str, ObjectState]
+    task: TaskNet
     run: list[Marking]
     plan: list[str]
     taught_before: frozenset[str] = frozenset()
     return_net: bool = False
     max_actions: int = 20
     world: str = "symbolic"
-    camera: Any = None
+    perception: Perception | None = None
+    executor: str = "nao"
 
 
 def _outcome(job: EpisodeJob, reached: bool, detected: bool, taught: int) -> str:
@@ -67,23 +68,25 @@ def _outcome(job: EpisodeJob, reached: bool, detected: bool, taught: int) -> str
 
 def run_episode(job: EpisodeJob) -> dict[str, Any]:
     """One episode; a JSON-ready dict (plus ``"net"``, the net it ended with, when ``job.return_net``)."""
-    t0 = time.perf_counter()
-    if job.world == "physics":
-        from .physical import physical_help
+    from .session import run_task
 
-        camera = copy.deepcopy(job.camera) if job.camera is not None else None  # each episode from the fitted map
-        world: Any = physical_world_for(job.spec, job.run, job.plan, seed=job.index, camera=camera)
-        helper = physical_help(world)
+    t0 = time.perf_counter()
+    world: Embodiment
+    perception: Perception
+    if job.world == "physics":
+        if job.perception is None:
+            raise RecoveryError("a physical episode needs the robot's learned perception")
+        world = physical_world_for(job.spec, job.task, job.run, seed=job.index, executor=job.executor)
+        perception = job.perception
     else:
-        world = world_for(job.spec, job.start, job.run, job.plan)
-        helper = scripted_help(world)
-    executor = RecoveringExecutor(job.net, job.net.marking(job.goal), helper=helper, max_actions=job.max_actions)
-    result = executor.run(world)
+        world = world_for(job.spec, job.task, job.run)
+        perception = SymbolicPerception()
+    result, _ = run_task(job.task, world, perception, helper=person_help(world), max_actions=job.max_actions)
     detected = any(e.kind in ("known_error", "unknown_error", "perception_noise") for e in result.events)
     unsafe = 0
     for ext, report in result.extensions:
-        if report.accepted and recheck_extension(job.net, ext.net, ext.net.marking(
-                {p: n for p, n in zip(job.net.place_ids, job.goal, strict=True) if n}), ext.error):
+        goal = ext.net.marking(dict(job.task.goal_marking.named()))
+        if report.accepted and recheck_extension(job.task.net, ext.net, goal, ext.error):
             unsafe += 1
     out: dict[str, Any] = {
         "index": job.index, "kind": job.spec.kind, "variant": job.spec.variant, "step": job.spec.step,
@@ -92,26 +95,20 @@ def run_episode(job: EpisodeJob) -> dict[str, Any]:
         "taught": result.taught, "proposed": len(result.extensions), "refused": len(result.extensions) - result.taught,
         "unsafe_accepted": unsafe, "reason": result.reason, "fired": result.fired,
         "recoveries": [e.detail.get("recovery") for e in result.events if e.kind == "known_error"],
-        "world_at_goal": world.scene == {s.block: s for s in _goal_states(job)},
+        "world_at_goal": bool(result.world_at_goal), "world": result.world,
         "seconds": time.perf_counter() - t0,
     }
     if job.return_net:
-        out["net"] = result.net
+        out["task"] = result.task
     return out
-
-
-def _goal_states(job: EpisodeJob) -> list[ObjectState]:
-    from ..states import parse_place_id
-
-    return [parse_place_id(p) for p, n in zip(job.net.place_ids, job.goal, strict=True) if n]
 
 
 @dataclass
 class SweepResult:
-    """All episodes (sorted by index), the net after teaching, and the summary of :meth:`summary`."""
+    """All episodes (sorted by index), the task after teaching, and the summary of :meth:`summary`."""
 
     episodes: list[dict[str, Any]]
-    net: PetriNet
+    task: TaskNet
     seconds: float
     workers: str
     taught_variants: list[str] = field(default_factory=list)
@@ -144,7 +141,7 @@ class SweepResult:
             "seconds_per_episode": {"mean": sum(secs) / len(secs) if secs else 0.0,
                                     "median": secs[len(secs) // 2] if secs else 0.0},
             "seconds_total": self.seconds, "workers": self.workers,
-            "net": {"places": len(self.net.place_ids), "transitions": len(self.net.transition_ids)},
+            "net": {"places": len(self.task.net.place_ids), "transitions": len(self.task.net.transition_ids)},
         }
 
 
@@ -180,10 +177,17 @@ def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     return (lambda fn, jobs: [fn(j) for j in jobs]), "1 process"
 
 
+def _first_teachable(specs: Sequence[FaultSpec]) -> list[tuple[str, int]]:
+    """``(variant, index)`` of the first episode of each teachable fault variant, in episode order."""
+    first: dict[str, int] = {}
+    for i, spec in enumerate(specs):
+        if spec.kind in TEACHABLE:
+            first.setdefault(spec.variant, i)
+    return sorted(first.items(), key=lambda kv: kv[1])
+
+
 def recovery_sweep(
-    net: PetriNet,
-    goal: Marking,
-    start: Mapping[str, ObjectState],
+    task: TaskNet,
     specs: Sequence[FaultSpec],
     run: list[Marking],
     plan: list[str],
@@ -192,42 +196,37 @@ def recovery_sweep(
     dask: Any = None,
     world: str = "symbolic",
     progress: Callable[[int, int], None] | None = None,
-    camera: Any = None,
+    perception: Perception | None = None,
+    executor: str = "nao",
 ) -> SweepResult:
     """Run one episode per fault spec (module docstring).
 
-    ``dask``: a scheduler address or a ``distributed.Client``; ``world``: ``"symbolic"`` (true
-    states, faults set outcomes) or ``"physics"`` (the pymunk block world with the plain hand,
-    faults as shifted releases and a person's actions, :func:`~.faults.physical_world_for`);
-    ``camera`` (physics only): a fitted :class:`~petri_imitation.task.vision_mode.CameraPerception`
-    that perceives every episode, each from a copy of it as fitted (None: the true states).
+    ``dask``: a scheduler address or a ``distributed.Client``; ``world``: ``"physics"`` (the pymunk
+    block world, the robot of ``executor``, faults as shifted releases, a person's actions and
+    camera glitches, perceived by a copy of ``perception``) or ``"symbolic"`` (true states, faults
+    set outcomes: the fast mode).
     """
     if workers < 1:
         raise RecoveryError(f"workers must be at least 1, got {workers}")
     if world not in ("symbolic", "physics"):
         raise RecoveryError(f"world must be 'symbolic' or 'physics', not {world!r}")
     t0 = time.perf_counter()
-    goal_tokens = tuple(net.marking(goal).tokens)
-    first: dict[str, int] = {}
-    for i, spec in enumerate(specs):
-        if spec.kind in TEACHABLE:
-            first.setdefault(spec.variant, i)
     done: dict[int, dict[str, Any]] = {}
-    current, taught = net, frozenset[str]()
-    for variant, i in sorted(first.items(), key=lambda kv: kv[1]):
-        job = EpisodeJob(i, specs[i], current, _grow(goal_tokens, net, current), dict(start), run, plan, taught, True,
-                         world=world, camera=camera)
-        out = run_episode(job)
-        current = out.pop("net")
+    current, taught = task, frozenset[str]()
+
+    def job(i: int, task: TaskNet, return_net: bool = False) -> EpisodeJob:
+        return EpisodeJob(i, specs[i], task, run, plan, taught, return_net, world=world, perception=perception,
+                          executor=executor)
+
+    for variant, i in _first_teachable(specs):
+        out = run_episode(job(i, current, True))
+        current = out.pop("task")
         if out["taught"]:
             taught = taught | {variant}
         done[i] = out
         if progress is not None:
             progress(len(done), len(specs))
-    goal_now = _grow(goal_tokens, net, current)
-    rest = [EpisodeJob(i, s, current, goal_now, dict(start), run, plan, taught, world=world,
-                       camera=camera)
-            for i, s in enumerate(specs) if i not in done]
+    rest = [job(i, current) for i in range(len(specs)) if i not in done]
     mapper, label = _mapper(workers, dask)
     for out in mapper(run_episode, rest):
         done[out["index"]] = out
@@ -235,8 +234,3 @@ def recovery_sweep(
             progress(len(done), len(specs))
     episodes = [done[i] for i in range(len(specs))]
     return SweepResult(episodes, current, time.perf_counter() - t0, label, sorted(taught))
-
-
-def _grow(goal: tuple[int, ...], old: PetriNet, new: PetriNet) -> tuple[int, ...]:
-    named = dict(zip(old.place_ids, goal, strict=True))
-    return tuple(named.get(p, 0) for p in new.place_ids)

@@ -1,0 +1,45 @@
+"""Scoring: the one place that reads the simulator's true state, to judge what the robot did and saw.
+
+The robot's modules (perception, learning, execution, monitoring) never read the truth; the
+experiments and the demo score their results here, after the fact:
+
+- :func:`score_run`: did the world really end in the goal scene (``RunResult.world_at_goal``);
+- :func:`score_percepts`: how often the states the robot read in the frames it judged still
+  match the world's true states at those frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from ..embodiment.protocols import Embodiment, Percept
+from ..recovery.executor import RunResult
+from ..world.episode import Episode
+
+__all__ = ["score_percepts", "score_run"]
+
+
+def score_run(result: RunResult, world: Embodiment) -> RunResult:
+    """Set ``result.world_at_goal`` from the world's true scene; returns ``result``."""
+    result.world_at_goal = world.truth() == result.task.scene(result.goal)
+    return result
+
+
+def score_percepts(percepts: Sequence[Percept], episode: Episode) -> dict[str, Any]:
+    """The perceived states of the still frames against the truth of the same frames.
+
+    Returns JSON: ``frames`` (all), ``still_frames`` (judged still by the robot), ``correct``
+    (still frames whose every block was read in its true state), ``accuracy`` (None without
+    still frames), ``blocks_seen`` and ``blocks_true`` (sorted names).
+    """
+    if len(percepts) != len(episode.frames):
+        raise ValueError(f"{len(percepts)} percepts for an episode of {len(episode.frames)} frames")
+    still = [k for k, p in enumerate(percepts) if p.still]
+    truths = [{b: t.state for b, t in episode.truth[k].items()} for k in still]
+    correct = sum(percepts[k].scene == truth for k, truth in zip(still, truths, strict=True))
+    seen = sorted({b for p in percepts for b in p.blocks})
+    true_blocks = sorted(episode.truth[0]) if episode.truth else []
+    return {"frames": len(percepts), "still_frames": len(still), "correct": int(correct),
+            "accuracy": round(correct / len(still), 4) if still else None,
+            "blocks_seen": seen, "blocks_true": true_blocks}

@@ -1,0 +1,166 @@
+"""The pipeline's steps as the demo and the experiments use them: watch a person, learn, run the robot.
+
+- :func:`new_perception`: the robot's camera perception (colour features, stillness, SOM states);
+- :func:`learn_by_watching`: a person demonstrates a task in the world, filmed; the robot learns
+  the task net from the frames alone (:func:`petri_imitation.task.watch.watch`);
+- :func:`physical_world`: a fresh pymunk world staged in a scene, as an embodiment with the NAO
+  arms (or a plain hand) and a camera;
+- :func:`run_task`: the one executor carrying a task net out in a world through a copy of the
+  learned perception, scored afterwards, optionally filmed.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..embodiment.physical import PhysicalWorld, frames_of
+from ..embodiment.protocols import Embodiment, Perception
+from ..recovery.executor import RecoveringExecutor, RunResult
+from ..recovery.help import HelpProvider
+from ..robot.executor import NaoRobot
+from ..states import ObjectState
+from ..task.tasknet import TaskNet
+from ..task.watch import Watched, watch
+from ..vision.features import colour_model
+from ..vision.pipeline import Perception as CameraPerception
+from ..world.camera import Camera, CameraCalibration
+from ..world.demonstrator import film_demonstrations
+from ..world.episode import Episode, EpisodeRecorder
+from ..world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, TaskDefinition
+from ..world.staging import staged_world
+from .base import ExperimentError
+from .scoring import score_percepts, score_run
+
+__all__ = ["EXECUTORS", "Learned", "Scenario", "failure_causes", "failure_source", "intermediate_scenes",
+           "learn_by_watching", "make_robot", "new_perception", "physical_world", "run_task"]
+
+#: Who carries the blocks: the NAO arms through IK, or the world's own exact hand.
+EXECUTORS = ("nao", "hand")
+#: Strength of the camera's perturbations (0 clean, 1 the full mix) in the demo and the experiments.
+PERTURB = 0.5
+
+
+def make_robot(executor: str, seed: int) -> NaoRobot | None:
+    """``"nao"``: the NAO arms (IK seeded by ``seed``); ``"hand"``: None (the world's exact hand)."""
+    if executor not in EXECUTORS:
+        raise ExperimentError(f"executor must be one of {', '.join(EXECUTORS)}, not {executor!r}")
+    return NaoRobot(random_state=seed) if executor == "nao" else None
+
+
+def new_perception(seed: int, specs: Mapping[str, BlockSpec] | None = None) -> CameraPerception:
+    """The robot's camera perception, not yet learned (colours of ``specs``, default the built-in blocks)."""
+    blocks = BLOCKS if specs is None else specs
+    colours = [colour_model(name, spec.rgb) for name, spec in blocks.items()]
+    return CameraPerception(CameraCalibration(), colours, random_state=seed)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A task as a person shows it: the start scene, the orders of placements that do it, where the
+    blocks in their start state stand (x mm), and the blocks (None: the built-in ones)."""
+
+    name: str
+    start: Mapping[str, ObjectState]
+    orders: Sequence[Sequence[Any]]
+    home_x_mm: Mapping[str, float]
+    specs: Mapping[str, BlockSpec] | None = None
+
+    @classmethod
+    def of(cls, definition: TaskDefinition) -> Scenario:
+        """The scenario of a task definition of the catalogue: every order it allows."""
+        return cls(definition.name, definition.initial_scene(), definition.orders(), definition.initial_x_mm)
+
+
+@dataclass
+class Learned:
+    """What watching a task gave: the learned task (see :class:`~petri_imitation.task.watch.Watched`), the
+    perception that learned it, the filmed episodes and how well the robot read them (scored)."""
+
+    watched: Watched
+    perception: CameraPerception
+    episodes: list[Episode]
+    perception_scores: list[dict[str, Any]]
+
+    @property
+    def task(self) -> TaskNet:
+        return self.watched.task
+
+
+def learn_by_watching(task: TaskDefinition | Scenario, *, demos: int, seed: int, fps: float = 6.0,
+                      jitter_mm: float = 3.0, perturb: float = PERTURB, recognise: bool = True,
+                      camera_fault: str | None = None) -> Learned:
+    """A person demonstrates ``task`` ``demos`` times (cycling through its orders), filmed; the robot
+    learns the task net from the frames alone. Scored against the truth afterwards."""
+    scenario = task if isinstance(task, Scenario) else Scenario.of(task)
+    episodes = film_demonstrations(scenario.start, scenario.orders, home_x_mm=scenario.home_x_mm, demos=demos,
+                                   seed=seed, jitter_mm=jitter_mm, perturb=perturb, fps=fps,
+                                   camera_fault=camera_fault, specs=scenario.specs)
+    perception = new_perception(seed, scenario.specs)
+    names = [f"{scenario.name}-demo{k + 1}" for k in range(demos)]
+    watched = watch([frames_of(e) for e in episodes], perception, recognise=recognise, random_state=seed,
+                    names=names, name=scenario.name)
+    scores = [score_percepts(p, e) for p, e in zip(watched.percepts, episodes, strict=True)]
+    return Learned(watched, perception, episodes, scores)
+
+
+def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
+                   executor: str = "nao", jitter_mm: float = 3.0, perturb: float = PERTURB,
+                   specs: Mapping[str, BlockSpec] | None = None, camera_fault: str | None = None,
+                   **faults: Any) -> PhysicalWorld:
+    """A fresh world standing in ``scene`` (blocks at home stand at ``home_x_mm``), seeded jitter, as an
+    embodiment with the robot of ``executor`` and a camera; ``faults`` go to :class:`PhysicalWorld`."""
+    world = staged_world(dict(scene), dict(LOCATION_X_MM), dict(home_x_mm), jitter_mm=jitter_mm,
+                         random_state=seed, specs=dict(specs) if specs is not None else None)
+    camera = Camera(perturb=perturb, random_state=seed, fault=camera_fault)
+    return PhysicalWorld(world, robot=make_robot(executor, seed), camera=camera, random_state=seed, **faults)
+
+
+def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper: HelpProvider | None = None,
+             film: bool = False, max_actions: int | None = None) -> tuple[RunResult, Episode | None]:
+    """Carry ``task`` out in ``world`` through a copy of ``perception`` (each run starts from what was
+    learned); the result scored; the run filmed by a second camera when ``film`` (physical worlds)."""
+    seen = copy.deepcopy(perception)
+    reset = getattr(seen, "reset", None)
+    if callable(reset):
+        reset()
+    recorder = None
+    if film and isinstance(world, PhysicalWorld):
+        recorder = EpisodeRecorder(world.world, Camera(perturb=0.0, random_state=1), max_frames=20_000).start()
+    try:
+        result = RecoveringExecutor(task, helper=helper, max_actions=max_actions).run(world, seen)
+    finally:
+        episode = recorder.stop() if recorder is not None else None
+    return score_run(result, world), episode
+
+
+def intermediate_scenes(task: TaskNet) -> list[dict[str, ObjectState]]:
+    """The scene of every reachable marking but the initial one and the goal (table 5.8's subset starts)."""
+    return [task.scene(m) for m in task.reachable_markings()[1:] if not task.is_goal(m)]
+
+
+def failure_source(row: Mapping[str, Any]) -> str:
+    """Where a failed run went wrong: ``perception`` (the robot saw the goal, the world is not in it),
+    ``arm`` (an action could not be carried out), ``planning`` (no plan), ``execution`` (an action
+    left the world in a state the net does not know, and nobody was asked)."""
+    reason = str(row.get("reason", ""))
+    if row.get("reached_goal"):
+        return "perception"
+    if "grasp" in reason or "carried out" in reason:
+        return "arm"
+    if "plan" in reason:
+        return "planning"
+    return "execution"
+
+
+def failure_causes(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The runs that missed the goal, each with its cause and where it came from (:func:`failure_source`)."""
+    out = []
+    for row in rows:
+        if row.get("world_at_goal"):
+            continue
+        reason, source = str(row.get("reason", "")), failure_source(row)
+        out.append({**{k: row.get(k) for k in ("kind", "seed", "start", "fired")}, "cause": reason, "source": source})
+    return out
