@@ -28,6 +28,7 @@ ALLOWED: dict[str, set[str]] = {
     "task": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion"},
     "recovery": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion", "task"},
     "report": {"petrinet", "files"},
+    "planning": NET_LAYERS | BASE | {"task"},
 }
 TOP = {"demo", "experiments"}  # may import every library layer, never the CLI
 
