@@ -1,15 +1,16 @@
 """Plans in Petri Net Plans' own form (PNP).
 
 Every action ``X`` of the plan has three places, ``X.start``, ``X.exec`` (the action is
-running) and ``X.end``, and two transitions: ``X.begin`` (``X.start`` to ``X.exec``: start
-the action) and ``X.finish`` (``X.exec`` to ``X.end``: it has finished). Places named
+running) and ``X.end``, and two transitions: ``X.start`` (``X.start`` to ``X.exec``: start
+the action) and ``X.end`` (``X.exec`` to ``X.end``: it has finished), the function names
+PNP's executor calls (``start``, ``end``; its ``interrupt`` and ``fail`` come with rules). Places named
 ``init`` (one token) and ``goal`` bound the plan. Consecutive actions are linked by a
 transition named ``[]`` (PNP's always-true guard); a sensing choice by one transition per
 branch named ``[condition]``; branches join at the next action (or at ``goal``). These are
 the names :func:`petri_imitation.logic.pnp.plan_parts` and PNP's executor read.
 
 With a *world* (a fact net of the plan's actions, :func:`~.factnet.plan_net`), the world's
-places are added and each action's arcs are put on its ``X.finish``: the action takes effect
+places are added and each action's arcs are put on its ``X.end`` transition: the action takes effect
 when it ends, and cannot end when its preconditions do not hold. A rule that breaks the
 plan's logic (skipping an action whose effect a later one needs) then shows as a dead
 marking. Ids are ``p1``, ``p2``, ... and ``t1``, ``t2``, ... for the plan's nodes, the
@@ -58,8 +59,8 @@ class _Builder:
         for source, guard in pending:
             self.transition(guard, [source], [start])
         meta = {"action": x} if step.duration is None else {"action": x, "duration": str(step.duration)}
-        self.transition(f"{x}.begin", [start], [exec_], phase="begin", **meta)
-        finish = self.transition(f"{x}.finish", [exec_], [end], phase="finish", **meta)
+        self.transition(f"{x}.start", [start], [exec_], phase="start", **meta)
+        finish = self.transition(f"{x}.end", [exec_], [end], phase="end", **meta)
         if self.world is not None:
             world_t = self.effects.get(x)
             if world_t is None:
