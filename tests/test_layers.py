@@ -26,9 +26,11 @@ ALLOWED: dict[str, set[str]] = {
     "vision": {"petrinet", "world", "embodiment", "states", "files"},
     "motion": {"petrinet", "world", "states", "files"},
     "task": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion"},
-    "recovery": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion", "task"},
+    "verification": {"petrinet", "analysis"},
+    "recovery": NET_LAYERS | BASE | {"world", "robot", "embodiment", "vision", "motion", "task", "verification"},
     "report": {"petrinet", "files"},
     "planning": NET_LAYERS | BASE | {"task"},
+    "rules": {"petrinet", "analysis", "logic", "verification"},
 }
 TOP = {"demo", "experiments"}  # may import every library layer, never the CLI
 

@@ -1,0 +1,10 @@
+"""Verified change of a net: may an extended net replace the one in use?
+
+One implementation serves the recovery subnets a robot learns from a person
+(:func:`petri_imitation.recovery.verify_extension`) and the execution rules added to a plan
+(:mod:`petri_imitation.rules`). It sits on the net layers only.
+"""
+
+from .extension import CHECKS, Check, VerificationError, VerificationReport, verify_extension
+
+__all__ = ["CHECKS", "Check", "VerificationError", "VerificationReport", "verify_extension"]

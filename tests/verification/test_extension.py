@@ -1,0 +1,107 @@
+"""The shared verification of a net and its extension: named checks, witness firing sequences,
+the goal from paired or from all markings, uncontrollable transitions, one implementation for
+recovery subnets and execution rules."""
+
+from __future__ import annotations
+
+import pytest
+
+from petri_imitation.petrinet import PetriNet
+from petri_imitation.recovery import RecoveryError
+from petri_imitation.recovery import verify_extension as recovery_verify
+from petri_imitation.recovery.known import FAILURE_OUTCOME
+from petri_imitation.verification import CHECKS, VerificationError, verify_extension
+
+
+def chain() -> PetriNet:
+    """p0 -t1-> p1 -t2-> p2 (the goal)."""
+    net = PetriNet("chain")
+    for p, n in (("p0", 1), ("p1", 0), ("p2", 0)):
+        net.add_place(p, n)
+    for t, a, b in (("t1", "p0", "p1"), ("t2", "p1", "p2")):
+        net.add_transition(t)
+        net.add_arc(a, t)
+        net.add_arc(t, b)
+    return net
+
+
+def with_detour(back: bool, kind: str | None = None) -> PetriNet:
+    """The chain with t3: p1 -> p3, and (``back``) t4: p3 -> p1."""
+    net = chain()
+    net.add_place("p3")
+    net.add_transition("t3", meta={"kind": kind} if kind else None)
+    net.add_arc("p1", "t3")
+    net.add_arc("t3", "p3")
+    if back:
+        net.add_transition("t4")
+        net.add_arc("p3", "t4")
+        net.add_arc("t4", "p1")
+    return net
+
+
+def goal(net: PetriNet):
+    return net.marking({"p2": 1})
+
+
+def test_checks_are_named_and_a_dead_end_has_a_witness_sequence():
+    old, new = chain(), with_detour(back=False)
+    report = verify_extension(old, new, goal(old))
+    assert tuple(report.checks) == CHECKS and not report.accepted
+    # paired: every marking that could reach the goal still can (p1 still has t2) ...
+    assert report.checks["goal_reachable"].held is True
+    # ... but p3 is a new dead marking, reached by t1 t3
+    dead = report.checks["no_new_deadlocks"]
+    assert dead.held is False and dead.sequence == ["t1", "t3"] and dead.start == "initial"
+    assert new.fire_sequence(new.initial_marking, dead.sequence)[-1].named() == {"p3": 1}
+    assert report.refused_by is dead
+    # from every reachable marking: the goal check fails too, with the same run
+    everywhere = verify_extension(old, new, goal(old), goal_from="all")
+    assert everywhere.checks["goal_reachable"].held is False
+    assert everywhere.checks["goal_reachable"].sequence == ["t1", "t3"]
+    assert everywhere.refused_by is everywhere.checks["goal_reachable"]
+
+
+def test_a_way_back_is_accepted_and_uncontrollable_transitions_do_not_count():
+    old = chain()
+    assert verify_extension(old, with_detour(back=True), goal(old), goal_from="all").accepted
+    # t4 the only way back, but uncontrollable: from p3 the robot cannot reach the goal
+    report = verify_extension(old, with_detour(back=True), goal(old), goal_from="all",
+                              uncontrollable=lambda net, t: t == "t4")
+    assert report.checks["goal_reachable"].held is False and report.checks["goal_reachable"].sequence == ["t1", "t3"]
+    assert report.checks["no_new_deadlocks"].detail.startswith("a new dead marking (no action enabled)")
+
+
+def test_markings_the_goal_must_be_reached_from():
+    old, new = chain(), with_detour(back=True)
+    assert verify_extension(old, new, goal(old), from_markings=[new.marking({"p3": 1})]).accepted
+    stranded = with_detour(back=False)
+    report = verify_extension(old, stranded, goal(old), from_markings=[stranded.marking({"p3": 1})])
+    assert report.checks["goal_reachable"].held is False
+    assert report.checks["goal_reachable"].detail == "the goal cannot be reached from the marking {p3: 1}"
+    with pytest.raises(VerificationError, match="goal_from must be one of paired, all"):
+        verify_extension(old, new, goal(old), goal_from="some")
+
+
+def test_recovery_uses_the_same_checks_with_failure_outcomes_uncontrollable():
+    old = chain()
+    failing = with_detour(back=True, kind=FAILURE_OUTCOME)  # t3: the action t2 failed; t4 a correction
+    error = failing.marking({"p3": 1})
+    report = recovery_verify(old, failing, goal(old), error)
+    assert report.accepted, report.reasons
+    assert report.checks["goal_reachable"].detail == ("from every marking that could reach it before and from "
+                                                      "the error marking")
+    shared = verify_extension(old, failing, goal(old), error,
+                              uncontrollable=lambda net, t: net.transition(t).meta.get("kind") == FAILURE_OUTCOME)
+    assert shared.to_dict() == report.to_dict()
+    stuck = with_detour(back=False, kind=FAILURE_OUTCOME)
+    refused = recovery_verify(old, stuck, goal(old), stuck.marking({"p3": 1}))
+    assert refused.checks["goal_reachable"].detail == "the goal cannot be reached from the error marking"
+    assert refused.checks["no_new_deadlocks"].sequence == ["t1", "t3"]
+    with pytest.raises(RecoveryError, match="the goal marks places the net 'chain' does not have: p9"):
+        recovery_verify(old, stuck, _stray(), None)
+
+
+def _stray():
+    net = PetriNet("stray")
+    net.add_place("p9", 1)
+    return net.marking({"p9": 1})
