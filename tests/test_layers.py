@@ -31,6 +31,7 @@ ALLOWED: dict[str, set[str]] = {
     "report": {"petrinet", "files"},
     "planning": NET_LAYERS | BASE | {"task"},
     "rules": {"petrinet", "analysis", "logic", "verification"},
+    "ros": {"petrinet", "embodiment", "states"},
 }
 TOP = {"demo", "experiments"}  # may import every library layer, never the CLI
 

@@ -1,0 +1,178 @@
+"""ROS 2 on loopback, in-process: a real action server stands in for the arm's controller (it
+moves a simulated NAO arm along the path by inverse kinematics), a camera topic publishes
+frames. Goal, feedback, result, cancel, abort (a failing outcome), frames from the topic."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy", reason="the [ros] extra (ros-rclpy and its messages) is not installed")
+pytest.importorskip("test_msgs.action", reason="the [ros] extra (ros-test-msgs) is not installed")
+pytest.importorskip("sensor_msgs.msg", reason="the [ros] extra (ros-sensor-msgs) is not installed")
+
+from petri_imitation.embodiment import Action, Body, Frame, Outcome, Sensor  # noqa: E402
+from petri_imitation.robot.ik import IKSolver  # noqa: E402
+from petri_imitation.robot.kinematics import NaoArm  # noqa: E402
+from petri_imitation.ros import RosError  # noqa: E402
+from petri_imitation.ros.body import RosBody  # noqa: E402
+from petri_imitation.ros.messages import image_array, image_message  # noqa: E402
+from petri_imitation.ros.sensor import RosCameraSensor  # noqa: E402
+from petri_imitation.ros.standin import ArmControllerStandIn, CameraStandIn, spin_in_background  # noqa: E402
+from petri_imitation.states import ObjectState  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def context() -> Iterator[object]:
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")  # loopback only
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=100 + os.getpid() % 100)
+    yield ctx
+    rclpy.shutdown(context=ctx)
+
+
+class SimulatedArm:
+    """The world behind the stand-in controller: a NAO arm following the path by IK, and the
+    blocks' states; carrying ``fail_block`` fails as a missed grasp."""
+
+    def __init__(self, fail_block: str | None = None) -> None:
+        self.arm, self.solver = NaoArm("left"), IKSolver(NaoArm("left"))
+        self.q = np.zeros(5)
+        self.visited: list[np.ndarray] = []
+        self.scene: dict[str, ObjectState] = {}
+        self.fail_block = fail_block
+
+    def track(self, point: np.ndarray) -> float:
+        """Move the hand to the path point (table mm, mapped into the arm's reach); the IK error."""
+        target = np.array([150.0, 120.0 + 0.1 * point[0], 20.0 + 0.1 * point[1]])
+        result = self.solver.solve(target, self.q)
+        self.q = result.q
+        self.visited.append(self.arm.forward(self.q))
+        return float(result.error_mm)
+
+    def carry(self, action: Action) -> Outcome:
+        if action.block == self.fail_block:
+            return Outcome(False, "the grasp missed")
+        self.scene[action.block] = action.target
+        return Outcome(True)
+
+
+@pytest.fixture()
+def rig(context, request):
+    """A client node with a RosBody, a server node with the stand-in, spun in the background."""
+    name = f"carry_{request.node.name.replace('[', '_').replace(']', '_')}"
+    arm = SimulatedArm(fail_block="blue")
+    server_node = rclpy.create_node("arm_controller", context=context)
+    client_node = rclpy.create_node("robot", context=context)
+    standin = ArmControllerStandIn(server_node, arm, name, track=arm.track, step_s=0.01)
+    executor = spin_in_background([server_node])
+    body = RosBody(client_node, name, server_timeout_s=5.0, result_timeout_s=10.0)
+    yield body, standin, arm
+    body.close()
+    executor.shutdown()
+    server_node.destroy_node()
+    client_node.destroy_node()
+
+
+def _action(block: str, points: int = 5) -> Action:
+    path = np.column_stack([np.linspace(0.0, 80.0, points), np.linspace(0.0, 40.0, points)])
+    return Action(block, ObjectState(block, "CL", "red"), path, "carry", "t2")
+
+
+def test_goal_feedback_result_move_the_simulated_arm(rig):
+    body, standin, arm = rig
+    assert isinstance(body, Body)
+    outcome = body.carry(_action("green"))
+    assert outcome.ok and outcome.cause is None
+    assert [f["done"] for f in body.feedback] == [1, 2, 3, 4, 5] and body.feedback[-1]["total"] == 5
+    assert all(f["error_mm"] < 0.1 for f in body.feedback)
+    assert arm.scene == {"green": ObjectState("green", "CL", "red")}
+    # the arm went along the path: its hand moved 8 mm sideways and 4 mm up in its frame
+    hand = np.array(arm.visited)
+    assert hand.shape == (5, 3) and np.allclose(hand[-1] - hand[0], [0.0, 8.0, 4.0], atol=0.1)
+    assert outcome.detail["transition"] == "t2" and outcome.detail["points_done"] == 5
+    assert standin.goals[-1]["status"] == "succeeded"
+
+
+def test_an_aborted_action_is_the_failing_outcome_with_its_cause(rig):
+    body, standin, arm = rig
+    outcome = body.carry(_action("blue"))
+    assert outcome == Outcome(False, "the grasp missed", outcome.detail)
+    assert outcome.detail["code"] == 1 and "blue" not in arm.scene
+    assert standin.goals[-1]["status"] == "aborted"
+    assert body.carry(_action("green")).ok  # the controller goes on with the next goal
+
+
+def test_cancel_during_the_action(rig):
+    body, standin, arm = rig
+    body.on_feedback = lambda data: body.cancel() if data["done"] == 3 else None
+    outcome = body.carry(_action("green", points=40))
+    assert not outcome.ok and outcome.cause == "canceled"
+    assert 3 <= len(body.feedback) < 40 and "green" not in arm.scene
+    assert standin.goals[-1]["status"] == "canceled"
+
+
+def test_no_server_is_a_clear_error(context):
+    node = rclpy.create_node("lonely", context=context)
+    body = RosBody(node, "nobody_serves_this", server_timeout_s=0.2)
+    with pytest.raises(RosError, match="no action server 'nobody_serves_this' answered within 0.2 s"):
+        body.carry(_action("green"))
+    body.close()
+    node.destroy_node()
+
+
+class Camera:
+    """A sensor of random RGB frames, 0.1 s apart."""
+
+    def __init__(self) -> None:
+        self.rng, self.k, self.sent = np.random.default_rng(0), 0, []
+
+    def frame(self) -> Frame:
+        image = self.rng.integers(0, 256, size=(48, 64, 3), dtype=np.uint8)
+        self.sent.append(image)
+        self.k += 1
+        return Frame(self.k, 0.1 * self.k, image)
+
+
+def test_frames_from_an_image_topic(context):
+    pub_node, sub_node = rclpy.create_node("camera", context=context), rclpy.create_node("eyes", context=context)
+    camera = Camera()
+    assert isinstance(camera, Sensor)
+    standin = CameraStandIn(pub_node, camera, "test/image_raw")
+    sensor = RosCameraSensor(sub_node, "test/image_raw", timeout_s=5.0)
+    assert isinstance(sensor, Sensor)
+    frames = []
+    for _ in range(3):
+        deadline = 50
+        while not sensor._fresh and deadline:  # publish until the subscription has matched
+            standin.publish()
+            sensor.executor.spin_once(timeout_sec=0.05)
+            deadline -= 1
+        frames.append(sensor.frame())
+    assert [f.index for f in frames] == [0, 1, 2] and all(f.kind == "camera" for f in frames)
+    sent = {round(0.1 * (k + 1), 6): img for k, img in enumerate(camera.sent)}
+    for f in frames:
+        assert f.image is not None and f.image.shape == (48, 64, 3)
+        assert np.array_equal(f.image, sent[round(f.time_s, 6)])
+    empty = RosCameraSensor(sub_node, "test/no_camera", timeout_s=0.1)
+    with pytest.raises(RosError, match="no image on topic 'test/no_camera' within 0.1 s"):
+        empty.frame()
+    pub_node.destroy_node()
+    sub_node.destroy_node()
+
+
+def test_image_encodings():
+    rgb = np.arange(2 * 3 * 3, dtype=np.uint8).reshape(2, 3, 3)
+    msg = image_message(rgb, stamp_s=1.5)
+    assert (msg.encoding, msg.step, msg.header.stamp.sec, msg.header.stamp.nanosec) == ("rgb8", 9, 1, 500_000_000)
+    assert np.array_equal(image_array(msg), rgb)
+    msg.encoding, msg.data = "bgr8", rgb[:, :, ::-1].tobytes()
+    assert np.array_equal(image_array(msg), rgb)
+    msg.encoding, msg.step, msg.data = "mono8", 3, rgb[:, :, 0].tobytes()
+    assert np.array_equal(image_array(msg)[:, :, 2], rgb[:, :, 0])
+    msg.encoding = "yuv422"
+    with pytest.raises(RosError, match="image encoding 'yuv422' is not one of"):
+        image_array(msg)
