@@ -70,6 +70,9 @@ nav:
       - Perception: vision.md
       - Task learning: task-learning.md
       - Error recovery: recovery.md
+      - Plans as nets: planning.md
+      - Execution rules: rules.md
+      - ROS 2: ros.md
   - API reference:
       - petrinet: reference/petrinet.md
       - analysis: reference/analysis.md
@@ -83,6 +86,10 @@ nav:
       - world: reference/world.md
       - task: reference/task.md
       - recovery: reference/recovery.md
+      - verification: reference/verification.md
+      - planning: reference/planning.md
+      - rules: reference/rules.md
+      - ros: reference/ros.md
       - report: reference/report.md
       - demo: reference/demo.md
       - experiments: reference/experiments.md
