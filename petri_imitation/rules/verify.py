@@ -87,7 +87,8 @@ def plan_goal(net: PetriNet, *, max_states: int = 100_000) -> Marking:
     """The plan's goal marking: its one reachable dead marking with the ``goal`` place marked."""
     goal_places = [p for p, place in net.places.items() if place.label == "goal"]
     if len(goal_places) != 1:
-        raise RuleError(f"plan {net.id!r} needs exactly one place named 'goal', has {len(goal_places)}")
+        raise RuleError(f"plan {net.id!r} needs exactly one place named 'goal', has {len(goal_places)}: rules "
+                        "apply to PNP plans (places init, goal, X.exec; 'plan --pnp' writes one)")
     graph = reachability_graph(net, max_states=max_states)
     if not graph.complete:
         raise RuleError(f"plan {net.id!r} has more than {max_states} reachable markings")
