@@ -1,6 +1,7 @@
 """ROS 2 on loopback, in-process: a real action server stands in for the arm's controller (it
 moves a simulated NAO arm along the path by inverse kinematics), a camera topic publishes
-frames. Goal, feedback, result, cancel, abort (a failing outcome), frames from the topic."""
+frames of the block world's camera. Goal, feedback, result, cancel, abort (a failing outcome),
+frames from the topic."""
 
 from __future__ import annotations
 
@@ -124,22 +125,27 @@ def test_no_server_is_a_clear_error(context):
     node.destroy_node()
 
 
-class Camera:
-    """A sensor of random RGB frames, 0.1 s apart."""
+class WorldCamera:
+    """The block world's camera as a sensor: a frame every 0.1 s of world time."""
 
     def __init__(self) -> None:
-        self.rng, self.k, self.sent = np.random.default_rng(0), 0, []
+        from petri_imitation.world.camera import Camera
+        from petri_imitation.world.physics import BlockWorld
+
+        self.world = BlockWorld({"red": -100.0, "blue": 22.0, "green": 150.0}, hand_start_mm=(0.0, 200.0))
+        self.camera, self.k, self.sent = Camera(perturb=0.0), 0, []
 
     def frame(self) -> Frame:
-        image = self.rng.integers(0, 256, size=(48, 64, 3), dtype=np.uint8)
-        self.sent.append(image)
+        self.world.settle(0.1)
         self.k += 1
+        image = self.camera.render(self.world, self.k).image
+        self.sent.append(image)
         return Frame(self.k, 0.1 * self.k, image)
 
 
 def test_frames_from_an_image_topic(context):
     pub_node, sub_node = rclpy.create_node("camera", context=context), rclpy.create_node("eyes", context=context)
-    camera = Camera()
+    camera = WorldCamera()
     assert isinstance(camera, Sensor)
     standin = CameraStandIn(pub_node, camera, "test/image_raw")
     sensor = RosCameraSensor(sub_node, "test/image_raw", timeout_s=5.0)
@@ -155,8 +161,9 @@ def test_frames_from_an_image_topic(context):
     assert [f.index for f in frames] == [0, 1, 2] and all(f.kind == "camera" for f in frames)
     sent = {round(0.1 * (k + 1), 6): img for k, img in enumerate(camera.sent)}
     for f in frames:
-        assert f.image is not None and f.image.shape == (48, 64, 3)
+        assert f.image is not None and f.image.shape == (240, 320, 3)
         assert np.array_equal(f.image, sent[round(f.time_s, 6)])
+        assert len(np.unique(f.image.reshape(-1, 3), axis=0)) > 4  # table, background and three blocks
     empty = RosCameraSensor(sub_node, "test/no_camera", timeout_s=0.1)
     with pytest.raises(RosError, match="no image on topic 'test/no_camera' within 0.1 s"):
         empty.frame()
