@@ -84,6 +84,7 @@ nav:
       - vision: reference/vision.md
       - robot: reference/robot.md
       - world: reference/world.md
+      - embodiment: reference/embodiment.md
       - task: reference/task.md
       - recovery: reference/recovery.md
       - verification: reference/verification.md
