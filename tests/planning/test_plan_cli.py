@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import pytest
 
@@ -138,7 +137,3 @@ def test_satisficing_pyperplan_and_fast_downward_when_installed(blocks, tmp_path
         pytest.skip("up-fast-downward is not installed (optional)")
     fd = plan(capsys, str(domain), str(problem), "--out", str(tmp_path / "y.pnml"), "--planner", "fast-downward-opt")
     assert fd["length"] == 12
-
-
-def _written(path: Path) -> bytes:
-    return path.read_bytes()

@@ -23,16 +23,12 @@ def printer() -> PetriNet:
     return pnp_net(parse_linear("goto_printer|30; say_hello; goto_home|15"), "printer")
 
 
-def _stack3() -> PetriNet:
+def _stack3(shared_dir: Path) -> PetriNet:
     pytest.importorskip("unified_planning", reason="the [planning] extra is not installed")
     pytest.importorskip("up_pyperplan", reason="the [planning] extra is not installed")
     from petri_imitation.planning.build import plan_from_pddl
 
-    root = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "blocksworld"
-    import os
-
-    if os.environ.get("PETRI_IMITATION_SHARED"):
-        root = Path(os.environ["PETRI_IMITATION_SHARED"]) / "data" / "blocksworld"
+    root = shared_dir / "data" / "blocksworld"
     if not root.is_dir():
         pytest.skip("../shared/data/blocksworld is absent")
     return plan_from_pddl(root / "ipc2000-typed" / "domain.pddl", root / "nao_stack3.pddl", form="pnp").net
@@ -104,9 +100,9 @@ def test_endings_where_they_return(printer):
         apply_rule(printer, Rule("c", "dance", "skip_action"))
 
 
-def test_rules_that_break_the_plan_logic_are_refused_with_witnesses():
+def test_rules_that_break_the_plan_logic_are_refused_with_witnesses(shared_dir):
     """On a plan whose world facts are places, skipping or restarting the plan is caught."""
-    net = _stack3()
+    net = _stack3(shared_dir)
     verdicts = {}
     for ending in ENDINGS:
         verdict = add_rules(net, [Rule("person_near", "stack", ending, ("say_sorry",))]).verdicts[0]
@@ -143,8 +139,10 @@ def test_python_rules(tmp_path, printer, capsys):
     data = json.loads(capsys.readouterr().out)
     assert code == 1 and not out.exists()
     assert [r["accepted"] for r in data["rules"]] == [True, False]
-    assert data["rules"][1]["refused_by"] == "bounded_safe" or data["rules"][1]["refused_by"] == "language"
-    assert "drops" in data["rules"][1]["detail"]
+    # a Python rule that drops the last action's end: every check fails on the structure
+    assert data["rules"][1]["refused_by"] == "bounded_safe" and "drops" in data["rules"][1]["detail"]
+    end = next(t for t, x in printer.transitions.items() if x.label == "goto_home.end")
+    assert data["rules"][1]["report"]["checks"]["language"]["detail"] == f"the new net drops {end}"
 
 
 def test_rules_command(tmp_path, printer, capsys):
