@@ -43,7 +43,7 @@ def test_every_problem_gives_a_valid_net_of_the_optimal_length(blocks, shared_di
         # the task net: one transition firing per move; a 4-operator plan makes a move of two actions
         per_move = 2 if "ipc2000" in str(domain) or problem.name == "nao_stack3.pddl" else 1
         loaded = load_task_net(task_out)
-        assert loaded.plan().length == task["length"] // per_move == task["moves"], problem
+        assert len(loaded.plan() or []) == task["length"] // per_move == task["moves"], problem
         assert task["length"] % per_move == 0
 
 
