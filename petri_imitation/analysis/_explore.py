@@ -347,7 +347,7 @@ def explore(  # noqa: C901
                 src = (local + c0).astype(np.int32)
                 tl = t_of.astype(t_dtype)
                 del local, t_of
-                cand.append(fh[src] + codec.delta_hash[tl])
+                cand.append(fh[src] + codec.delta_hash[tl.astype(np.intp, copy=False)])
                 srcs.append(src)
                 tts.append(tl)
             else:

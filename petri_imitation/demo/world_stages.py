@@ -105,7 +105,7 @@ def run_watch(context: DemoContext) -> StageResult:
     result.summary.append(f"Watched {len(observations)} demonstration(s) of {definition.name}: "
                           f"{sum(len(o.motions) for o in observations)} motions")
     result.data.update({"task": definition.name, "demonstrations": [
-        {"name": r[0], "frames": r[1], "seconds": r[2], "moved": r[3].split(" then ")} for r in rows]})
+        {"name": r[0], "frames": r[1], "seconds": r[2], "moved": str(r[3]).split(" then ")} for r in rows]})
     return result
 
 

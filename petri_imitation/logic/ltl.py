@@ -516,7 +516,7 @@ class Product:
             r = np.empty(0, dtype=np.int64)
             c = np.empty(0, dtype=np.int64)
         self.edges = csr_matrix((np.ones(r.size, dtype=np.int8), (r, c)), shape=(size, size))
-        self.init_nodes = remap[self.init_global]
+        self.init_nodes: np.ndarray = remap[self.init_global]
         # fair nodes: in a non-trivial SCC meeting every acceptance set
         n_comp, comp = connected_components(self.edges, directed=True, connection="strong")
         self.comp = comp

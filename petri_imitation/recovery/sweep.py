@@ -148,12 +148,21 @@ class SweepResult:
         }
 
 
+def _client_class() -> Any:
+    """``distributed.Client``; RecoveryError saying how to install it when the ``dask`` extra is absent."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise RecoveryError("--dask needs Dask's distributed scheduler, which is not installed: "
+                            "pip install 'petri_imitation[dask]' (or run without --dask)") from None
+    return Client
+
+
 def _connect(address: str) -> Any:
     """A ``distributed.Client`` on the scheduler at ``address``; RecoveryError naming it when none answers."""
-    from distributed import Client
-
+    client_class = _client_class()
     try:
-        return Client(address, timeout="10s")
+        return client_class(address, timeout="10s")
     except (OSError, TimeoutError, ValueError) as exc:
         raise RecoveryError(f"no Dask scheduler answers at {address!r} within 10 s: {exc}") from None
 
@@ -163,9 +172,7 @@ Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob]]
 
 def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     if dask is not None:
-        from distributed import Client
-
-        client = dask if isinstance(dask, Client) else _connect(dask)
+        client = dask if isinstance(dask, _client_class()) else _connect(dask)
 
         def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
             return list(client.gather(client.map(fn, list(jobs), pure=False)))
