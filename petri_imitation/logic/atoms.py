@@ -50,7 +50,8 @@ from .masks import MaskCache
 if TYPE_CHECKING:  # the analysis layer is imported by the checker, not by the atoms
     from ..analysis import ReachabilityGraph
 
-__all__ = ["normalize_fact", "place_facts", "bind", "MarkingEvaluator", "PlaceColumns", "goal_formula"]
+__all__ = ["normalize_fact", "place_facts", "bind", "MarkingEvaluator", "PlaceColumns", "goal_formula", "net_goal",
+           "task_goal"]
 
 _FACT = re.compile(r"\s*([^\s(),]+)\s*(?:\((.*)\))?\s*\Z", re.DOTALL)
 
@@ -99,15 +100,44 @@ def place_facts(net: PetriNet) -> dict[tuple[str, tuple[str, ...]], list[str]]:
     return out
 
 
+def task_goal(net: PetriNet) -> dict[str, int] | None:
+    """The goal of a learned task net as an exact marking ``{place id: tokens}``, every place listed.
+
+    ``meta["task"]["goal"]`` (written by ``save_task_net``) lists the goal places, one
+    token each; every other place holds none. None when the net carries no task.
+    Raises LogicError when the stored goal is not a non-empty list of the net's place ids.
+    """
+    task = net.meta.get("task")
+    if not isinstance(task, Mapping) or "goal" not in task:
+        return None
+    places = task["goal"]
+    if not isinstance(places, (list, tuple)) or not places:
+        raise LogicError(f"net {net.id!r}: meta['task']['goal'] must be a non-empty list of place ids, "
+                         f"got {places!r}")
+    goal = dict.fromkeys(net.place_ids, 0)
+    for pid in places:
+        if not isinstance(pid, str) or not net.is_place(pid):
+            raise UnknownNameError(str(pid), "place", "in meta['task']['goal']")
+        goal[pid] += 1
+    return goal
+
+
+def net_goal(net: PetriNet) -> Mapping[Any, Any] | None:
+    """The goal a net names: ``meta["goal"]`` (e.g. set by ``--goal``), else its task's goal, else None."""
+    goal = net.meta.get("goal")
+    return task_goal(net) if goal is None else goal
+
+
 def goal_formula(net: PetriNet) -> Formula:
     """The net's goal as a formula.
 
     ``meta["goal"]``, a ``{place id or fact: tokens}`` dict, holds in a marking
     where every listed place (or the places of every listed fact, together) holds
-    exactly its count; places not listed are free. Without ``meta["goal"]`` the
+    exactly its count; places not listed are free. Without it, a learned task's
+    goal (:func:`task_goal`: exactly the goal marking). Without either, the
     goal is a dead marking (``deadlock``): the task is done when nothing can fire.
     """
-    goal = net.meta.get("goal")
+    goal = net_goal(net)
     if goal is None:
         return Deadlock()
     if not isinstance(goal, Mapping) or not goal:

@@ -51,9 +51,11 @@ def test_property_checks_with_witnesses(demo_run):
     assert facts["deadlock_witness"] in (["t1", "t2", "t3"], ["t2", "t1", "t3"])
     checks = data["task_checks"]
     assert {name: c["verdict"] for name, c in checks.items()} == {
-        "goal_always_reachable": True, "no_dead_but_goal": True, "one_token_per_block": True,
+        "goal_always_reachable": True, "no_dead_but_goal": True,
+        "one_token_per_block": None,  # the thesis example names no block: nothing to check, and it says so
         "all_places_markable": True,
     }
+    assert "nothing to check: the net names no block" in checks["one_token_per_block"]["witness"]["note"]
     page = (demo_run.out / "report.html").read_text()
     assert "shortest firing sequence t1 t2 t3" in page
     assert page.count('class="badge fail"') == 0 and page.count('class="badge ok"') >= 7
