@@ -101,16 +101,23 @@ def load_chain(path: str | os.PathLike[str], base: str, tip: str, *, treat_as_fi
     except (OSError, etree.XMLSyntaxError) as exc:
         raise UrdfError(f"{source}: cannot read URDF: {exc}") from exc
     by_child: dict[str, UrdfJoint] = {}
+    joint_lines: dict[str, object] = {}  # line numbers (lxml-stubs types sourceline loosely)
     for element in root.findall("joint"):  # direct children only: gazebo plugins nest <joint> too
         joint = _read_joint(element, source, treat_as_fixed)
         by_child[joint.child] = joint
+        joint_lines[joint.name] = element.sourceline
     chain: list[UrdfJoint] = []
-    link = tip
+    link, visited = tip, {tip}
     while link != base:
         if link not in by_child:
             raise UrdfError(f"{source}: no joint leads to link {link!r} on the way from {tip!r} to {base!r}")
-        chain.append(by_child[link])
-        link = by_child[link].parent
+        joint = by_child[link]
+        chain.append(joint)
+        link = joint.parent
+        if link in visited:  # a joint cycle (or a joint whose parent is its child) never reaches the base
+            raise UrdfError(f"{source}: joint {joint.name!r} (line {joint_lines[joint.name]}) closes a cycle "
+                            f"at link {link!r} on the way from {tip!r} to {base!r}")
+        visited.add(link)
     return UrdfChain(base=base, tip=tip, joints=tuple(reversed(chain)))
 
 
@@ -126,6 +133,12 @@ def _read_joint(element: etree._Element, source: Path, treat_as_fixed: Sequence[
     limit = element.find("limit")
     attrs: Mapping[str, str] = {} if limit is None else {str(k): str(v) for k, v in limit.attrib.items()}
     xyz = _triple(origin, "xyz", where)
+    direction = _triple(axis, "xyz", where, default=(1.0, 0.0, 0.0))
+    if kind in _MOVING and not np.linalg.norm(direction) > 0.0:  # fixed joints often carry axis 0 0 0
+        raise UrdfError(f"{where}: <axis xyz={axis.get('xyz') if axis is not None else None!r}> is the zero vector")
+    lower, upper = _limit(attrs, "lower", "-inf", where), _limit(attrs, "upper", "inf", where)
+    if lower > upper:
+        raise UrdfError(f"{where}: <limit> lower={lower} is above upper={upper}")
     return UrdfJoint(
         name=name,
         kind=kind,
@@ -133,11 +146,23 @@ def _read_joint(element: etree._Element, source: Path, treat_as_fixed: Sequence[
         child=child.get("link", ""),
         xyz_mm=(xyz[0] * 1000.0, xyz[1] * 1000.0, xyz[2] * 1000.0),
         rpy=_triple(origin, "rpy", where),
-        axis=_triple(axis, "xyz", where, default=(1.0, 0.0, 0.0)),
-        lower=float(attrs.get("lower", "-inf")),
-        upper=float(attrs.get("upper", "inf")),
-        velocity=float(attrs.get("velocity", "inf")),
+        axis=direction,
+        lower=lower,
+        upper=upper,
+        velocity=_limit(attrs, "velocity", "inf", where),
     )
+
+
+def _limit(attrs: Mapping[str, str], name: str, default: str, where: str) -> float:
+    """One ``<limit>`` attribute as a number (infinite limits allowed, NaN not); UrdfError naming it."""
+    text = attrs.get(name, default)
+    try:
+        value = float(text)
+    except ValueError:
+        raise UrdfError(f"{where}: <limit {name}={text!r}> is not a number") from None
+    if np.isnan(value):
+        raise UrdfError(f"{where}: <limit {name}={text!r}> is not a number")
+    return value
 
 
 def _triple(
@@ -149,9 +174,9 @@ def _triple(
     try:
         values = [float(v) for v in text.split()]
     except ValueError as exc:
-        raise UrdfError(f"{where}: {attribute}={text!r} is not three numbers") from exc
-    if len(values) != 3:
-        raise UrdfError(f"{where}: {attribute}={text!r} is not three numbers")
+        raise UrdfError(f"{where}: {attribute}={text!r} is not three finite numbers") from exc
+    if len(values) != 3 or not all(np.isfinite(values)):
+        raise UrdfError(f"{where}: {attribute}={text!r} is not three finite numbers")
     return values[0], values[1], values[2]
 
 

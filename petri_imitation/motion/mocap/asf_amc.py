@@ -38,11 +38,17 @@ class ASFSkeleton:
     length_unit: float = 1.0
 
 
-def _parse_values(path: Path, number: int, parts: list[str]) -> list[float]:
+def _parse_values(path: Path, number: int, key: str, parts: list[str], count: int | None = None) -> list[float]:
+    """The finite numbers after ``key`` on line ``number`` (exactly ``count`` of them when given)."""
     try:
-        return [float(v) for v in parts]
+        values = [float(v) for v in parts]
     except ValueError:
-        raise MotionError(f"{path}:{number}: expected numbers after {parts[0]!r}, got {' '.join(parts)!r}") from None
+        raise MotionError(f"{path}:{number}: expected numbers after {key!r}, got {' '.join(parts)!r}") from None
+    if count is not None and len(values) != count:
+        raise MotionError(f"{path}:{number}: {key!r} needs {count} number(s), got {len(values)}")
+    if not all(np.isfinite(values)):
+        raise MotionError(f"{path}:{number}: {key!r} holds a value that is not finite: {' '.join(parts)!r}")
+    return values
 
 
 def read_amc(path: str | Path, frame_rate: float = 120.0) -> AMCMotion:
@@ -64,7 +70,7 @@ def read_amc(path: str | Path, frame_rate: float = 120.0) -> AMCMotion:
             continue
         if frames == 0:
             raise MotionError(f"{path}:{number}: bone values before the first frame number")
-        rows.setdefault(parts[0], []).append(_parse_values(path, number, parts[1:]))
+        rows.setdefault(parts[0], []).append(_parse_values(path, number, parts[0], parts[1:]))
     if frames == 0:
         raise MotionError(f"{path}: no frames found (not an AMC file?)")
     bones: dict[str, np.ndarray] = {}
@@ -93,7 +99,7 @@ def read_asf(path: str | Path) -> ASFSkeleton:
             continue
         key = parts[0].lower()
         if section == ":units" and key == "length":
-            skeleton.length_unit = _parse_values(path, number, parts[1:2])[0]
+            skeleton.length_unit = _parse_values(path, number, ":units length", parts[1:], 1)[0]
         elif section == ":root" and key == "order":
             skeleton.root_order = [p.lower() for p in parts[1:]]
         elif section == ":bonedata":
@@ -106,14 +112,16 @@ def read_asf(path: str | Path) -> ASFSkeleton:
 def _bone_line(skeleton: ASFSkeleton, path: Path, number: int, parts: list[str], bone: str) -> str:
     key = parts[0].lower()
     if key == "name":
+        if len(parts) != 2:
+            raise MotionError(f"{path}:{number}: 'name' needs one bone name, got {' '.join(parts[1:])!r}")
         bone = parts[1]
         skeleton.dofs.setdefault(bone, [])
     elif key == "dof" and bone:
         skeleton.dofs[bone] = [p.lower() for p in parts[1:]]
     elif key == "length" and bone:
-        skeleton.lengths[bone] = _parse_values(path, number, parts[1:2])[0]
+        skeleton.lengths[bone] = _parse_values(path, number, "length", parts[1:], 1)[0]
     elif key == "direction" and bone:
-        values = _parse_values(path, number, parts[1:4])
+        values = _parse_values(path, number, "direction", parts[1:], 3)
         skeleton.directions[bone] = (values[0], values[1], values[2])
     return bone
 
@@ -126,6 +134,8 @@ def amc_channels(
     DoF positions come from ``skeleton`` when given, else from the CMU skeleton's (root
     ``tx ty tz rx ry rz``; clavicles ``ry rz``; wrists ``ry``; other two-DoF bones ``rx rz``).
     """
+    if not channels:
+        raise MotionError("amc_channels: no channel asked for (give names like 'rhumerus.rz')")
     columns = []
     for channel in channels:
         bone, _, dof = channel.partition(".")

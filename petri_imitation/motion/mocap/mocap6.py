@@ -57,14 +57,36 @@ def read_mocap6(path: str | Path) -> Mocap6:
             raise MotionError(f"{path}: no {key!r} field; not the mocap6 data set")
     actions = [_text(c) for c in np.asarray(mat["ActionNames"]).reshape(-1)]
     channels = [_text(c) for c in np.asarray(mat["ChannelNames"]).reshape(-1)]
-    sequences = []
-    for index, entry in enumerate(np.asarray(mat["DataBySeq"]).reshape(-1)):
-        X = np.asarray(entry["X"], dtype=np.float64)
-        labels = np.asarray(entry["TrueZ"]).reshape(-1).astype(np.intp) - 1
-        if X.ndim != 2 or X.shape[0] != labels.size:
-            raise MotionError(f"{path}: sequence {index} has X of shape {X.shape} and {labels.size} labels")
-        if labels.min() < 0 or labels.max() >= len(actions):
-            raise MotionError(f"{path}: sequence {index} has labels outside 1..{len(actions)}")
-        rate = float(np.asarray(entry["framerate"]).reshape(-1)[0]) if "framerate" in entry.dtype.names else 10.0
-        sequences.append(Mocap6Sequence(_text(entry["filename"]), X, labels, rate))
+    data = np.asarray(mat["DataBySeq"])
+    fields = data.dtype.names or ()
+    missing = [f for f in ("X", "TrueZ", "filename") if f not in fields]
+    if missing:
+        raise MotionError(f"{path}: 'DataBySeq' is not a struct array with fields X, TrueZ and filename "
+                          f"(missing {', '.join(missing)}); not the mocap6 data set")
+    sequences = [_sequence(path, index, entry, len(actions)) for index, entry in enumerate(data.reshape(-1))]
     return Mocap6(sequences, actions, channels)
+
+
+def _sequence(path: Path, index: int, entry: np.void, n_actions: int) -> Mocap6Sequence:
+    """Sequence ``index`` of ``DataBySeq``, checked: 2-D finite ``X``, one label per frame, labels 1..n_actions."""
+    try:
+        X = np.asarray(entry["X"], dtype=np.float64)
+        labels_raw = np.asarray(entry["TrueZ"], dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise MotionError(f"{path}: sequence {index}: X or TrueZ is not numeric: {exc}") from None
+    if X.ndim != 2 or X.shape[0] != labels_raw.size:
+        raise MotionError(f"{path}: sequence {index} has X of shape {X.shape} and {labels_raw.size} labels")
+    if X.shape[0] == 0:
+        raise MotionError(f"{path}: sequence {index} is empty (no frames)")
+    if not np.isfinite(X).all():
+        raise MotionError(f"{path}: sequence {index}: X holds a value that is not finite (nan or inf)")
+    if not (np.isfinite(labels_raw).all() and (labels_raw == np.round(labels_raw)).all()):
+        raise MotionError(f"{path}: sequence {index}: TrueZ holds a label that is not a whole number")
+    labels = labels_raw.astype(np.intp) - 1
+    if labels.min() < 0 or labels.max() >= n_actions:
+        raise MotionError(f"{path}: sequence {index} has labels outside 1..{n_actions}")
+    names = entry.dtype.names or ()
+    rate = float(np.asarray(entry["framerate"]).reshape(-1)[0]) if "framerate" in names else 10.0
+    if not (np.isfinite(rate) and rate > 0):
+        raise MotionError(f"{path}: sequence {index}: framerate {rate} is not a positive number of Hz")
+    return Mocap6Sequence(_text(entry["filename"]), X, labels, rate)
