@@ -6,6 +6,7 @@ import os
 
 from .. import pnml
 from .tasknet import TaskNet
+from .validate import validate_task_net
 
 __all__ = ["save_task_net", "load_task_net", "task_net_bytes"]
 
@@ -23,6 +24,10 @@ def save_task_net(task: TaskNet, path: str | os.PathLike[str]) -> None:
 def load_task_net(path: str | os.PathLike[str]) -> TaskNet:
     """The task net of a PNML file written by :func:`save_task_net`.
 
-    Raises ``PNMLError`` for a file that cannot be read, TaskError for a net without a task.
+    Raises ``PNMLError`` for a file that cannot be read, TaskError for a net without a task
+    or one that cannot be executed (:func:`~.validate.validate_task_net`: the goal, and each
+    transition's block and motion), naming the file and the field or transition.
     """
-    return TaskNet.from_net(pnml.load(path))
+    net = pnml.load(path)
+    validate_task_net(net, str(path))
+    return TaskNet.from_net(net)
