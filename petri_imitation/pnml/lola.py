@@ -11,9 +11,18 @@ The grammar (from LoLA's parser)::
     fairness   ::= 'WEAK' 'FAIR' | 'STRONG' 'FAIR'
     name       ::= [^,;:()\\t \\n\\r{}]+ (not a keyword)
 
-Comments are ``{ ... }`` and ``/* ... */``. ``SAFE k:`` gives the places of its
-list capacity k (``SAFE :`` means 1). LoLA has no escape for names, so a name
-outside the identifier alphabet is refused by the writer.
+Comments are ``{ ... }`` and ``/* ... */``. A marking or an arc without ``: NUMBER``
+counts 1 (``MARKING p;``, ``CONSUME p;``), as in LoLA. LoLA has no escape for names, so a
+name outside the identifier alphabet is refused by the writer.
+
+Capacities. LoLA's ``SAFE k:`` is an *assumption* about the net (the places are
+k-bounded), not a firing rule, so the writer does not use it: a place ``p`` with capacity
+K gets a complement place (``p__free``, holding ``K - m(p)``) that every transition
+raising ``p`` by d consumes d tokens from, and every transition lowering it by d feeds,
+so that LoLA explores exactly our markings (the engine's rule ``m(p) - I + O <= K``).
+A comment ``{ capacity p K complement p__free }`` lets this reader fold the complement
+back into a capacity (checking it is the complement); a ``SAFE k:`` written by others
+is read as capacity k, which equals LoLA's meaning whenever the assumption holds.
 """
 
 from __future__ import annotations
@@ -34,6 +43,8 @@ LOLA_DIALECT = "LoLA net"
 LOLA_KEYWORDS = frozenset({"PLACE", "MARKING", "TRANSITION", "CONSUME", "PRODUCE", "SAFE", "WEAK", "STRONG",
                            "FAIR", "GUARD", "FORMULA", "AND", "OR", "NOT", "TRUE", "FALSE"})
 _NAME = re.compile(r"^[^,;:()\t \n\r{}]+$")
+_CAPACITY = re.compile(r"\{\s*capacity\s+(?P<place>[^\s,;:(){}]+)\s+(?P<cap>\d+)\s+complement\s+"
+                       r"(?P<free>[^\s,;:(){}]+)\s*\}")
 _TOKEN = re.compile(r"(?P<space>\s+)|(?P<comment>\{[^}]*\}|/\*.*?\*/)|(?P<punct>[,;:])|(?P<name>[^,;:()\t \n\r{}]+)",
                     re.DOTALL)
 
@@ -44,22 +55,53 @@ def _check(name: str, what: str) -> str:
     return name
 
 
-def dumps_lola(net: PetriNet) -> str:
-    """The LoLA text of ``net`` (places grouped by capacity, markings, one block per transition)."""
-    groups: dict[int | None, list[str]] = {}
+def _complements(net: PetriNet) -> dict[str, tuple[str, int]]:
+    """``{capped place: (its complement place's name, capacity)}``; names unique among the net's."""
+    taken = set(net.place_ids) | set(net.transition_ids)
+    out: dict[str, tuple[str, int]] = {}
     for p, cap in zip(net.place_ids, net.capacities, strict=True):
-        groups.setdefault(cap, []).append(_check(p, "place"))
-    lines = ["{ " + _comment(net.id) + " }", "PLACE"]
-    for cap, places in groups.items():
-        head = "" if cap is None else f"SAFE {cap}: "
-        lines.append(f"  {head}{', '.join(places)};")
+        if cap is None:
+            continue
+        if net.place(p).tokens > cap:
+            raise PNMLError(f"place {p!r} holds {net.place(p).tokens} tokens, above its capacity {cap}")
+        name = f"{p}__free"
+        while name in taken:
+            name += "_"
+        taken.add(name)
+        out[p] = (_check(name, "place"), cap)
+    return out
+
+
+def _arcs(net: PetriNet, t: str, complements: dict[str, tuple[str, int]]) -> tuple[dict[str, int], dict[str, int]]:
+    """``(consume, produce)`` of transition ``t``, the complement places' arcs included."""
+    pre, post = dict(net.preset(t)), dict(net.postset(t))
+    consume, produce = dict(pre), dict(post)
+    for p, (free, _cap) in complements.items():
+        change = post.get(p, 0) - pre.get(p, 0)
+        if change > 0:
+            consume[free] = change
+        elif change < 0:
+            produce[free] = -change
+    return consume, produce
+
+
+def dumps_lola(net: PetriNet) -> str:
+    """The LoLA text of ``net``: places, markings, one block per transition; capacities as complement places."""
+    complements = _complements(net)
+    lines = ["{ " + _comment(net.id) + " }"]
+    lines += [f"{{ capacity {p} {cap} complement {free} }}" for p, (free, cap) in complements.items()]
+    names = [_check(p, "place") for p in net.place_ids] + [free for free, _cap in complements.values()]
+    lines += ["PLACE", f"  {', '.join(names)};"]
     marked = [f"{p}: {net.place(p).tokens}" for p in net.place_ids if net.place(p).tokens]
+    marked += [f"{free}: {cap - net.place(p).tokens}" for p, (free, cap) in complements.items()
+               if cap - net.place(p).tokens]
     lines.append("MARKING")
     lines.append("  " + ", ".join(marked) + ";")
     for t in net.transition_ids:
+        consume, produce = _arcs(net, t, complements)
         lines.append(f"TRANSITION {_check(t, 'transition')}")
-        lines.append("  CONSUME " + ", ".join(f"{p}: {w}" for p, w in net.preset(t).items()) + ";")
-        lines.append("  PRODUCE " + ", ".join(f"{p}: {w}" for p, w in net.postset(t).items()) + ";")
+        lines.append("  CONSUME " + ", ".join(f"{p}: {w}" for p, w in consume.items()) + ";")
+        lines.append("  PRODUCE " + ", ".join(f"{p}: {w}" for p, w in produce.items()) + ";")
     return "\n".join(lines) + "\n"
 
 
@@ -76,6 +118,7 @@ class _LolaReader:
     def __init__(self, text: str, path: str | None) -> None:
         self.path = path
         self.tokens: list[tuple[str, int]] = []
+        self.capacities: dict[str, tuple[int, str, int]] = {}  # complement -> (capacity, capped place, line)
         line = 1
         pos = 0
         while pos < len(text):
@@ -84,6 +127,10 @@ class _LolaReader:
                 raise PNMLError(f"LoLA net: unexpected {text[pos:pos + 20]!r}", path=path, line=line)
             if match.lastgroup in ("punct", "name"):
                 self.tokens.append((match.group(), line))
+            elif match.lastgroup == "comment":
+                directive = _CAPACITY.fullmatch(match.group())
+                if directive is not None:
+                    self.capacities[directive["free"]] = (int(directive["cap"]), directive["place"], line)
             line += match.group().count("\n")
             pos = match.end()
         self.pos = 0
@@ -126,7 +173,44 @@ class _LolaReader:
             net.set_tokens(p, n)
         while self.peek() is not None:
             self.transition(net)
-        return net
+        return self.fold_complements(net) if self.capacities else net
+
+    def fold_complements(self, net: PetriNet) -> PetriNet:
+        """The net with each complement place (``{ capacity p K complement q }``) turned back into p's capacity."""
+        folded: dict[str, int] = {}
+        for free, (cap, place, line) in self.capacities.items():
+            problem = self.complement_problem(net, free, cap, place)
+            if problem:
+                raise PNMLError(f"LoLA net: {{ capacity {place} {cap} complement {free} }}: {problem}",
+                                path=self.path, line=line)
+            folded[place] = cap
+        out = PetriNet(net.name, id=net.id)
+        for p in net.place_ids:
+            if p not in self.capacities:
+                out.add_place(p, tokens=net.place(p).tokens, capacity=folded.get(p, net.place(p).capacity))
+        for t in net.transition_ids:
+            out.add_transition(t)
+            for p, w in net.preset(t).items():
+                if p not in self.capacities:
+                    out.add_arc(p, t, w)
+            for p, w in net.postset(t).items():
+                if p not in self.capacities:
+                    out.add_arc(t, p, w)
+        return out
+
+    @staticmethod
+    def complement_problem(net: PetriNet, free: str, cap: int, place: str) -> str:
+        """Why ``free`` is not the complement of ``place`` for capacity ``cap`` ('' when it is)."""
+        if not (net.is_place(free) and net.is_place(place)):
+            return "names a place the net lacks"
+        if net.place(free).tokens + net.place(place).tokens != cap:
+            return "the two places' initial tokens do not add up to the capacity"
+        for t in net.transition_ids:
+            change = net.postset(t).get(place, 0) - net.preset(t).get(place, 0)
+            want = (max(change, 0), max(-change, 0))
+            if (net.preset(t).get(free, 0), net.postset(t).get(free, 0)) != want:
+                return f"transition {t!r} does not keep the two places' sum"
+        return ""
 
     def place_list(self, net: PetriNet) -> None:
         capacity = None
@@ -148,8 +232,11 @@ class _LolaReader:
             return out
         while True:
             name = self.name(what)
-            self.take(":")
-            out.append((name, self.number()))
+            if self.peek() == ":":
+                self.take(":")
+                out.append((name, self.number()))
+            else:  # LoLA's default multiplicity
+                out.append((name, 1))
             sep = self.take()
             if sep == ";":
                 return out

@@ -28,7 +28,7 @@ from .errors import PNMLError
 from .graphics import GraphicsError, parse_graphics
 from .report import ReadReport
 from .security import DEFAULT_MAX_BYTES, as_bytes, parse_untrusted, read_source
-from .toolspecific import TOOL, VERSION, decode_meta
+from .toolspecific import TOOL, VERSION, decode_meta, unescape_id
 
 __all__ = [
     "load", "loads", "load_all", "loads_all", "load_with_report", "loads_with_report", "report_of",
@@ -202,8 +202,24 @@ class _Reader:
         )
 
     # ------------------------------------------------------------ net
+    def net_xml_id(self, net_el: etree._Element) -> str:
+        """The net's id; a ``<net>`` without one (PIPE 5 saves nets so) is named from the file."""
+        if (net_el.get("id") or "").strip():
+            return self.register_id(net_el, "net")
+        stem = os.path.splitext(os.path.basename(self.path))[0] if self.path else ""
+        name = stem.strip() or "net"
+        taken = {n.get("id") for n in self.root if n is not net_el}
+        xml_id, k = name, 1
+        while xml_id in taken or xml_id in self.seen_ids:
+            k += 1
+            xml_id = f"{name}_{k}"
+        self.report.add("net without an id",
+                        f"<net> (line {net_el.sourceline}) has no id (as PIPE saves it); "
+                        f"named {xml_id!r} after the file")
+        return xml_id
+
     def read_net(self, net_el: etree._Element) -> PetriNet:
-        xml_id = self.register_id(net_el, "net")
+        xml_id = self.net_xml_id(net_el)
         self.check_type(net_el, xml_id)
         report = self.report
         ctx = _NetContext(report=report)
@@ -430,12 +446,22 @@ class _Reader:
         item.id = xml_id
         if ours:
             self.apply_ours(item, ours)
+        if "id" not in ours and "_x" in xml_id:
+            self.unescape(item, what)
         if tag in ("referencePlace", "referenceTransition"):
             ref = el.get("ref")
             if ref is None:
                 raise self.error(f"{what} has no ref attribute", el)
             item.pnml["ref"] = ref
         return item
+
+    def unescape(self, item: _Item, what: str) -> None:
+        """An id with XML-name escapes (``green_C_blue_x002B_red``, as pm4py writes ours back) gets its own text."""
+        original = unescape_id(item.xml_id)
+        if original != item.xml_id:
+            item.id = original
+            self.report.add("XML-name escapes in ids undone",
+                            f"{what}: id read as {original!r} (the file's id escapes it)", iso=True)
 
     @staticmethod
     def apply_ours(item: _Item, ours: dict[str, Any]) -> None:

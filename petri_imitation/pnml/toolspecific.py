@@ -37,6 +37,7 @@ __all__ = [
     "decode_meta",
     "is_ncname",
     "escape_id",
+    "unescape_id",
 ]
 
 #: The ``tool`` attribute of this package's toolspecific element.
@@ -72,6 +73,25 @@ def escape_id(text: str) -> str:
     if not out or not (out[0].isascii() and (out[0].isalpha() or out[0] == "_")):
         out = "_" + out
     return out
+
+
+_ESCAPE = re.compile(r"_x([0-9A-Fa-f]{4})_")
+
+
+def unescape_id(text: str) -> str:
+    """Undo :func:`escape_id`'s (and pm4py's, .NET's ``XmlConvert``) ``_xHHHH_`` escapes of
+    characters outside ``[A-Za-z0-9._-]``; other text, the leading ``_`` included, is kept.
+
+    Examples
+    --------
+    >>> unescape_id("green_C_blue_x002B_red"), unescape_id("p_x0020_1"), unescape_id("a_x0041_b")
+    ('green_C_blue+red', 'p 1', 'a_x0041_b')
+    """
+    def decode(match: re.Match[str]) -> str:
+        char = chr(int(match.group(1), 16))
+        return match.group(0) if _NAME_CHAR.match(char) else char
+
+    return _ESCAPE.sub(decode, text) if "_x" in text else text
 
 
 def check_json(value: Any, where: str) -> None:
