@@ -85,6 +85,9 @@ def _json(run: DemoRun) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..experiments.base import check_seed
+
+    check_seed(args.seed)  # before the first stage, as every experiment does
     progress = StepPrinter() if sys.stderr.isatty() and not args.json else None
     result = run_demo(Path(args.out), task=args.task, seed=args.seed, video=not args.no_video,
                       engine=args.engine, world=args.world, progress=progress)

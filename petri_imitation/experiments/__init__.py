@@ -58,6 +58,8 @@ def run(name: str, *, seed: int | None = None, out: str | Path | None = None, **
     if unknown:
         raise ExperimentError(f"experiment {name!r} has no option(s) {', '.join(sorted(unknown))}")
     values.update(options)
+    seed = experiment.default_seed if seed is None else seed
+    experiment.validate(seed, values)  # every option by type and range, before any work
     folder = Path(out) if out is not None else default_out(name)
     folder.mkdir(parents=True, exist_ok=True)
-    return experiment.run(seed=experiment.default_seed if seed is None else seed, out=folder, **values)
+    return experiment.run(seed=seed, out=folder, **values)

@@ -36,9 +36,10 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
         description=description,
         run=_runner(name, task),
         options=(
-            Option("runs", int, 20, "imitation rounds (each: one exact run, one run from each intermediate state)"),
-            Option("demos", int, demos, "demonstrations in the world (cycling through the task's orders)"),
-            Option("fps", float, 6.0, "camera frames a second when recording the demonstrations"),
+            Option("runs", int, 20, "imitation rounds (each: one exact run, one run from each intermediate state)",
+                   low=1),
+            Option("demos", int, demos, "demonstrations in the world (cycling through the task's orders)", low=1),
+            Option("fps", float, 6.0, "camera frames a second when recording the demonstrations", above=0),
             Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand",
                    ("nao", "hand")),
             Option("perception", str, "truth", "how the robot sees: the world's true states (fast) or the camera",

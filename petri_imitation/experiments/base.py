@@ -8,27 +8,44 @@ calls ``run(seed=..., out=..., **options)`` and prints the returned
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..petrinet.errors import PetriNetError
 
-__all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError"]
+__all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES"]
+
+#: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
+SEED_MAX = 2**32 - 1
+#: CPU cores of this machine: the most worker processes an option allows.
+CPU_CORES = os.cpu_count() or 1
 
 
 class ExperimentError(PetriNetError):
     """An experiment could not run (bad option, missing data); the message says which."""
 
 
+def check_seed(seed: Any, flag: str = "--seed") -> int:
+    """``seed`` as an int in 0 .. :data:`SEED_MAX`; ExperimentError naming ``flag`` otherwise."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
+        raise ExperimentError(f"{flag} must be a whole number from 0 to {SEED_MAX} (2**32 - 1), got {seed!r}")
+    return seed
+
+
 @dataclass(frozen=True)
 class Option:
-    """One experiment-specific flag, e.g. ``Option("runs", int, 5, "imitation runs")``.
+    """One experiment-specific flag, e.g. ``Option("runs", int, 5, "imitation runs", low=1)``.
 
     ``name`` is the keyword passed to ``run`` (``--max-frames`` for ``max_frames``);
     ``kind`` is ``int``, ``float``, ``str``, ``bool`` (a switch) or ``Path``;
-    ``choices`` restricts the values.
+    ``choices`` restricts the values; ``low``/``high`` bound a number (inclusive) and
+    ``above`` bounds it strictly from below (``above=0``: positive). A float must
+    always be finite. ``check`` validates a text value (e.g. parses it), raising the
+    package's error. :meth:`validate` applies all of them, before any work.
     """
 
     name: str
@@ -36,10 +53,44 @@ class Option:
     default: Any
     help: str
     choices: Sequence[Any] | None = None
+    low: float | None = None
+    high: float | None = None
+    above: float | None = None
+    check: Callable[[Any], object] | None = None
 
     @property
     def flag(self) -> str:
         return "--" + self.name.replace("_", "-")
+
+    def validate(self, value: Any) -> Any:
+        """``value`` when it fits the option's type and range; ExperimentError naming the flag and value."""
+        if self.kind in (int, float) and value is not None:
+            self._check_number(value)
+        if self.choices is not None and value not in self.choices:
+            raise ExperimentError(f"{self.flag} must be one of {', '.join(map(str, self.choices))}, got {value!r}")
+        if self.check is not None and value is not None:
+            try:
+                self.check(value)
+            except PetriNetError as exc:
+                raise ExperimentError(f"{self.flag}: {exc}") from None
+        return value
+
+    def _check_number(self, value: Any) -> None:
+        whole = self.kind is int
+        if isinstance(value, bool) or not isinstance(value, int if whole else (int, float)):
+            raise ExperimentError(f"{self.flag} must be {'a whole number' if whole else 'a number'}, got {value!r}")
+        if not math.isfinite(value):
+            raise ExperimentError(f"{self.flag} must be a finite number, got {value!r}")
+        parts = []
+        if self.above is not None:
+            parts.append(f"above {self.above:g}")
+        if self.low is not None:
+            parts.append(f"at least {self.low:g}")
+        if self.high is not None:
+            parts.append(f"at most {self.high:g}")
+        if ((self.above is not None and not value > self.above) or (self.low is not None and value < self.low)
+                or (self.high is not None and value > self.high)):
+            raise ExperimentError(f"{self.flag} must be {' and '.join(parts)}, got {value!r}")
 
 
 @dataclass
@@ -69,6 +120,7 @@ class Experiment:
 
     ``run`` is called as ``run(seed=int, out=Path, **{option.name: value})`` and returns an
     :class:`ExperimentResult`. ``default_seed`` is the seed used when none is given.
+    ``check`` validates a combination of options (``{name: value}``), raising ExperimentError.
     """
 
     name: str
@@ -76,3 +128,12 @@ class Experiment:
     run: Callable[..., ExperimentResult]
     options: tuple[Option, ...] = ()
     default_seed: int = 0
+    check: Callable[[Mapping[str, Any]], None] | None = None
+
+    def validate(self, seed: Any, values: Mapping[str, Any]) -> None:
+        """Every option by type and range, the seed, then the combination: ExperimentError naming the flag."""
+        check_seed(seed)
+        for option in self.options:
+            option.validate(values[option.name])
+        if self.check is not None:
+            self.check(values)

@@ -190,9 +190,9 @@ EXPERIMENT = Experiment(
     run=run,
     options=(
         Option("data", Path, None, "mocap folder holding mocap6/mocap6.mat (default ../shared/data/mocap)"),
-        Option("n_basis", int, 5, "DMP basis functions per DoF"),
+        Option("n_basis", int, 5, "DMP basis functions per DoF", low=1),
         Option("formulation", str, "thesis", "DMP formulation", choices=("thesis", "modern")),
-        Option("hmm_draws", int, 2, "Monte Carlo sequences per HMM for the KL distance"),
+        Option("hmm_draws", int, 2, "Monte Carlo sequences per HMM for the KL distance", low=1),
         Option("no_complexity", bool, False, "skip table 4.2 (time and memory against N)"),
     ),
     default_seed=0,

@@ -188,9 +188,9 @@ EXPERIMENT = Experiment(
     description="object states perceived from camera frames against the world's ground truth",
     run=run,
     options=(
-        Option("frames", int, 1500, "stationary test frames to render and score"),
-        Option("perturb", float, 1.0, "scale of the camera's perturbations (1 = the full mix, 0 = clean)"),
-        Option("train_frames", int, 400, "frames of separate scenes the SOM learns from, without labels"),
+        Option("frames", int, 1500, "stationary test frames to render and score", low=1),
+        Option("perturb", float, 1.0, "scale of the camera's perturbations (1 = the full mix, 0 = clean)", low=0),
+        Option("train_frames", int, 400, "frames of separate scenes the SOM learns from, without labels", low=1),
         Option(
             "learn_from",
             str,

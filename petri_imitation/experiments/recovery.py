@@ -7,10 +7,11 @@ See :mod:`petri_imitation.recovery.sweep` and :mod:`petri_imitation.recovery.fau
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .base import Experiment, ExperimentResult, Option
+from .base import CPU_CORES, Experiment, ExperimentError, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
 
@@ -21,10 +22,7 @@ def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str,
         world: str, perception: str = "truth", **_: Any) -> ExperimentResult:
     """Run ``trials`` episodes of the 3-block task with faults drawn from ``mix``."""
     from ..recovery.study import run_sweep_study
-    from .base import ExperimentError
 
-    if trials < 1 or workers < 1 or not 0.0 <= blunder_rate <= 1.0:
-        raise ExperimentError("--trials and --workers must be at least 1, --blunder-rate within [0, 1]")
     data, files = run_sweep_study(seed=seed, out=out, trials=trials, workers=workers, dask=dask or None, mix=mix,
                                   blunder_rate=blunder_rate, world=world,
                                   perception=perception)
@@ -38,17 +36,30 @@ def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str,
     return ExperimentResult("recovery", data, summary, files)
 
 
+def _check_mix(text: str) -> None:
+    from ..recovery.faults import parse_mix
+
+    parse_mix(text)
+
+
+def _check_combination(values: Mapping[str, Any]) -> None:
+    if values["world"] == "symbolic" and values["perception"] != "truth":
+        raise ExperimentError(f"--perception {values['perception']} needs --world physics: the symbolic world "
+                              "has true states only (use --perception truth)")
+
+
 EXPERIMENT = Experiment(
     name="recovery",
     description="seeded recovery sweeps on the 3-block task with a fault mix (processes or Dask)",
     run=run,
     options=(
-        Option("trials", int, 200, "episodes"),
-        Option("workers", int, 1, "worker processes (concurrent.futures)"),
+        Option("trials", int, 200, "episodes", low=1),
+        Option("workers", int, 1, f"worker processes (concurrent.futures; at most the {CPU_CORES} CPU cores)", low=1,
+               high=CPU_CORES),
         Option("dask", str, "", "Dask scheduler address (e.g. tcp://host:8786); overrides --workers"),
         Option("mix", str, _MIX, "fault kinds and weights kind=w,...; kinds: interference, help, slide, "
-               "misalign (or misalign_small/_medium/_large), fall, noise, none"),
-        Option("blunder_rate", float, 0.5, "chance that a person's first correction is wrong"),
+               "misalign (or misalign_small/_medium/_large), fall, noise, none", check=_check_mix),
+        Option("blunder_rate", float, 0.5, "chance that a person's first correction is wrong", low=0, high=1),
         Option("world", str, "physics", "physics (pymunk block world, plain hand) or symbolic (true states, fast)",
                choices=("physics", "symbolic")),
         Option("perception", str, "truth", "truth (the world's true states) or vision (the camera's SOM fitted on 2 "
@@ -56,4 +67,5 @@ EXPERIMENT = Experiment(
                choices=("truth", "vision")),
     ),
     default_seed=0,
+    check=_check_combination,
 )

@@ -52,10 +52,12 @@ EXPERIMENT = Experiment(
     description="beyond the thesis: block-stacking plans of PDDL problems learned as nets and imitated in the world",
     run=run,
     options=(
-        Option("runs", int, 2, "imitation rounds per problem (each: exact, and from every intermediate state)"),
+        Option("runs", int, 2, "imitation rounds per problem (each: exact, and from every intermediate state)",
+               low=1),
         Option("data", str, "", "folder of PDDL problems (default ../shared/data/blocksworld)"),
         Option("executor", str, "hand", "who executes: an exact hand, or the NAO arms", ("hand", "nao")),
-        Option("max_blocks", int, 7, "also generated towers of 6 .. max_blocks blocks (planning time grows fast)"),
+        Option("max_blocks", int, 7, "also generated towers of 6 .. max_blocks blocks (planning time grows fast)",
+               low=0),
     ),
     default_seed=0,
 )

@@ -82,8 +82,8 @@ def parse_mix(text: str) -> dict[str, float]:
             if n not in FAULT_KINDS:
                 raise RecoveryError(f"fault mix item {item!r}: unknown kind {name!r}; known: "
                                     + ", ".join(FAULT_KINDS + ("misalign",)))
-            if weight < 0:
-                raise RecoveryError(f"fault mix item {item!r}: weight must be >= 0")
+            if not 0 <= weight < float("inf"):  # also refuses nan
+                raise RecoveryError(f"fault mix item {item!r}: weight must be a finite number >= 0")
             mix[n] = mix.get(n, 0.0) + weight / len(names)
     if sum(mix.values()) <= 0:
         raise RecoveryError(f"fault mix {text!r} has no positive weight")

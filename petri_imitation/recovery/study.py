@@ -23,6 +23,7 @@ from ..files import write_json_atomic, write_text_atomic
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
 from ..states import ObjectState
+from .errors import RecoveryError
 from .executor import RecoveringExecutor, RunResult
 from .faults import FaultSpec, draw_faults, parse_mix, world_for
 from .symbolic import SymbolicWorld, marking_scene, scripted_help
@@ -69,7 +70,7 @@ def _helper(world: Any) -> Any:
 
 def _check_world(world: str) -> None:
     if world not in ("physics", "symbolic"):
-        raise ValueError(f"world must be 'physics' or 'symbolic', not {world!r}")
+        raise RecoveryError(f"world must be 'physics' or 'symbolic', not {world!r}")
 
 
 def _named(m: Marking) -> dict[str, int]:
@@ -154,7 +155,8 @@ def _camera_for(world: str, perception: str, seed: int) -> tuple[Any, float]:
     from .physical import perception_camera
 
     if world == "symbolic" and perception != "truth":
-        raise ValueError(f"perception {perception!r} needs the physical world; the symbolic world has true states only")
+        raise RecoveryError(f"perception {perception!r} needs the physical world; the symbolic world has true "
+                            "states only")
     t0 = time.perf_counter()
     camera = perception_camera(perception, seed) if world == "physics" else None
     return camera, time.perf_counter() - t0

@@ -1,0 +1,56 @@
+"""Every command refuses a bad option at once, in one line, before any work (no folder written, no traceback)."""
+
+from __future__ import annotations
+
+import pytest
+
+from petri_imitation import experiments
+from petri_imitation.cli.main import main
+from petri_imitation.experiments.base import SEED_MAX, ExperimentError, Option
+
+CASES = [
+    ("demo --seed 4294967296", "--seed must be a whole number from 0 to 4294967295"),
+    ("demo --seed -1", "--seed must be a whole number from 0 to 4294967295"),
+    ("experiment perception --seed 4294967296", "--seed must be a whole number from 0 to 4294967295"),
+    ("experiment task-2block --seed -3", "--seed must be a whole number"),
+    ("experiment task-3block --fps 0", "--fps must be above 0, got 0.0"),
+    ("experiment task-3block --fps nan", "--fps must be a finite number, got nan"),
+    ("experiment motion-small --noise-mm -5", "--noise-mm must be at least 0, got -5.0"),
+    ("experiment recovery --mix interference=nan", "--mix: fault mix item 'interference=nan': weight must be a finite"),
+    ("experiment recovery --mix interference=inf", "--mix: fault mix item 'interference=inf': weight must be a finite"),
+    ("experiment recovery --perception vision --world symbolic", "--perception vision needs --world physics"),
+    ("experiment task-blocksworld --runs 0", "--runs must be at least 1, got 0"),
+    ("experiment motion-large --hmm-draws 0", "--hmm-draws must be at least 1, got 0"),
+    ("experiment recovery-unknown --offset-mm nan", "--offset-mm must be a finite number, got nan"),
+    ("experiment recovery --workers 10000", "--workers must be at least 1 and at most"),
+    ("experiment recovery --blunder-rate 1.5", "--blunder-rate must be at least 0 and at most 1, got 1.5"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), CASES)
+def test_bad_option_is_one_line_before_any_work(argv, message, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main([*argv.split(), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_every_declared_default_is_within_its_own_range():
+    for experiment in experiments.available().values():
+        values = {option.name: option.default for option in experiment.options}
+        experiment.validate(experiment.default_seed, values)
+        experiment.validate(SEED_MAX, values)
+
+
+def test_option_ranges():
+    rate = Option("rate", float, 0.5, "a rate", low=0, high=1)
+    assert rate.validate(0.0) == 0.0 and rate.validate(1) == 1
+    for bad in (-0.1, 1.1, float("nan"), float("inf"), "x", True):
+        with pytest.raises(ExperimentError, match="--rate"):
+            rate.validate(bad)
+    count = Option("count", int, 1, "a count", above=0)
+    with pytest.raises(ExperimentError, match="--count must be a whole number, got 1.5"):
+        count.validate(1.5)
+    with pytest.raises(ExperimentError, match="--count must be above 0, got 0"):
+        count.validate(0)
