@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["write_bytes_atomic", "write_text_atomic", "write_json_atomic", "save_figure_atomic"]
+__all__ = ["write_bytes_atomic", "write_text_atomic", "write_json_atomic", "save_figure_atomic", "json_text",
+           "undefined_as_null"]
 
 
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
@@ -51,9 +53,30 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     return write_bytes_atomic(path, text.encode("utf-8"))
 
 
+def undefined_as_null(data: Any) -> Any:
+    """``data`` with every float that is not finite (an undefined figure: NaN, inf) replaced by None."""
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: undefined_as_null(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [undefined_as_null(v) for v in data]
+    return data
+
+
+def json_text(data: Any, **dumps_kwargs: Any) -> str:
+    """``data`` as strict JSON text: an undefined figure (NaN, inf, which JSON has no word for) is ``null``."""
+    try:
+        return json.dumps(data, allow_nan=False, **dumps_kwargs)
+    except ValueError:  # a non-finite float somewhere (maybe made by ``default``): the rare case pays a round trip
+        plain = json.loads(json.dumps(data, default=dumps_kwargs.get("default")))
+        rest = {k: v for k, v in dumps_kwargs.items() if k != "default"}
+        return json.dumps(undefined_as_null(plain), allow_nan=False, **rest)
+
+
 def write_json_atomic(path: str | os.PathLike[str], data: Any) -> Path:
-    """Write ``data`` as indented JSON (UTF-8, trailing newline) to ``path`` atomically."""
-    return write_text_atomic(path, json.dumps(data, indent=2) + "\n")
+    """Write ``data`` as indented JSON (UTF-8, trailing newline) to ``path`` atomically; NaN and inf as null."""
+    return write_text_atomic(path, json_text(data, indent=2) + "\n")
 
 
 def save_figure_atomic(figure: Any, path: str | os.PathLike[str], **savefig_kwargs: Any) -> Path:

@@ -35,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..pnml.formats import dumps_net, read_net, write_net
+    from ..pnml.formats import dumps_net, meta_lost_by, read_net, write_net
 
     net, report = read_net(args.net, fmt=args.source_format, net_id=args.net_choice, strict=args.strict)
     if report:
@@ -43,6 +43,10 @@ def run(args: argparse.Namespace) -> int:
     if args.verbose:
         for line in report.details:
             print(f"    {line}", file=sys.stderr)
+    lost = meta_lost_by(net, args.to)
+    if lost:
+        print(f"warning: the {args.to} format cannot hold {'; '.join(lost)}: they are not written "
+              "(--to pnml keeps them)", file=sys.stderr)
     if args.output is None:
         sys.stdout.buffer.write(dumps_net(net, args.to))
         sys.stdout.flush()

@@ -85,12 +85,13 @@ def _json(run: DemoRun) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..experiments.base import check_seed
+    from ..experiments.base import check_seed, locked_out
 
     check_seed(args.seed)  # before the first stage, as every experiment does
     progress = StepPrinter() if sys.stderr.isatty() and not args.json else None
-    result = run_demo(Path(args.out), task=args.task, seed=args.seed, video=not args.no_video,
-                      engine=args.engine, world=args.world, progress=progress)
+    with locked_out(args.out):  # a second demo into the same folder is refused while this one writes
+        result = run_demo(Path(args.out), task=args.task, seed=args.seed, video=not args.no_video,
+                          engine=args.engine, world=args.world, progress=progress)
     if args.json:
         from .main import print_json
 

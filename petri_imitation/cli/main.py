@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import pkgutil
 import sys
 from collections.abc import Sequence
@@ -42,9 +41,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def print_json(data: Any) -> None:
-    """Print one JSON object on stdout (the ``--json`` output of every subcommand)."""
-    json.dump(data, sys.stdout, indent=2, sort_keys=False)
-    sys.stdout.write("\n")
+    """Print one JSON object on stdout (the ``--json`` output of every subcommand); an undefined figure is null."""
+    from ..files import json_text
+
+    sys.stdout.write(json_text(data, indent=2, sort_keys=False) + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -10,7 +10,6 @@ stage that raises (:class:`~.errors.StageFailed` names it) and writes the report
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -18,7 +17,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any, Literal
 
-from ..files import write_text_atomic
+from ..files import json_text, write_text_atomic
 from ..report import Block, Report, ReportFiles, SummaryItem, write_report
 from .context import DemoContext
 from .errors import DemoError, StageFailed
@@ -135,7 +134,7 @@ def _jsonable(value: Any) -> Any:
 
 
 def _write_json(path: Path, data: dict[str, Any]) -> None:
-    write_text_atomic(path, json.dumps(data, indent=2, default=_jsonable) + "\n")
+    write_text_atomic(path, json_text(data, indent=2, default=_jsonable) + "\n")
 
 
 def _finish(report: Report, context: DemoContext, results: dict[str, StageResult],

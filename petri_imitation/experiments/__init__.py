@@ -13,7 +13,7 @@ import pkgutil
 from pathlib import Path
 from typing import Any
 
-from .base import Experiment, ExperimentError, ExperimentResult, Option
+from .base import Experiment, ExperimentError, ExperimentResult, Option, locked_out
 
 __all__ = ["Experiment", "ExperimentError", "ExperimentResult", "Option", "available", "default_out", "get", "run"]
 
@@ -61,5 +61,5 @@ def run(name: str, *, seed: int | None = None, out: str | Path | None = None, **
     seed = experiment.default_seed if seed is None else seed
     experiment.validate(seed, values)  # every option by type and range, before any work
     folder = Path(out) if out is not None else default_out(name)
-    folder.mkdir(parents=True, exist_ok=True)
-    return experiment.run(seed=seed, out=folder, **values)
+    with locked_out(folder):  # a second run into the same folder is refused while this one writes
+        return experiment.run(seed=seed, out=folder, **values)

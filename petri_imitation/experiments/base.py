@@ -8,16 +8,19 @@ calls ``run(seed=..., out=..., **options)`` and prints the returned
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..petrinet.errors import PetriNetError
 
-__all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES"]
+__all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES",
+           "locked_out", "LOCK_NAME"]
 
 #: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
 SEED_MAX = 2**32 - 1
@@ -34,6 +37,61 @@ def check_seed(seed: Any, flag: str = "--seed") -> int:
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
         raise ExperimentError(f"{flag} must be a whole number from 0 to {SEED_MAX} (2**32 - 1), got {seed!r}")
     return seed
+
+
+#: The lock file a run keeps in its output folder while it writes there.
+LOCK_NAME = ".petri-imitation.lock"
+
+
+@contextmanager
+def locked_out(folder: str | os.PathLike[str]) -> Iterator[Path]:
+    """Hold ``folder`` (created when missing) for one run: a second run into it is refused while this one lives.
+
+    The lock is ``folder/.petri-imitation.lock`` holding the owner's process id, created
+    exclusively; a lock left by a process that no longer exists is taken over. Raises
+    ExperimentError naming the folder and the other run's pid.
+    """
+    path = Path(folder)
+    path.mkdir(parents=True, exist_ok=True)
+    lock = path / LOCK_NAME
+    for _attempt in range(3):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            owner = _lock_owner(lock)
+            if owner is not None and _alive(owner):
+                raise ExperimentError(f"another run (pid {owner}) is writing into {path}; wait for it to end or "
+                                      f"give another --out (or remove {lock} if that run is gone)") from None
+            with contextlib.suppress(FileNotFoundError):
+                lock.unlink()  # a stale lock: its process is gone
+            continue
+        with os.fdopen(fd, "w") as handle:
+            handle.write(f"{os.getpid()}\n")
+        break
+    else:  # pragma: no cover - three races lost in a row
+        raise ExperimentError(f"could not lock {path} (another run keeps taking it)")
+    try:
+        yield path
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            lock.unlink()
+
+
+def _lock_owner(lock: Path) -> int | None:
+    try:
+        return int(lock.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, owned by someone else
+        return True
+    return True
 
 
 @dataclass(frozen=True)

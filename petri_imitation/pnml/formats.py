@@ -27,7 +27,7 @@ from .report import ReadReport
 from .tina import dumps_tina, load_tina
 from .writer import dumps
 
-__all__ = ["FORMATS", "guess_format", "read_net", "dumps_net", "write_net", "SUFFIXES"]
+__all__ = ["FORMATS", "guess_format", "read_net", "dumps_net", "write_net", "SUFFIXES", "meta_lost_by"]
 
 FORMATS = ("pnml", "pipe", "tina", "lola")
 #: The file suffix each format is written with.
@@ -81,6 +81,27 @@ def dumps_net(net: PetriNet, fmt: str) -> bytes:
     if fmt == "lola":
         return dumps_lola(net).encode("utf-8")
     raise PNMLError(f"unknown net format {fmt!r}; known: {', '.join(FORMATS)}")
+
+
+#: Meta keys each format keeps besides ISO PNML's own (ours keeps all meta in its toolspecific element).
+_KEPT = {"pipe": {"pnml", "pipe", "pipe_class"}, "tina": {"pnml"}, "lola": {"pnml"}}
+
+
+def meta_lost_by(net: PetriNet, fmt: str) -> list[str]:
+    """What writing ``net`` in ``fmt`` leaves out: one phrase per kind of meta (``"meta['task'] of the net"``,
+    ``"'state' of 4 places"``), empty when nothing is lost (always for ``pnml``)."""
+    if fmt not in _KEPT:
+        return []
+    kept = _KEPT[fmt]
+    lost = [f"meta[{k!r}] of the net" for k in net.meta if k not in kept and k != "pnml_report"]
+    for kind, items in (("place", net.places.values()), ("transition", net.transitions.values())):
+        counts: dict[str, int] = {}
+        for item in items:
+            for key in item.meta:
+                if key not in kept:
+                    counts[key] = counts.get(key, 0) + 1
+        lost += [f"{key!r} of {n} {kind}{'s' if n > 1 else ''}" for key, n in counts.items()]
+    return lost
 
 
 def write_net(net: PetriNet, fmt: str, path: str | os.PathLike[str]) -> Path:

@@ -17,7 +17,6 @@ import copy
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,6 +26,7 @@ from ..states import ObjectState
 from .errors import RecoveryError
 from .executor import RecoveringExecutor
 from .faults import FAULT_KINDS, TEACHABLE, FaultSpec, physical_world_for, world_for
+from .pool import map_in_processes
 from .recheck import recheck_extension
 from .symbolic import scripted_help
 
@@ -170,18 +170,56 @@ def _connect(address: str) -> Any:
 Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob]], Iterable[dict[str, Any]]]
 
 
+#: How long a sweep waits on a Dask cluster that has no worker left before it stops, in seconds.
+DASK_NO_WORKER_GRACE_S = 30.0
+
+
+def _wait_on_dask(client: Any, futures: list[Any], grace_s: float) -> None:
+    """Wait for ``futures``; RecoveryError when the cluster has had no worker for ``grace_s`` or is gone."""
+    from distributed import wait
+
+    idle_since: float | None = None
+    while True:
+        try:
+            wait(futures, timeout=1.0)
+            return
+        except TimeoutError:
+            pass
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {}))
+        except (OSError, TimeoutError) as exc:
+            raise RecoveryError(f"lost the Dask scheduler: {exc}") from None
+        if n_workers:
+            idle_since = None
+            continue
+        idle_since = time.monotonic() if idle_since is None else idle_since
+        if time.monotonic() - idle_since >= grace_s:
+            left = sum(not f.done() for f in futures)
+            raise RecoveryError(f"the Dask cluster has had no worker for {grace_s:g} s (all died or left); "
+                                f"{left} of {len(futures)} episodes unfinished")
+
+
 def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     if dask is not None:
         client = dask if isinstance(dask, _client_class()) else _connect(dask)
 
         def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
-            return list(client.gather(client.map(fn, list(jobs), pure=False)))
+            from distributed import KilledWorker
+
+            futures = client.map(fn, list(jobs), pure=False)
+            try:
+                _wait_on_dask(client, futures, DASK_NO_WORKER_GRACE_S)
+                return list(client.gather(futures))
+            except KilledWorker as exc:
+                raise RecoveryError(f"Dask workers died running an episode (distributed.KilledWorker: {exc})") from None
+            finally:
+                client.cancel([f for f in futures if not f.done()])
 
         return on_dask, f"dask {dask if isinstance(dask, str) else 'client'}"
     if workers > 1:
         def on_pool(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                return list(pool.map(fn, jobs, chunksize=max(1, len(jobs) // (4 * workers))))
+            # workers stopped with the sweep: on SIGTERM, an error, or their parent's death (.pool)
+            return map_in_processes(fn, jobs, workers, chunksize=max(1, len(jobs) // (4 * workers)))
 
         return on_pool, f"{workers} processes"
     return (lambda fn, jobs: [fn(j) for j in jobs]), "1 process"

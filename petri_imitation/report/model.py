@@ -9,13 +9,13 @@ zipped whole and still opens from ``file://``.
 
 from __future__ import annotations
 
-import json
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import PurePosixPath
 from typing import Any, Literal
 
+from ..files import json_text
 from .errors import ReportError
 
 __all__ = [
@@ -128,7 +128,7 @@ class CodeBlock:
     def json(cls, data: Any, caption: str = "") -> CodeBlock:
         """``data`` as indented JSON (keys in their given order)."""
         try:
-            text = json.dumps(data, indent=2, default=_not_json)
+            text = json_text(data, indent=2, default=_not_json)
         except TypeError as error:
             raise ReportError(f"JSON block {caption!r}: {error}") from None
         return cls(text, "json", caption)

@@ -56,3 +56,15 @@ def test_dask_and_process_pool_give_the_same_results(sweep_input):
         on_dask = recovery_sweep(*sweep_input, dask=client)
     assert _strip(on_dask.episodes) == _strip(pooled.episodes) == _strip(serial.episodes)
     assert on_dask.net.structurally_equal(pooled.net)
+
+
+def test_a_dask_cluster_without_workers_stops_the_sweep_with_a_message(sweep_input, monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    from petri_imitation.recovery import sweep
+
+    monkeypatch.setattr(sweep, "DASK_NO_WORKER_GRACE_S", 1.0)
+    with distributed.LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        client.retire_workers(list(client.scheduler_info()["workers"]), close_workers=True)
+        with pytest.raises(RecoveryError, match=r"the Dask cluster has had no worker for 1 s .* episodes unfinished"):
+            recovery_sweep(*sweep_input, dask=client)
