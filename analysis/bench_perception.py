@@ -189,14 +189,15 @@ def _compare(name: str, X: np.ndarray, side: int, sigma: float, seed: int, repea
     for i in range(repeat):
         peers.append(_minisom_run(X, side, sigma, seed + i, epochs))
         ours_runs.append(
-            _timed(lambda: SelfOrganizingMap(side, side, final_sigma=final, random_state=seed).fit(X, epochs=epochs))
+            _timed(lambda: SelfOrganizingMap(side, side, epochs=epochs, final_sigma=final, random_state=seed).fit(X))
         )
     ours = ours_runs[-1][0]
-    plain = SelfOrganizingMap(side, side, final_sigma=final, refine=False, random_state=seed).fit(X, epochs=epochs)
+    plain = SelfOrganizingMap(side, side, epochs=epochs, final_sigma=final, refine=False,
+                              random_state=seed).fit(X)
     peer_qes = [float(p.quantization_error(X)) for p, _, _ in peers]
     peer_qe = statistics.median(peer_qes)
     peer = peers[peer_qes.index(sorted(peer_qes)[(len(peer_qes) - 1) // 2])][0]
-    check = SelfOrganizingMap(side, side).fit(X[:2], epochs=1)
+    check = SelfOrganizingMap(side, side, epochs=1).fit(X[:2])
     check.weights_ = peer.get_weights().reshape(side * side, -1).copy()
     ours_s = statistics.median(t for _, t, _ in ours_runs)
     peer_s = statistics.median(t for _, t, _ in peers)

@@ -9,7 +9,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "petri_imitation"
 NET_LAYERS = {"petrinet", "analysis", "pnml", "logic", "drawing"}
-BASE = {"states", "files"}
+BASE = {"states", "files", "learners"}
 
 #: subpackage -> the subpackages (and top-level modules) it may import
 ALLOWED: dict[str, set[str]] = {
@@ -20,10 +20,11 @@ ALLOWED: dict[str, set[str]] = {
     "drawing": {"petrinet", "analysis", "files"},
     "states": set(),
     "files": set(),
+    "learners": {"petrinet"},  # the learners' shared NotFittedError (imports scikit-learn)
     "world": {"petrinet", "states", "files"},
     "robot": {"petrinet", "states", "files"},
-    "vision": {"petrinet", "world", "states", "files"},
-    "motion": {"petrinet", "world", "states", "files"},
+    "vision": {"petrinet", "world", "states", "files", "learners"},
+    "motion": {"petrinet", "world", "states", "files", "learners"},
     "task": NET_LAYERS | BASE | {"world", "robot", "vision", "motion"},
     "recovery": NET_LAYERS | BASE | {"world", "robot", "vision", "motion", "task"},
     "report": {"petrinet", "files"},

@@ -31,6 +31,7 @@ from types import ModuleType
 from typing import Any
 
 import numpy as np
+from sklearn.base import BaseEstimator, ClusterMixin
 
 from ._ap_storage import EncodedSimilarity, encode
 from ._validate import as_features, as_square
@@ -431,7 +432,7 @@ def preference_sweep(
     return found
 
 
-class AffinityPropagation:
+class AffinityPropagation(ClusterMixin, BaseEstimator):
     """Affinity propagation with scikit-learn's constructor and attributes, plus ``converged_`` and ``exemplars_``.
 
     ``affinity="euclidean"`` clusters rows of ``X`` by negative squared Euclidean distance;
@@ -444,6 +445,8 @@ class AffinityPropagation:
     copied unless ``copy=False``. Peak memory (compiled engine): about ``2.1 n^2`` float64 for
     euclidean with at most ``IMPLICIT_MAX_FEATURES`` features (S rebuilt per row from X; the
     noisy S is rebuilt whole at the end, for ``affinity_matrix_``), else about ``3 n^2``.
+    ``n_features_in_`` is set by ``fit``. A scikit-learn clusterer (``clone``, ``get_params``,
+    ``GridSearchCV``, ``check_estimator``).
     """
 
     def __init__(
@@ -468,6 +471,7 @@ class AffinityPropagation:
         """Cluster ``X`` (features (n, d), or similarities (n, n) when precomputed); returns self."""
         if self.affinity == "euclidean":
             features = as_features(X, "X")
+            self.n_features_in_ = features.shape[1]
             result, self.affinity_matrix_, self.preference_ = cluster_features(
                 features,
                 preference=self.preference,
@@ -489,6 +493,7 @@ class AffinityPropagation:
 
     def _fit_precomputed(self, X: Any) -> APResult:
         S = as_square(X, "X (precomputed similarities)")
+        self.n_features_in_ = S.shape[0]
         own = not (isinstance(X, np.ndarray) and np.shares_memory(S, X))
         self.affinity_matrix_ = S
         self.preference_ = resolve_preference(S, self.preference)
@@ -509,17 +514,25 @@ class AffinityPropagation:
             raise NotFittedError("AffinityPropagation is not fitted yet: call fit(X) first")
         return np.asarray(self.cluster_centers_indices_)
 
-    def fit_predict(self, X: Any, y: Any = None) -> np.ndarray:
+    def fit_predict(self, X: Any, y: Any = None, **kwargs: Any) -> np.ndarray:
         """``fit(X)`` and return ``labels_``."""
         return np.asarray(self.fit(X).labels_)
 
+    def __sklearn_tags__(self) -> Any:
+        tags = super().__sklearn_tags__()
+        tags.input_tags.pairwise = self.affinity == "precomputed"
+        return tags
+
     def predict(self, X: Any) -> np.ndarray:
         """Nearest exemplar of each row of ``X`` (euclidean affinity only), shape (m,)."""
+        if not hasattr(self, "labels_"):
+            raise NotFittedError("AffinityPropagation is not fitted yet: call fit(X) first")
         if not hasattr(self, "cluster_centers_"):
-            raise NotFittedError("predict needs a fitted AffinityPropagation with affinity='euclidean'")
+            raise MotionError("predict needs an AffinityPropagation fitted with affinity='euclidean'")
         points = as_features(X, "X")
-        if points.shape[1] != self.cluster_centers_.shape[1]:
-            raise MotionError(f"X has {points.shape[1]} features, the model {self.cluster_centers_.shape[1]}")
+        if points.shape[1] != self.n_features_in_:
+            raise MotionError(f"X has {points.shape[1]} features, but AffinityPropagation is expecting "
+                              f"{self.n_features_in_} features as input")
         if self.cluster_centers_.shape[0] == 0:
             return np.full(points.shape[0], -1, dtype=np.intp)
         distance = ((points[:, None, :] - self.cluster_centers_[None, :, :]) ** 2).sum(axis=2)

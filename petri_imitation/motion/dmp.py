@@ -31,6 +31,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from sklearn.base import BaseEstimator
 
 from ._validate import as_trajectory
 from .errors import MotionError, NotFittedError
@@ -40,6 +41,9 @@ from .phase import Phase, make_phase
 __all__ = ["DMP", "DMPRun"]
 
 _FORMULATIONS = ("modern", "thesis")
+#: The constructor's parameters in the order ``to_dict`` writes them.
+_PARAMETER_ORDER = ("n_basis", "formulation", "alpha_z", "beta_z", "method", "reg", "smoothing", "min_samples",
+                    "scaling", "scale_tol", "overlap", "alpha_err", "phase_parameters")
 
 
 def _expm(matrix: np.ndarray) -> np.ndarray:
@@ -57,8 +61,12 @@ def _expm(matrix: np.ndarray) -> np.ndarray:
     return result
 
 
-class DMP:
+class DMP(BaseEstimator):
     """A dynamic movement primitive over ``D`` DoFs with ``n_basis`` weights each.
+
+    A scikit-learn estimator for its parameters (``get_params``, ``set_params``, ``clone``);
+    ``fit(y, dt)`` learns one demonstration and its time step, so it is not a model of
+    many samples (``check_estimator`` does not apply, see docs/motion.md).
 
     Parameters: ``n_basis`` basis functions per DoF; ``formulation`` ``"modern"`` or
     ``"thesis"``; ``alpha_z`` (1/s, scaled by ``tau``) and ``beta_z`` (default
@@ -242,30 +250,13 @@ class DMP:
         self._check_fitted()
         return np.asarray(self.weights_.ravel())
 
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "n_basis": self.n_basis,
-            "formulation": self.formulation,
-            "alpha_z": self.alpha_z,
-            "beta_z": self.beta_z,
-            "method": self.method,
-            "reg": self.reg,
-            "smoothing": self.smoothing,
-            "min_samples": self.min_samples,
-            "scaling": self.scaling,
-            "scale_tol": self.scale_tol,
-            "overlap": self.overlap,
-            "alpha_err": self.alpha_err,
-            "phase_parameters": self.phase_parameters,
-        }
-
     def to_dict(self) -> dict[str, Any]:
         """A plain-JSON description: ``formulation``, ``n_basis``, ``weights`` (D lists of n_basis),
         ``y0``, ``goal``, ``duration`` (s), ``dt`` (s) and ``parameters`` (every other setting and
         the demonstration's ``velocity0`` and ``range``). :meth:`from_dict` restores an equal DMP."""
         self._check_fitted()
         params = self.get_params()
-        parameters = {key: params[key] for key in params if key not in ("n_basis", "formulation")}
+        parameters = {key: params[key] for key in _PARAMETER_ORDER if key not in ("n_basis", "formulation")}
         parameters.update(velocity0=self.velocity0_.tolist(), range=self.range_.tolist(), beta_z_used=self.beta)
         return {
             "type": "petri_imitation.motion.DMP",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..learners import NotFittedError
 from ..petrinet.errors import PetriNetError
 
 __all__ = ["MotionError", "NotFittedError"]
@@ -9,7 +10,3 @@ __all__ = ["MotionError", "NotFittedError"]
 
 class MotionError(PetriNetError, ValueError):
     """Bad input to a motion learner or reader (shape, values, file contents); the message says where."""
-
-
-class NotFittedError(MotionError, AttributeError):
-    """A learner was used before ``fit``."""

@@ -21,6 +21,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
+from sklearn.base import BaseEstimator
 
 from ._validate import as_trajectory
 from .errors import MotionError, NotFittedError
@@ -147,8 +148,12 @@ def symmetric_kl(
     return np.maximum(distance, 0.0)
 
 
-class HMMSimilarity:
+class HMMSimilarity(BaseEstimator):
     """Fit one left-to-right HMM per motion and the negative symmetric KL similarity between them.
+
+    A scikit-learn estimator for its parameters (``get_params``, ``set_params``, ``clone``);
+    ``fit`` takes a list of motions of different lengths, which no (n_samples, n_features)
+    array holds, so ``check_estimator`` does not apply (see docs/motion.md).
 
     Attributes after ``fit(motions)``: ``models_`` (hmmlearn models), ``distance_`` and
     ``similarity_`` (both (n, n); ``similarity_ = -distance_``).

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from sklearn.base import BaseEstimator, ClusterMixin
 
 from ._validate import as_features, as_square
 from .errors import MotionError, NotFittedError
@@ -74,11 +75,12 @@ def pam(D: Any, k: int, max_swaps: int = 1000) -> tuple[np.ndarray, np.ndarray, 
     return medoids, labels, cost, swaps
 
 
-class KMedoids:
+class KMedoids(ClusterMixin, BaseEstimator):
     """K-medoids clustering (PAM). ``metric`` ``"euclidean"`` (features) or ``"precomputed"`` (dissimilarities).
 
     Attributes after ``fit``: ``medoid_indices_`` (k,), ``labels_`` (n,), ``inertia_`` (sum of
-    distances to the medoids), ``n_swaps_``, ``cluster_centers_`` (euclidean only).
+    distances to the medoids), ``n_swaps_``, ``cluster_centers_`` (euclidean only), ``n_features_in_``.
+    A scikit-learn clusterer (``clone``, ``get_params``, ``GridSearchCV``, ``check_estimator``).
     """
 
     def __init__(self, n_clusters: int = 8, metric: str = "euclidean", max_swaps: int = 1000) -> None:
@@ -87,6 +89,7 @@ class KMedoids:
         self.max_swaps = max_swaps
 
     def fit(self, X: Any, y: Any = None) -> KMedoids:
+        """Cluster ``X`` (features (n, d), or dissimilarities (n, n) when precomputed); ``y`` is ignored."""
         if self.metric == "euclidean":
             features = as_features(X, "X")
             diff = features[:, None, :] - features[None, :, :]
@@ -98,14 +101,21 @@ class KMedoids:
                 raise MotionError("precomputed dissimilarities must be non-negative")
         else:
             raise MotionError(f"metric must be 'euclidean' or 'precomputed', got {self.metric!r}")
+        self.n_features_in_ = D.shape[0] if features is None else features.shape[1]
         medoids, labels, cost, swaps = pam(D, int(self.n_clusters), self.max_swaps)
         self.medoid_indices_, self.labels_, self.inertia_, self.n_swaps_ = medoids, labels, cost, swaps
         if features is not None:
             self.cluster_centers_ = features[medoids].copy()
         return self
 
-    def fit_predict(self, X: Any, y: Any = None) -> np.ndarray:
+    def fit_predict(self, X: Any, y: Any = None, **kwargs: Any) -> np.ndarray:
+        """``fit(X)`` and return ``labels_``."""
         return np.asarray(self.fit(X).labels_)
+
+    def __sklearn_tags__(self) -> Any:
+        tags = super().__sklearn_tags__()
+        tags.input_tags.pairwise = self.metric == "precomputed"
+        return tags
 
     @property
     def exemplars_(self) -> np.ndarray:

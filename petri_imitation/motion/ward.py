@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
+from sklearn.base import BaseEstimator, ClusterMixin
 
 from ._validate import as_features
 from .errors import MotionError, NotFittedError
@@ -13,21 +14,24 @@ from .errors import MotionError, NotFittedError
 __all__ = ["WardClustering", "plot_dendrogram"]
 
 
-class WardClustering:
+class WardClustering(ClusterMixin, BaseEstimator):
     """Ward linkage on features ``X`` (n, d), cut into ``n_clusters`` flat clusters.
 
     Attributes after ``fit``: ``linkage_`` (scipy's (n - 1, 4) matrix), ``labels_`` (n,) in
-    0..n_clusters-1. :meth:`cut` gives labels for another number of clusters.
+    0..n_clusters-1, ``n_features_in_``. :meth:`cut` gives labels for another number of clusters.
+    A scikit-learn clusterer (``clone``, ``get_params``, ``GridSearchCV``, ``check_estimator``).
     """
 
     def __init__(self, n_clusters: int = 2) -> None:
         self.n_clusters = n_clusters
 
     def fit(self, X: Any, y: Any = None) -> WardClustering:
+        """Cluster the rows of ``X`` (n, d); ``y`` is ignored (scikit-learn's signature)."""
         features = as_features(X, "X")
         n = features.shape[0]
         if not 1 <= self.n_clusters <= n:
             raise MotionError(f"n_clusters must lie in 1..{n}, got {self.n_clusters}")
+        self.n_features_in_ = features.shape[1]
         self.n_samples_ = n
         self.linkage_ = linkage(features, method="ward") if n > 1 else np.zeros((0, 4))
         self.labels_ = self.cut(self.n_clusters)
@@ -42,7 +46,8 @@ class WardClustering:
         labels = fcluster(self.linkage_, t=n_clusters, criterion="maxclust")
         return np.asarray(np.unique(labels, return_inverse=True)[1], dtype=np.intp)
 
-    def fit_predict(self, X: Any, y: Any = None) -> np.ndarray:
+    def fit_predict(self, X: Any, y: Any = None, **kwargs: Any) -> np.ndarray:
+        """``fit(X)`` and return ``labels_``."""
         return np.asarray(self.fit(X).labels_)
 
 

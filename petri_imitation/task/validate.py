@@ -18,7 +18,6 @@ from typing import Any
 
 import numpy as np
 
-from ..motion.errors import MotionError
 from ..petrinet.net import PetriNet
 from .errors import TaskError
 from .motions import rollout
@@ -90,7 +89,7 @@ def _check_transition(tid: str, meta: Mapping[str, Any], source: str) -> None:
                             f"(limit {MAX_COORDINATE_MM:g} mm)")
     except TaskError as exc:
         raise TaskError(f"{where}: motion cannot be replayed: {exc}") from None
-    except (MotionError, FloatingPointError, OverflowError, KeyError, TypeError, ValueError, IndexError) as exc:
+    except (FloatingPointError, OverflowError, KeyError, TypeError, ValueError, IndexError) as exc:  # MotionError too
         raise TaskError(f"{where}: motion cannot be replayed: {type(exc).__name__}: {exc}") from None
 
 

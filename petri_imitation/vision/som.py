@@ -23,18 +23,24 @@ Neural Networks 37 (2013) (the batch map).
 
 from __future__ import annotations
 
+from collections import Counter
+from collections.abc import Hashable, Sequence
 from functools import cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from sklearn.base import BaseEstimator, TransformerMixin
 from threadpoolctl import ThreadpoolController
 
+from ..learners import NotFittedError
 from ._som_refine import Refinement, batch_step, quantise, refine
 from .errors import VisionError
 
-__all__ = ["SelfOrganizingMap"]
+__all__ = ["SelfOrganizingMap", "NEIGHBORHOODS"]
 
+#: Neighbourhood functions of the distance d on the grid (grid units) and the width sigma.
+NEIGHBORHOODS = ("gaussian", "bubble", "triangle", "mexican_hat")
 _TOPOLOGIES = ("rectangular", "hexagonal")
 _TRAININGS = ("batch", "online")
 _INITS = ("pca", "random")
@@ -42,15 +48,20 @@ _TINY = 1e-12
 _REFINE_RADIUS = 2.0  # grid units: a dead unit may split a live unit this near on the grid
 
 
-class SelfOrganizingMap:
-    """A self-organising map of ``rows x cols`` units.
+class SelfOrganizingMap(TransformerMixin, BaseEstimator):
+    """A self-organising map of ``rows x cols`` units (a scikit-learn transformer).
 
     Parameters
     ----------
-    rows, cols : grid size (units = rows * cols).
+    rows, cols : grid size (units = rows * cols), default 10 x 10.
     topology : ``"rectangular"`` (neighbours: the 8 around a unit) or ``"hexagonal"``
         (odd rows shifted by half a unit; neighbours: the 6 at distance 1).
     training : ``"batch"`` (default) or ``"online"`` for :meth:`fit`.
+    epochs : epochs :meth:`fit` trains, >= 1 (default 20).
+    neighborhood : the neighbourhood function of the grid distance d: ``"gaussian"`` (default,
+        ``exp(-d^2 / 2 sigma^2)`` cut to zero beyond 3 sigma, equation 3.16), ``"bubble"`` (1 within
+        sigma, else 0), ``"triangle"`` (``max(0, 1 - d / sigma)``) or ``"mexican_hat"``
+        (``exp(-d^2 / 2 sigma^2) (1 - d^2 / sigma^2)``, negative far out: online training only).
     learning_rate : initial alpha of the online rule, 0 < alpha < 1.
     sigma : initial neighbourhood width in grid units; default ``max(rows, cols) / 2``.
     learning_rate_decay, sigma_decay : the per-epoch factors c1, c2 of equations 3.19-3.20;
@@ -84,7 +95,7 @@ class SelfOrganizingMap:
     --------
     >>> import numpy as np
     >>> X = np.r_[np.zeros((20, 2)), np.ones((20, 2)) * 5]
-    >>> som = SelfOrganizingMap(3, 3, random_state=0).fit(X, epochs=10)
+    >>> som = SelfOrganizingMap(3, 3, epochs=10, random_state=0).fit(X)
     >>> bool(som.predict(X[:1])[0] != som.predict(X[-1:])[0])
     True
     """
@@ -93,11 +104,13 @@ class SelfOrganizingMap:
 
     def __init__(
         self,
-        rows: int,
-        cols: int,
+        rows: int = 10,
+        cols: int = 10,
         topology: str = "rectangular",
         *,
         training: str = "batch",
+        epochs: int = 20,
+        neighborhood: str = "gaussian",
         learning_rate: float = 0.5,
         sigma: float | None = None,
         learning_rate_decay: float | None = None,
@@ -114,6 +127,8 @@ class SelfOrganizingMap:
         self.cols = cols
         self.topology = topology
         self.training = training
+        self.epochs = epochs
+        self.neighborhood = neighborhood
         self.learning_rate = learning_rate
         self.sigma = sigma
         self.learning_rate_decay = learning_rate_decay
@@ -127,11 +142,10 @@ class SelfOrganizingMap:
         self.random_state = random_state
 
     # ------------------------------------------------------------------ learning
-    def fit(self, X: ArrayLike, epochs: int = 20) -> SelfOrganizingMap:
-        """Learn the map from ``X``, shape (n_samples, n_features), over ``epochs`` epochs."""
+    def fit(self, X: ArrayLike, y: Any = None) -> SelfOrganizingMap:
+        """Learn the map from ``X``, shape (n_samples, n_features), over ``epochs`` epochs; ``y`` is ignored."""
         self._check_params()
-        if not isinstance(epochs, int | np.integer) or epochs < 1:
-            raise VisionError(f"SelfOrganizingMap.fit: epochs must be a positive integer, got {epochs!r}")
+        epochs = self.epochs
         data = _as_samples(X, "fit")
         # The map's matrix products are small (N x D by D x U): on one BLAS thread they take
         # a fraction of the CPU time that spinning up a thread pool for each costs.
@@ -160,8 +174,8 @@ class SelfOrganizingMap:
             refined, self.n_refined_ = refine(data, self.weights_, setting)
             self.weights_ = refined
 
-    def partial_fit(self, X: ArrayLike) -> SelfOrganizingMap:
-        """Learn online from ``X`` (shape (n_samples, n_features)) in the given order, one epoch.
+    def partial_fit(self, X: ArrayLike, y: Any = None) -> SelfOrganizingMap:
+        """Learn online from ``X`` (shape (n_samples, n_features)) in the given order, one epoch (``y`` ignored).
 
         On an unfitted map this first initialises it from ``X``. The rates decay by the
         given constants after the pass (not at all when the constants are ``None``).
@@ -204,6 +218,56 @@ class SelfOrganizingMap:
         best_two = np.argsort(_squared_distances(data, self.weights_), axis=1)[:, :2]
         return float(np.mean(~self._adjacent[best_two[:, 0], best_two[:, 1]]))
 
+    def score(self, X: ArrayLike, y: Any = None) -> float:
+        """Minus the quantization error of ``X`` (higher is better), for model selection (``GridSearchCV``)."""
+        return -self.quantization_error(X)
+
+    def winner(self, x: ArrayLike) -> tuple[int, int]:
+        """The (row, column) of the best-matching unit of one sample ``x``, shape (n_features,)."""
+        sample = np.asarray(x, dtype=float)
+        if sample.ndim != 1:
+            raise VisionError(f"SelfOrganizingMap.winner: x must be one sample, shape (n_features,), "
+                              f"got {sample.shape}")
+        return self.unit_position(int(self.predict(sample[None, :])[0]))
+
+    def distance_map(self, scaling: str = "sum") -> NDArray[np.float64]:
+        """The U-matrix, shape (rows, cols): each unit's distance in feature space to its grid neighbours
+        (their ``"sum"`` or ``"mean"``), divided by the largest, so values lie in [0, 1]."""
+        if not hasattr(self, "weights_"):
+            raise NotFittedError("SelfOrganizingMap.distance_map: the map is not fitted yet; call fit first")
+        if scaling not in ("sum", "mean"):
+            raise VisionError(f"SelfOrganizingMap.distance_map: scaling must be 'sum' or 'mean', got {scaling!r}")
+        neighbours = self._adjacent & ~np.eye(len(self.weights_), dtype=bool)
+        gaps = np.sqrt(_squared_distances(self.weights_, self.weights_)) * neighbours
+        total = gaps.sum(axis=1)
+        if scaling == "mean":
+            total = total / np.maximum(neighbours.sum(axis=1), 1)
+        peak = total.max()
+        return (total / peak if peak > 0 else total).reshape(self.rows, self.cols)
+
+    def activation_response(self, X: ArrayLike) -> NDArray[np.int64]:
+        """How many samples of ``X`` each unit wins, shape (rows, cols)."""
+        wins = np.bincount(self.predict(X), minlength=self.rows * self.cols)
+        return wins.astype(np.int64).reshape(self.rows, self.cols)
+
+    def win_map(self, X: ArrayLike) -> dict[tuple[int, int], list[NDArray[np.float64]]]:
+        """``{(row, col): [the samples of X that unit wins, in order]}`` for every unit that wins one."""
+        data = self._checked(X, "win_map")
+        out: dict[tuple[int, int], list[NDArray[np.float64]]] = {}
+        for sample, unit in zip(data, self.predict(data), strict=True):
+            out.setdefault(self.unit_position(int(unit)), []).append(sample)
+        return out
+
+    def labels_map(self, X: ArrayLike, labels: Sequence[Hashable]) -> dict[tuple[int, int], Counter[Hashable]]:
+        """``{(row, col): Counter of the labels of the samples that unit wins}`` (labels: one per row of X)."""
+        units = self.predict(X)
+        if len(labels) != len(units):
+            raise VisionError(f"SelfOrganizingMap.labels_map: {len(labels)} labels for {len(units)} samples")
+        out: dict[tuple[int, int], Counter[Hashable]] = {}
+        for label, unit in zip(labels, units, strict=True):
+            out.setdefault(self.unit_position(int(unit)), Counter())[label] += 1
+        return out
+
     def unit_position(self, unit: int) -> tuple[int, int]:
         """The (row, column) of unit index ``unit``."""
         if not 0 <= unit < self.rows * self.cols:
@@ -212,16 +276,23 @@ class SelfOrganizingMap:
 
     # ------------------------------------------------------------------ internals
     def _check_params(self) -> None:
-        for name, least in (("rows", 1), ("cols", 1), ("refine_trials", 0), ("refine_steps", 1)):
+        for name, least in (("rows", 1), ("cols", 1), ("epochs", 1), ("refine_trials", 0), ("refine_steps", 1)):
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value < least:
                 word = "a positive integer" if least == 1 else f"an integer >= {least}"
                 raise VisionError(f"SelfOrganizingMap: {name} must be {word}, got {value!r}")
-        for name, allowed in (("topology", _TOPOLOGIES), ("training", _TRAININGS), ("init", _INITS)):
+        for name, allowed in (("topology", _TOPOLOGIES), ("training", _TRAININGS), ("init", _INITS),
+                              ("neighborhood", NEIGHBORHOODS)):
             if getattr(self, name) not in allowed:
                 raise VisionError(
                     f"SelfOrganizingMap: {name} must be one of {', '.join(allowed)}, got {getattr(self, name)!r}"
                 )
+        if self.neighborhood == "mexican_hat" and self.training == "batch":
+            raise VisionError("SelfOrganizingMap: neighborhood='mexican_hat' needs training='online' "
+                              "(the batch map averages with non-negative weights)")
+        self._check_rates()
+
+    def _check_rates(self) -> None:
         if not 0 < self.learning_rate < 1:
             raise VisionError(f"SelfOrganizingMap: learning_rate must lie in (0, 1), got {self.learning_rate!r}")
         if self.sigma is not None and not self.sigma > 0:
@@ -255,9 +326,17 @@ class SelfOrganizingMap:
         The cut matters once sigma is small: without it a unit next to a crowded one is dragged
         toward it by the tail of the Gaussian, however few of its own samples it has.
         """
-        spread = np.exp(-self._grid_d2 / (2.0 * self.sigma_**2))
-        spread[self._grid_d2 > (3.0 * self.sigma_) ** 2] = 0.0
-        return spread
+        if self.neighborhood == "gaussian":
+            spread = np.exp(-self._grid_d2 / (2.0 * self.sigma_**2))
+            spread[self._grid_d2 > (3.0 * self.sigma_) ** 2] = 0.0
+            return spread
+        distance = np.sqrt(self._grid_d2)
+        if self.neighborhood == "bubble":
+            return (distance <= self.sigma_).astype(float)
+        if self.neighborhood == "triangle":
+            return np.maximum(0.0, 1.0 - distance / self.sigma_)
+        ratio = self._grid_d2 / self.sigma_**2  # mexican hat
+        return np.exp(-ratio / 2.0) * (1.0 - ratio)
 
     def _batch_epoch(
         self, data: NDArray[np.float64], sq_norms: NDArray[np.float64], spread: NDArray[np.float64]
@@ -279,13 +358,13 @@ class SelfOrganizingMap:
     def _check_features(self, data: NDArray[np.float64], where: str) -> None:
         if data.shape[1] != self.n_features_in_:
             raise VisionError(
-                f"SelfOrganizingMap.{where}: X has {data.shape[1]} features, "
-                f"the map was fitted on {self.n_features_in_}"
+                f"SelfOrganizingMap.{where}: X has {data.shape[1]} features, but SelfOrganizingMap is expecting "
+                f"{self.n_features_in_} features as input (the map was fitted on {self.n_features_in_})"
             )
 
     def _checked(self, X: ArrayLike, where: str) -> NDArray[np.float64]:
         if not hasattr(self, "weights_"):
-            raise VisionError(f"SelfOrganizingMap.{where}: the map is not fitted yet; call fit or partial_fit first")
+            raise NotFittedError(f"SelfOrganizingMap.{where}: the map is not fitted yet; call fit or partial_fit first")
         data = _as_samples(X, where)
         self._check_features(data, where)
         return data
@@ -297,13 +376,40 @@ def _blas() -> ThreadpoolController:
     return ThreadpoolController()
 
 
-def _as_samples(X: ArrayLike, where: str) -> NDArray[np.float64]:
+class _NotNumericError(VisionError, TypeError):
+    """Samples holding something that is not a number (also a ``TypeError``, as numpy's own)."""
+
+
+def _real_array(X: ArrayLike, at: str) -> NDArray[np.float64]:
+    """``X`` as a dense float array: sparse, complex and non-numeric input refused."""
+    if hasattr(X, "tocsr") or hasattr(X, "todense"):  # scipy.sparse, without importing it
+        raise VisionError(f"{at}: sparse input is not supported; give a dense array (X.toarray())")
     try:
-        data = np.asarray(X, dtype=float)
+        raw = np.asarray(X)
     except (TypeError, ValueError) as error:
-        raise VisionError(f"SelfOrganizingMap.{where}: X is not numeric ({error})") from None
-    if data.ndim != 2 or data.shape[0] == 0 or data.shape[1] == 0:
-        raise VisionError(f"SelfOrganizingMap.{where}: X must have shape (n_samples, n_features), got {data.shape}")
+        raise VisionError(f"{at}: X is not an array ({error})") from None
+    if np.iscomplexobj(raw):
+        raise VisionError(f"{at}: Complex data not supported (got complex values)")
+    try:
+        return np.asarray(raw, dtype=float)
+    except TypeError as error:
+        raise _NotNumericError(f"{at}: X is not numeric ({error})") from None
+    except ValueError as error:
+        raise VisionError(f"{at}: X is not numeric ({error})") from None
+
+
+def _as_samples(X: ArrayLike, where: str) -> NDArray[np.float64]:
+    """``X`` checked as scikit-learn checks it: dense, real, 2-D, non-empty, finite."""
+    at = f"SelfOrganizingMap.{where}"
+    data = _real_array(X, at)
+    if data.ndim == 1:
+        raise VisionError(f"{at}: X must be 2-D (n_samples, n_features), got shape {data.shape}: Reshape your data "
+                          "with X.reshape(-1, 1) for one feature or X.reshape(1, -1) for one sample")
+    if data.ndim != 2:
+        raise VisionError(f"{at}: X must have shape (n_samples, n_features), got {data.shape}")
+    for axis, what in ((0, "sample"), (1, "feature")):
+        if data.shape[axis] == 0:
+            raise VisionError(f"{at}: X holds 0 {what}(s) (shape={data.shape}) while a minimum of 1 is required.")
     if not np.all(np.isfinite(data)):
         row = int(np.argwhere(~np.isfinite(data))[0, 0])
         raise VisionError(f"SelfOrganizingMap.{where}: X holds NaN or infinity (first in row {row})")

@@ -228,9 +228,10 @@ class ObjectStateRecognizer:
             self.cols,
             self.topology,
             training=self.training,
+            epochs=self.epochs,
             final_sigma=self.final_sigma,
             random_state=self.random_state,
-        ).fit(X, epochs=self.epochs)
+        ).fit(X)
         self.n_recruited_ = _recruit_units(som, X, self.recruit_distance * self.scales_.flag)
         self.som_ = som
         self._read_units()

@@ -51,5 +51,5 @@ def test_perception_reads_most_clean_frames_right(result: dict) -> None:
 def test_bad_options_are_named(tmp_path: Path) -> None:
     with pytest.raises(ExperimentError, match="perturb = 5"):
         experiments.run("perception", out=tmp_path, frames=4, perturb=5.0)
-    with pytest.raises(ExperimentError, match="learn_from"):
+    with pytest.raises(ExperimentError, match="--learn-from must be one of all, train, online"):
         experiments.run("perception", out=tmp_path, frames=4, learn_from="test")

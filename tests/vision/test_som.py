@@ -12,6 +12,7 @@ from sklearn.decomposition import PCA
 from sklearn.metrics import adjusted_rand_score, homogeneity_score
 
 from petri_imitation import PetriNetError
+from petri_imitation.learners import NotFittedError
 from petri_imitation.vision import SelfOrganizingMap, VisionError
 from petri_imitation.vision._som_refine import Refinement, refine
 from petri_imitation.vision.som import _pca_weights
@@ -26,7 +27,7 @@ def _blobs(seed: int = 0) -> np.ndarray:
 @pytest.mark.parametrize("topology", ["rectangular", "hexagonal"])
 def test_separated_clusters_never_share_a_unit_and_batch_gives_kmeans_partition(training: str, topology: str) -> None:
     X = _blobs()
-    som = SelfOrganizingMap(3, 3, topology, training=training, random_state=1).fit(X, epochs=15)
+    som = SelfOrganizingMap(3, 3, topology, training=training, random_state=1, epochs=15).fit(X)
     kmeans = KMeans(n_clusters=4, n_init=10, random_state=0).fit(X)
     units = som.predict(X)
     assert homogeneity_score(kmeans.labels_, units) == pytest.approx(1.0), "no unit mixes two clusters"
@@ -36,7 +37,7 @@ def test_separated_clusters_never_share_a_unit_and_batch_gives_kmeans_partition(
 
 def test_online_step_is_equation_3_18() -> None:
     X = _blobs()
-    som = SelfOrganizingMap(3, 4, "hexagonal", training="online", random_state=0).fit(X, epochs=3)
+    som = SelfOrganizingMap(3, 4, "hexagonal", training="online", random_state=0, epochs=3).fit(X)
     before = som.weights_.copy()
     alpha, sigma = som.learning_rate_, som.sigma_
     x = np.array([0.5, -1.0, 2.0])
@@ -51,7 +52,7 @@ def test_online_step_is_equation_3_18() -> None:
 
 def test_batch_epoch_is_the_neighbourhood_weighted_mean() -> None:
     X = _blobs(3)
-    som = SelfOrganizingMap(3, 3, training="batch", sigma=1.5, sigma_decay=1.0, refine=False).fit(X, epochs=1)
+    som = SelfOrganizingMap(3, 3, training="batch", sigma=1.5, sigma_decay=1.0, refine=False, epochs=1).fit(X)
     start = _pca_weights(X, 3, 3)
     winners = np.argmin(np.linalg.norm(X[:, None, :] - start[None, :, :], axis=2), axis=1)
     d2 = np.sum((som.grid_[winners][:, None, :] - som.grid_[None, :, :]) ** 2, axis=2)
@@ -75,7 +76,7 @@ def test_errors_match_brute_force_definitions() -> None:
     rng = np.random.default_rng(2)
     X = rng.uniform(size=(500, 2))
     for topology, limit in (("rectangular", np.sqrt(2)), ("hexagonal", 1.0)):
-        som = SelfOrganizingMap(6, 6, topology, random_state=0).fit(X, epochs=20)
+        som = SelfOrganizingMap(6, 6, topology, random_state=0, epochs=20).fit(X)
         qe = np.mean([min(np.linalg.norm(x - w) for w in som.weights_) for x in X])
         assert som.quantization_error(X) == pytest.approx(qe)
         errors = 0
@@ -87,7 +88,7 @@ def test_errors_match_brute_force_definitions() -> None:
 
 
 def test_hexagonal_grid_has_six_neighbours_at_distance_one() -> None:
-    som = SelfOrganizingMap(5, 5, "hexagonal").fit(np.random.default_rng(0).normal(size=(50, 2)), epochs=1)
+    som = SelfOrganizingMap(5, 5, "hexagonal", epochs=1).fit(np.random.default_rng(0).normal(size=(50, 2)))
     centre = 2 * 5 + 2
     gaps = np.linalg.norm(som.grid_ - som.grid_[centre], axis=1)
     assert int(np.sum(np.isclose(gaps, 1.0))) == 6
@@ -96,27 +97,28 @@ def test_hexagonal_grid_has_six_neighbours_at_distance_one() -> None:
 
 def test_same_seed_same_map_and_seeds_matter_for_random_init() -> None:
     X = _blobs(1)
-    a = SelfOrganizingMap(4, 4, training="online", init="random", random_state=7).fit(X, epochs=3)
-    b = SelfOrganizingMap(4, 4, training="online", init="random", random_state=7).fit(X, epochs=3)
-    c = SelfOrganizingMap(4, 4, training="online", init="random", random_state=8).fit(X, epochs=3)
+    a = SelfOrganizingMap(4, 4, training="online", init="random", random_state=7, epochs=3).fit(X)
+    b = SelfOrganizingMap(4, 4, training="online", init="random", random_state=7, epochs=3).fit(X)
+    c = SelfOrganizingMap(4, 4, training="online", init="random", random_state=8, epochs=3).fit(X)
     np.testing.assert_array_equal(a.weights_, b.weights_)
     assert not np.allclose(a.weights_, c.weights_)
 
 
 def test_decay_reaches_the_final_values_and_given_constants_are_used() -> None:
     X = _blobs()
-    som = SelfOrganizingMap(3, 3, sigma=2.0, final_sigma=0.5, learning_rate=0.4, final_learning_rate=0.04)
-    som.fit(X, epochs=5)
+    som = SelfOrganizingMap(3, 3, sigma=2.0, final_sigma=0.5, learning_rate=0.4, final_learning_rate=0.04,
+                            epochs=5)
+    som.fit(X)
     ratio = (0.5 / 2.0) ** (1 / 4)
     assert som.sigma_ == pytest.approx(0.5 * ratio)
-    fixed = SelfOrganizingMap(3, 3, sigma=2.0, sigma_decay=0.9, learning_rate_decay=0.8).fit(X, epochs=3)
+    fixed = SelfOrganizingMap(3, 3, sigma=2.0, sigma_decay=0.9, learning_rate_decay=0.8, epochs=3).fit(X)
     assert fixed.sigma_ == pytest.approx(2.0 * 0.9**3)
     assert fixed.learning_rate_ == pytest.approx(0.5 * 0.8**3)
 
 
 def test_partial_fit_learns_incrementally_from_new_data() -> None:
     X = _blobs()
-    som = SelfOrganizingMap(4, 4, random_state=0).fit(X, epochs=10)
+    som = SelfOrganizingMap(4, 4, random_state=0, epochs=10).fit(X)
     far = np.random.default_rng(0).normal(loc=40.0, size=(60, 3))
     before = som.quantization_error(far)
     for _ in range(5):
@@ -172,8 +174,8 @@ def test_a_dead_unit_splits_only_a_unit_within_two_grid_steps() -> None:
 def test_refine_never_raises_the_quantisation_error(rows: int, cols: int, topology: str, seed: int) -> None:
     rng = np.random.default_rng(seed)
     X = rng.integers(0, 3, size=(80, 4)).astype(float) + rng.normal(scale=0.05, size=(80, 4))
-    plain = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine=False).fit(X, epochs=8)
-    refined = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine_trials=20).fit(X, epochs=8)
+    plain = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine=False, epochs=8).fit(X)
+    refined = SelfOrganizingMap(rows, cols, topology, final_sigma=0.3, refine_trials=20, epochs=8).fit(X)
     assert refined.quantization_error(X) <= plain.quantization_error(X) + 1e-12
     if refined.n_refined_ == 0:
         np.testing.assert_array_equal(refined.weights_, plain.weights_)
@@ -183,7 +185,7 @@ def test_refine_never_raises_the_quantisation_error(rows: int, cols: int, topolo
 @given(st.integers(1, 4), st.integers(1, 4), st.integers(0, 1000))
 def test_predict_is_the_nearest_unit(rows: int, cols: int, seed: int) -> None:
     X = np.random.default_rng(seed).normal(size=(30, 3))
-    som = SelfOrganizingMap(rows, cols, random_state=seed).fit(X, epochs=2)
+    som = SelfOrganizingMap(rows, cols, random_state=seed, epochs=2).fit(X)
     units = som.predict(X)
     assert units.shape == (30,) and units.min() >= 0 and units.max() < rows * cols
     np.testing.assert_array_equal(units, np.argmin(som.transform(X), axis=1))
@@ -207,16 +209,18 @@ def test_bad_parameters_are_named(kwargs: dict, words: str) -> None:
 
 
 def test_bad_input_is_named() -> None:
-    som = SelfOrganizingMap(2, 2)
-    with pytest.raises(VisionError, match="not fitted"):
+    som = SelfOrganizingMap(2, 2, epochs=2)
+    with pytest.raises(NotFittedError, match="not fitted"):
         som.predict(np.zeros((1, 2)))
-    with pytest.raises(VisionError, match=r"shape \(n_samples, n_features\)"):
+    with pytest.raises(VisionError, match=r"must be 2-D \(n_samples, n_features\)"):
         som.fit(np.zeros(5))
+    with pytest.raises(VisionError, match="Complex data not supported"):
+        som.fit(np.zeros((3, 2)) + 1j)
     with pytest.raises(VisionError, match="NaN or infinity .first in row 1"):
         som.fit([[0.0, 1.0], [np.nan, 1.0]])
-    som.fit(np.random.default_rng(0).normal(size=(10, 2)), epochs=2)
-    with pytest.raises(VisionError, match="X has 3 features, the map was fitted on 2"):
+    som.fit(np.random.default_rng(0).normal(size=(10, 2)))
+    with pytest.raises(VisionError, match="X has 3 features, but SelfOrganizingMap is expecting 2 features"):
         som.quantization_error(np.zeros((2, 3)))
     with pytest.raises(VisionError, match="epochs must be a positive integer"):
-        som.fit(np.zeros((3, 2)), epochs=0)
+        SelfOrganizingMap(2, 2, epochs=0).fit(np.zeros((3, 2)))
     assert issubclass(VisionError, PetriNetError) and issubclass(VisionError, ValueError)
