@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin
 
+from ..learners import check_memory
 from ._ap_storage import EncodedSimilarity, encode
 from ._validate import as_features, as_square
 from .errors import MotionError, NotFittedError
@@ -330,6 +331,7 @@ def affinity_propagation(
     copy: bool = True,
     block_rows: int | None = None,
     engine: str = "auto",
+    max_memory_mb: float | None = None,
 ) -> APResult:
     """Cluster by affinity propagation over the similarity matrix ``S`` (shape (n, n), larger = more alike).
 
@@ -339,7 +341,8 @@ def affinity_propagation(
     ``block_rows`` sets the rows the numpy updates and the noise take at a time (default: about
     1 MB of scratch). ``engine``: ``"compiled"`` (numba loops, one pass per row), ``"numpy"``
     (row blocks of numpy operations), ``"auto"`` (compiled when numba imports); all give the
-    same bits. Peak memory: S, R and A, about ``3 n^2`` float64.
+    same bits. Peak memory: S, R and A, about ``3 n^2`` float64; R and A (and S's copy) past
+    ``max_memory_mb`` (default 3/4 of the RAM) are refused before they exist.
     Degenerate inputs: one point is its own cluster; when all similarities and preferences
     are equal, every point is an exemplar if the preference is larger, else one cluster.
     When no exemplar emerges, labels are -1 and ``converged`` is False.
@@ -347,6 +350,10 @@ def affinity_propagation(
     _check_settings(damping, max_iter, convergence_iter)
     kernel = _kernel(engine)
     S = as_square(S, "S")
+    n = S.shape[0]
+    check_memory((3.0 if copy else 2.0) * n * n * 8, f"affinity_propagation on {n:,} points (R, A"
+                 f"{' and a copy of S' if copy else ''}: {n:,} x {n:,} each)",
+                 "cluster a random subset of the points, pass copy=False, or raise max_memory_mb", max_memory_mb)
     if copy:
         S = S.copy()
     elif not S.flags.c_contiguous or not S.flags.writeable:
@@ -458,6 +465,7 @@ class AffinityPropagation(ClusterMixin, BaseEstimator):
         preference: Any = None,
         affinity: str = "euclidean",
         random_state: Any = None,
+        max_memory_mb: float | None = None,
     ) -> None:
         self.damping = damping
         self.max_iter = max_iter
@@ -466,11 +474,17 @@ class AffinityPropagation(ClusterMixin, BaseEstimator):
         self.preference = preference
         self.affinity = affinity
         self.random_state = random_state
+        self.max_memory_mb = max_memory_mb
 
     def fit(self, X: Any, y: Any = None) -> AffinityPropagation:
-        """Cluster ``X`` (features (n, d), or similarities (n, n) when precomputed); returns self."""
+        """Cluster ``X`` (features (n, d), or similarities (n, n) when precomputed); returns self.
+
+        Refuses at once (:class:`~petri_imitation.learners.MemoryLimitError`) when the n x n
+        matrices would not fit in ``max_memory_mb`` (default 3/4 of the RAM).
+        """
         if self.affinity == "euclidean":
             features = as_features(X, "X")
+            self._check_memory(features.shape[0])
             self.n_features_in_ = features.shape[1]
             result, self.affinity_matrix_, self.preference_ = cluster_features(
                 features,
@@ -491,7 +505,15 @@ class AffinityPropagation(ClusterMixin, BaseEstimator):
         self.converged_ = result.converged
         return self
 
+    def _check_memory(self, n: int) -> None:
+        """About 3 n x n float64 (S, R, A; see the class text), before any of them exists."""
+        check_memory(3.0 * n * n * 8, f"AffinityPropagation.fit on {n:,} points (three {n:,} x {n:,} matrices)",
+                     "cluster a random subset of the points (or KMedoids / WardClustering on fewer), "
+                     "or raise max_memory_mb", self.max_memory_mb)
+
     def _fit_precomputed(self, X: Any) -> APResult:
+        if hasattr(X, "shape") and len(X.shape) == 2:
+            self._check_memory(int(X.shape[0]))
         S = as_square(X, "X (precomputed similarities)")
         self.n_features_in_ = S.shape[0]
         own = not (isinstance(X, np.ndarray) and np.shares_memory(S, X))
@@ -505,6 +527,7 @@ class AffinityPropagation(ClusterMixin, BaseEstimator):
             convergence_iter=self.convergence_iter,
             random_state=self.random_state,
             copy=self.copy and not own,
+            max_memory_mb=self.max_memory_mb,
         )
 
     @property

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 from sklearn.base import BaseEstimator
 
+from ..learners import check_memory
 from ._validate import as_trajectory
 from .errors import MotionError, NotFittedError
 from .fitting import derivatives, resample, solve_weights
@@ -197,20 +198,29 @@ class DMP(BaseEstimator):
         return start, end
 
     def rollout(
-        self, y0: Any = None, goal: Any = None, duration: float | None = None, dt: float | None = None
+        self, y0: Any = None, goal: Any = None, duration: float | None = None, dt: float | None = None,
+        *, max_memory_mb: float | None = None,
     ) -> np.ndarray:
         """Positions from ``y0`` to ``goal`` over ``duration`` s sampled every ``dt`` s, shape (samples, D).
 
         Defaults are the demonstration's start, goal, duration and step. The linear part is
         integrated exactly (matrix exponential) with the forcing held over sub-steps of at
-        most ``duration / 400``.
+        most ``duration / 400``. A roll-out whose arrays (the samples and the forcing at every
+        sub-step, about ``(n_basis + 2 D + 1)`` floats per sub-step) would pass
+        ``max_memory_mb`` (default 3/4 of the RAM) is refused before they exist.
         """
         self._check_fitted()
         start, end = self._endpoints(y0, goal)
         tau = self.duration_ if duration is None else float(duration)
         step = self.dt_ if dt is None else float(dt)
-        if not (tau > 0 and step > 0):
+        if not (np.isfinite(tau) and np.isfinite(step) and tau > 0 and step > 0):
             raise MotionError(f"duration and dt must be positive seconds, got {tau} and {step}")
+        samples = tau / step + 1
+        sub_steps = max(1.0, np.ceil(step / (tau / 400.0))) * max(samples - 1, 0)
+        dofs = start.size
+        check_memory(8.0 * (sub_steps * (self.n_basis + 2 * dofs + 1) + samples * dofs),
+                     f"DMP.rollout of {tau:g} s every {step:g} s ({samples:,.0f} samples of {dofs} DoF)",
+                     "use a larger dt (samples = duration / dt + 1), or raise max_memory_mb", max_memory_mb)
         n_out = int(round(tau / step)) + 1
         sub = max(1, int(np.ceil(step / (tau / 400.0))))
         h = step / sub

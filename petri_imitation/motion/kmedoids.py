@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin
 
+from ..learners import check_memory
 from ._validate import as_features, as_square
 from .errors import MotionError, NotFittedError
 
@@ -92,6 +93,10 @@ class KMedoids(ClusterMixin, BaseEstimator):
         """Cluster ``X`` (features (n, d), or dissimilarities (n, n) when precomputed); ``y`` is ignored."""
         if self.metric == "euclidean":
             features = as_features(X, "X")
+            n, d = features.shape
+            check_memory(8.0 * n * n * (d + 3), f"KMedoids.fit on {n:,} points of {d} features (an n x n x d "
+                         "difference array)", "cluster a random subset, or pass metric='precomputed' with your own "
+                         "dissimilarities")
             diff = features[:, None, :] - features[None, :, :]
             D = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
         elif self.metric == "precomputed":

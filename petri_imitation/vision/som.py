@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from sklearn.base import BaseEstimator, TransformerMixin
 from threadpoolctl import ThreadpoolController
 
-from ..learners import NotFittedError
+from ..learners import NotFittedError, check_memory
 from ._som_refine import Refinement, batch_step, quantise, refine
 from .errors import VisionError
 
@@ -81,6 +81,9 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
         ``refine_trials // 2`` failed moves in a row end the phase early.
     refine_steps : batch steps after each move, >= 1.
     random_state : seed (int), ``numpy.random.Generator`` or None.
+    max_memory_mb : refuse a map whose unit-by-unit matrices (about ``3 U^2`` float64 for
+        U = rows * cols units, plus ``2 N U`` for N samples) would not fit; default 3/4 of the RAM
+        (:class:`~petri_imitation.learners.MemoryLimitError`, before anything is allocated).
 
     Attributes
     ----------
@@ -122,6 +125,7 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
         refine_trials: int = 60,
         refine_steps: int = 1,
         random_state: Any = None,
+        max_memory_mb: float | None = None,
     ) -> None:
         self.rows = rows
         self.cols = cols
@@ -140,6 +144,7 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
         self.refine_trials = refine_trials
         self.refine_steps = refine_steps
         self.random_state = random_state
+        self.max_memory_mb = max_memory_mb
 
     # ------------------------------------------------------------------ learning
     def fit(self, X: ArrayLike, y: Any = None) -> SelfOrganizingMap:
@@ -307,7 +312,15 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
     def _sigma0(self) -> float:
         return float(self.sigma) if self.sigma is not None else max(self.rows, self.cols) / 2.0
 
+    def _check_memory(self, n_samples: int) -> None:
+        units = int(self.rows) * int(self.cols)
+        check_memory(8.0 * (3.0 * units * units + 2.0 * n_samples * units),
+                     f"SelfOrganizingMap({self.rows}, {self.cols}) on {n_samples:,} samples ({units:,} x {units:,} "
+                     "unit matrices)", "use a smaller grid (units = rows * cols), or raise max_memory_mb",
+                     self.max_memory_mb)
+
     def _start(self, data: NDArray[np.float64], rng: np.random.Generator) -> None:
+        self._check_memory(len(data))
         self.grid_ = _grid(self.rows, self.cols, self.topology)
         self._grid_d2 = np.sum((self.grid_[:, None, :] - self.grid_[None, :, :]) ** 2, axis=2)
         limit = np.sqrt(2.0) if self.topology == "rectangular" else 1.0  # the neighbours topographic_error counts
