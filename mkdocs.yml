@@ -79,6 +79,7 @@ nav:
       - states: reference/states.md
       - motion: reference/motion.md
       - vision: reference/vision.md
+      - learners: reference/learners.md
       - robot: reference/robot.md
       - world: reference/world.md
       - task: reference/task.md

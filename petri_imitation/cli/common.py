@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 if TYPE_CHECKING:
     from ..petrinet.net import PetriNet
 
 T = TypeVar("T")
 
-__all__ = ["progress", "add_net_arguments", "load_net", "check_limits", "add_memory_argument", "memory_limit"]
+__all__ = ["progress", "add_net_arguments", "load_net", "check_limits", "add_memory_argument", "memory_limit",
+           "busy", "StatusLine"]
 
 
 def progress(items: Iterable[T], *, total: int | None = None, desc: str = "") -> Iterator[T]:
@@ -24,6 +25,73 @@ def progress(items: Iterable[T], *, total: int | None = None, desc: str = "") ->
     from tqdm import tqdm
 
     yield from tqdm(items, total=total, desc=desc, unit="", leave=False, file=sys.stderr)
+
+
+class StatusLine:
+    """One status line on a terminal, rewritten in place: ``desc: done/total (12 s)``.
+
+    A daemon thread redraws it every ``every_s`` once ``after_s`` have passed (so quick
+    commands show nothing); :meth:`update` records the counts a long job reports.
+    """
+
+    def __init__(self, desc: str, stream: Any, after_s: float, every_s: float) -> None:
+        import threading
+        import time
+
+        self.desc, self.stream, self.after_s, self.every_s = desc, stream, after_s, every_s
+        self.start = time.monotonic()
+        self.counts: tuple[int, int] | None = None
+        self.shown = False
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._run, name="status-line", daemon=True)
+
+    def update(self, done: int, total: int) -> None:
+        self.counts = (int(done), int(total))
+
+    def text(self) -> str:
+        import time
+
+        elapsed = time.monotonic() - self.start
+        counts = f" {self.counts[0]}/{self.counts[1]}" if self.counts else ""
+        return f"{self.desc}:{counts} ({elapsed:.0f} s)"
+
+    def _run(self) -> None:
+        if self.stop.wait(self.after_s):
+            return
+        while True:
+            self.stream.write("\r\033[K" + self.text())
+            self.stream.flush()
+            self.shown = True
+            if self.stop.wait(self.every_s):
+                return
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join()
+        if self.shown:
+            self.stream.write("\r\033[K")
+            self.stream.flush()
+
+
+@contextmanager
+def busy(desc: str, *, after_s: float = 1.0, every_s: float = 0.5, stream: Any = None,
+         tty: bool | None = None) -> Iterator[Callable[[int, int], None]]:
+    """Within the block, a status line on stderr when it is a terminal and the block runs past ``after_s``.
+
+    Yields ``update(done, total)`` for a job that counts its steps. Off a terminal (a pipe,
+    a file, CI) nothing is written at all.
+    """
+    stream = sys.stderr if stream is None else stream
+    on_terminal = stream.isatty() if tty is None else tty
+    if not on_terminal:
+        yield lambda done, total: None
+        return
+    line = StatusLine(desc, stream, after_s, every_s)
+    line.thread.start()
+    try:
+        yield line.update
+    finally:
+        line.close()
 
 
 def add_net_arguments(parser: argparse.ArgumentParser) -> None:

@@ -52,9 +52,13 @@ def run(args: argparse.Namespace) -> int:
         for experiment in experiments.available().values():
             print(f"{experiment.name:20s} {experiment.description}")
         return 0 if args.list else 2
+    from ..experiments.base import progress_to
+    from .common import busy
+
     spec: experiments.Experiment = args.experiment_spec
     options = {option.name: getattr(args, option.name) for option in spec.options}
-    result = experiments.run(spec.name, seed=args.seed, out=args.out, **options)
+    with busy(f"experiment {spec.name}") as update, progress_to(update):  # a status line on a terminal only
+        result = experiments.run(spec.name, seed=args.seed, out=args.out, **options)
     if args.json:
         from .main import print_json
 

@@ -51,10 +51,14 @@ def run(args: argparse.Namespace) -> int:
         # more states than --max-nodes cannot be drawn anyway: explore one past it, so that a
         # bigger state space is refused after max_nodes + 1 states instead of max_states
         max_states = None
-    obj = reachability_object(net, tree=args.tree, max_nodes=args.max_nodes, max_states=max_states)
-    result = drawn_with_notes(
-        lambda: render(obj, args.output, engine=args.engine, named=args.named, max_nodes=args.max_nodes)
-    )
+    from .common import busy
+
+    with busy(f"reachability {net.id}"):  # a status line past a second, on a terminal only
+        obj = reachability_object(net, tree=args.tree, max_nodes=args.max_nodes, max_states=max_states)
+        result = drawn_with_notes(
+            lambda: render(obj, args.output, engine=args.engine, named=args.named, max_nodes=args.max_nodes,
+                           write_dot=args.dot)
+        )
     from ..analysis import ReachabilityTree
 
     summary, text = _tree_summary(obj, net.id) if isinstance(obj, ReachabilityTree) else _graph_summary(obj, net.id)

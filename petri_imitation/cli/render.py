@@ -21,6 +21,9 @@ def add_drawing_options(parser: argparse.ArgumentParser) -> None:
                         help="layout: Graphviz dot, the built-in layered layout, or dot when installed (default)")
     parser.add_argument("--max-nodes", type=int, default=DEFAULT_MAX_NODES, metavar="N",
                         help=f"refuse to draw more than N nodes (default {DEFAULT_MAX_NODES})")
+    parser.add_argument("--dot", action="store_true",
+                        help="also write the DOT text beside the picture (FILE with the suffix .dot), e.g. to lay "
+                             "it out later with Graphviz; only FILE is written otherwise")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -31,7 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Draw the net of a PNML file: places as circles with their tokens, transitions as bars, "
             "arc weights above 1, names, meanings and capacities as labels. Uses Graphviz dot when "
-            "installed, else a built-in layout (and writes the .dot text beside the picture)."
+            "installed, else a built-in layout. Writes only FILE (--dot: the .dot text beside it too)."
         ),
     )
     parser.add_argument("net", metavar="NET.pnml", help="the net to draw")
@@ -82,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
 
     net = load_net(args)
     result = drawn_with_notes(
-        lambda: render_net(net, args.output, engine=args.engine, max_nodes=args.max_nodes)
+        lambda: render_net(net, args.output, engine=args.engine, max_nodes=args.max_nodes, write_dot=args.dot)
     )
     report(result, args.json, {"net": net.id})
     return 0

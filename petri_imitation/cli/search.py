@@ -87,12 +87,15 @@ def run(args: argparse.Namespace) -> int:
     limits = {"max_states": args.max_states, "max_seconds": args.max_seconds}
     if args.costs and args.all_shortest:
         raise AnalysisError("--costs and --all-shortest cannot be combined")
-    if args.costs:
-        result = cheapest_firing_sequence(net, args.goal, start, costs=_parse_costs(args.costs, net), **limits)
-    elif args.all_shortest:
-        result = all_shortest_firing_sequences(net, args.goal, start, **limits)
-    else:
-        result = shortest_firing_sequence(net, args.goal, start, **limits)
+    from .common import busy
+
+    with busy(f"search {net.id}"):  # a status line past a second, on a terminal only
+        if args.costs:
+            result = cheapest_firing_sequence(net, args.goal, start, costs=_parse_costs(args.costs, net), **limits)
+        elif args.all_shortest:
+            result = all_shortest_firing_sequences(net, args.goal, start, **limits)
+        else:
+            result = shortest_firing_sequence(net, args.goal, start, **limits)
     if args.json:
         from .main import print_json
 

@@ -9,6 +9,7 @@ calls ``run(seed=..., out=..., **options)`` and prints the returned
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import math
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -20,7 +21,7 @@ from typing import Any
 from ..petrinet.errors import PetriNetError
 
 __all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES",
-           "locked_out", "LOCK_NAME"]
+           "locked_out", "LOCK_NAME", "report_progress", "progress_to"]
 
 #: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
 SEED_MAX = 2**32 - 1
@@ -37,6 +38,27 @@ def check_seed(seed: Any, flag: str = "--seed") -> int:
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
         raise ExperimentError(f"{flag} must be a whole number from 0 to {SEED_MAX} (2**32 - 1), got {seed!r}")
     return seed
+
+
+_PROGRESS: contextvars.ContextVar[Callable[[int, int], None] | None] = contextvars.ContextVar(
+    "experiment_progress", default=None)
+
+
+def report_progress(done: int, total: int) -> None:
+    """An experiment's (or its study's) steps done so far; shown by the command line on a terminal, else nothing."""
+    sink = _PROGRESS.get()
+    if sink is not None:
+        sink(done, total)
+
+
+@contextmanager
+def progress_to(sink: Callable[[int, int], None]) -> Iterator[None]:
+    """Within the block, :func:`report_progress` calls ``sink(done, total)`` (the command line's status line)."""
+    token = _PROGRESS.set(sink)
+    try:
+        yield
+    finally:
+        _PROGRESS.reset(token)
 
 
 #: The lock file a run keeps in its output folder while it writes there.

@@ -22,10 +22,11 @@ def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str,
         world: str, perception: str = "truth", **_: Any) -> ExperimentResult:
     """Run ``trials`` episodes of the 3-block task with faults drawn from ``mix``."""
     from ..recovery.study import run_sweep_study
+    from .base import report_progress
 
     data, files = run_sweep_study(seed=seed, out=out, trials=trials, workers=workers, dask=dask or None, mix=mix,
                                   blunder_rate=blunder_rate, world=world,
-                                  perception=perception)
+                                  perception=perception, progress=report_progress)
     taught = data["episodes_teaching_per_variant"]
     summary = (f"{data['trials']} episodes: {data['recoverable_reached_goal']} of {data['recoverable']} recoverable "
                f"ended at the goal; taught {sum(taught.values())}x over {len(taught)} variants; "

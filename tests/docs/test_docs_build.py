@@ -84,3 +84,7 @@ def test_docs_build_strict(tmp_path):
         assert (tmp_path / "site" / page).is_file(), page
     reference = (tmp_path / "site" / "reference" / "analysis.html").read_text(encoding="utf-8")
     assert 'id="petri_imitation.analysis.reachability_graph"' in reference  # the docstrings were rendered
+    # modules whose function shares their name (the package exports the function) are listed whole
+    assert 'id="petri_imitation.analysis.state_equation.state_equation"' in reference
+    drawing = (tmp_path / "site" / "reference" / "drawing.html").read_text(encoding="utf-8")
+    assert 'id="petri_imitation.drawing.render.render"' in drawing

@@ -37,6 +37,7 @@ def run_without_dot(args, cwd):
     """The CLI in a subprocess whose PATH holds no Graphviz."""
     env = {k: v for k, v in os.environ.items() if k != "PATH"}
     env["PATH"] = str(cwd)  # an empty folder: no dot, and nothing else either
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[2])  # this checkout's package, not an installed one
     return subprocess.run([sys.executable, "-m", "petri_imitation.cli.main", *args],
                           capture_output=True, text=True, env=env, cwd=cwd, timeout=120)
 
@@ -50,7 +51,15 @@ def test_render_without_dot_in_path(tmp_path, thesis_pnml):
     texts = svg_texts(out.read_bytes())
     for label in ("p1", "p5", "t3"):
         assert label in texts
-    assert (tmp_path / "net.dot").read_text().startswith('digraph "thesis table 3.2"')
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix != ".pnml") == ["net.svg"]  # only what was asked
+
+
+def test_render_dot_writes_the_dot_text_and_says_where(tmp_path, thesis_pnml, capsys):
+    out = tmp_path / "net.svg"
+    assert main(["render", str(thesis_pnml), "-o", str(out), "--engine", "builtin", "--dot"]) == 0
+    dot = tmp_path / "net.dot"
+    assert f"wrote {dot} (DOT text" in capsys.readouterr().out
+    assert dot.read_text().startswith('digraph "thesis table 3.2"')
 
 
 def test_reachability_png_without_dot_in_path(tmp_path, thesis_pnml):
@@ -79,7 +88,9 @@ def test_render_builtin_engine_and_json(tmp_path, thesis_pnml, capsys):
     data = json.loads(captured.out)
     assert data["engine"] == "builtin" and data["nodes"] == 8 and data["net"] == "thesis_example"
     assert not data["graphviz_missing"] and captured.err == ""
-    assert Path(data["dot"]).exists()
+    assert data["dot"] is None and sorted(p.name for p in tmp_path.iterdir() if p.suffix != ".pnml") == ["net.svg"]
+    assert main(["render", str(thesis_pnml), "-o", str(out), "--engine", "builtin", "--json", "--dot"]) == 0
+    assert Path(json.loads(capsys.readouterr().out)["dot"]).exists()
 
 
 def test_reachability_graph_summary_and_picture(tmp_path, thesis_pnml, capsys):
