@@ -11,12 +11,16 @@ import it, not the net engine.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from functools import cache
+from typing import Any
 
 from sklearn.exceptions import NotFittedError as _SklearnNotFittedError
 
 from .petrinet.errors import PetriNetError
 
-__all__ = ["NotFittedError", "MemoryLimitError", "check_memory", "default_memory_bytes"]
+__all__ = ["NotFittedError", "MemoryLimitError", "check_memory", "default_memory_bytes", "one_blas_thread"]
 
 
 class NotFittedError(PetriNetError, _SklearnNotFittedError):
@@ -49,3 +53,24 @@ def check_memory(needed_bytes: float, what: str, way_out: str, max_memory_mb: fl
 
 def _size(n_bytes: float) -> str:
     return f"{n_bytes / 2**30:.1f} GiB" if n_bytes >= 2**30 else f"{n_bytes / 2**20:.0f} MiB"
+
+
+@cache
+def _blas() -> Any:
+    """The loaded BLAS libraries (numpy's among them), looked up once: a fresh look-up costs about 3 ms."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+@contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Within the block, BLAS runs on one thread.
+
+    The learners' matrix products are small (a DMP's (T x B) basis by (B x D) weights, the
+    SOM's (N x D) by (D x U)): on one thread they take a fraction of the CPU time that waking
+    a BLAS thread pool for each costs, the more so on a shared machine.
+    """
+    controller = _blas()
+    with controller.limit(limits=1, user_api="blas"):
+        yield

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from sklearn.base import BaseEstimator
 
-from ..learners import check_memory
+from ..learners import check_memory, one_blas_thread
 from ._validate import as_trajectory
 from .errors import MotionError, NotFittedError
 from .fitting import derivatives, resample, solve_weights
@@ -139,7 +139,15 @@ class DMP(BaseEstimator):
 
     # -- fitting -----------------------------------------------------------------------
     def fit(self, y: Any, dt: float) -> DMP:
-        """Learn the weights from one demonstration ``y`` (shape (samples, dofs)) sampled every ``dt`` s."""
+        """Learn the weights from one demonstration ``y`` (shape (samples, dofs)) sampled every ``dt`` s.
+
+        Runs on one BLAS thread (:func:`~petri_imitation.learners.one_blas_thread`): its products
+        are small, and a thread pool costs more than it saves (``analysis/bench_dmp_threads.py``).
+        """
+        with one_blas_thread():
+            return self._fit(y, dt)
+
+    def _fit(self, y: Any, dt: float) -> DMP:
         self._check_params()
         if not (isinstance(dt, int | float | np.floating) and dt > 0):
             raise MotionError(f"dt must be a positive number of seconds, got {dt!r}")

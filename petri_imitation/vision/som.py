@@ -25,15 +25,13 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Hashable, Sequence
-from functools import cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from sklearn.base import BaseEstimator, TransformerMixin
-from threadpoolctl import ThreadpoolController
 
-from ..learners import NotFittedError, check_memory
+from ..learners import NotFittedError, check_memory, one_blas_thread
 from ._som_refine import Refinement, batch_step, quantise, refine
 from .errors import VisionError
 
@@ -152,9 +150,7 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
         self._check_params()
         epochs = self.epochs
         data = _as_samples(X, "fit")
-        # The map's matrix products are small (N x D by D x U): on one BLAS thread they take
-        # a fraction of the CPU time that spinning up a thread pool for each costs.
-        with _blas().limit(limits=1, user_api="blas"):
+        with one_blas_thread():  # its products (N x D by D x U) are small: see learners.one_blas_thread
             self._train(data, epochs)
         return self
 
@@ -381,12 +377,6 @@ class SelfOrganizingMap(TransformerMixin, BaseEstimator):
         data = _as_samples(X, where)
         self._check_features(data, where)
         return data
-
-
-@cache
-def _blas() -> ThreadpoolController:
-    """The loaded BLAS libraries (numpy's among them), looked up once: a fresh look-up costs about 3 ms per fit."""
-    return ThreadpoolController()
 
 
 class _NotNumericError(VisionError, TypeError):

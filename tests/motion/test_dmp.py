@@ -142,3 +142,22 @@ def test_constant_demonstration_gives_zero_weights_and_stays_put() -> None:
     dmp = DMP(n_basis=4).fit(np.full((30, 2), 5.0), 0.1)
     assert np.allclose(dmp.weights_, 0.0)
     assert np.allclose(dmp.rollout(), 5.0)
+
+
+def test_fit_runs_on_one_blas_thread(monkeypatch):
+    """Its products are small: a BLAS thread pool costs more than it saves (analysis/bench_dmp_threads.py)."""
+    from threadpoolctl import threadpool_info
+
+    from petri_imitation.motion import dmp as dmp_module
+
+    seen: list[int] = []
+    real = dmp_module.solve_weights
+
+    def spy(*args, **kwargs):
+        seen.extend(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(dmp_module, "solve_weights", spy)
+    t = np.linspace(0.0, 1.0, 200)
+    DMP(n_basis=20).fit(np.c_[t, t**2, np.sin(t)], 0.005)
+    assert seen and set(seen) == {1}
