@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -93,3 +94,24 @@ def test_an_error_in_a_job_stops_the_pool():
 
 def _inverse(x: int) -> float:
     return 1 / x
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="--workers 2 needs two cores")
+def test_sigterm_to_experiment_recovery_leaves_no_process(tmp_path):
+    """The case of the issue: ``experiment recovery --workers 2`` terminated mid-sweep."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    parent = subprocess.Popen([sys.executable, "-m", "petri_imitation.cli.main", "experiment", "recovery",
+                               "--workers", "2", "--world", "symbolic", "--trials", "5000", "--out", str(tmp_path)],
+                              stderr=subprocess.PIPE, env=env)
+    deadline = time.monotonic() + 60
+    workers: list[int] = []
+    while time.monotonic() < deadline and len(workers) < 2 and parent.poll() is None:
+        workers = _children(parent.pid)
+        time.sleep(0.05)
+    if len(workers) < 2:
+        parent.kill()
+        pytest.fail("the sweep's workers did not start")
+    parent.send_signal(signal.SIGTERM)
+    assert parent.wait(timeout=30) == 128 + signal.SIGTERM
+    assert _all_gone(workers)
+    assert b"Traceback" not in parent.stderr.read()
