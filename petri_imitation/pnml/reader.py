@@ -101,6 +101,9 @@ class _Reader:
         self.seen_ids: dict[str, etree._Element] = {}  # xml id -> the element that declared it
         self.resolved: dict[str, tuple[str, str]] = {}  # reference xml id -> (engine id, kind) of its real node
         self.report.dialect = self.dialect()
+        # a file of ours records every escaped id itself; only another tool's file (pm4py's, which
+        # drops our toolspecific element) has _xHHHH_ escapes to undo (see unescape)
+        self.ours_present = any(el.get("tool") == TOOL for el in root.iter(f"{self.prefix}toolspecific"))
 
     def dialect(self) -> str:
         """The document's dialect, from its namespace, net types and PIPE token classes."""
@@ -446,7 +449,7 @@ class _Reader:
         item.id = xml_id
         if ours:
             self.apply_ours(item, ours)
-        if "id" not in ours and "_x" in xml_id:
+        if "_x" in xml_id and not self.ours_present:
             self.unescape(item, what)
         if tag in ("referencePlace", "referenceTransition"):
             ref = el.get("ref")
@@ -458,7 +461,7 @@ class _Reader:
     def unescape(self, item: _Item, what: str) -> None:
         """An id with XML-name escapes (``green_C_blue_x002B_red``, as pm4py writes ours back) gets its own text."""
         original = unescape_id(item.xml_id)
-        if original != item.xml_id:
+        if original != item.xml_id and original not in self.seen_ids:
             item.id = original
             self.report.add("XML-name escapes in ids undone",
                             f"{what}: id read as {original!r} (the file's id escapes it)", iso=True)

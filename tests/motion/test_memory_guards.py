@@ -27,7 +27,7 @@ def _refused(call, *words: str) -> MemoryLimitError:
 
 
 def test_affinity_propagation_on_50000_points():
-    if 3 * 50_000**2 * 8 < default_memory_bytes():  # pragma: no cover - a machine with > 80 GB
+    if default_memory_bytes() > 3 * 50_000**2 * 8:  # pragma: no cover - a machine with > 80 GB
         pytest.skip("this machine could hold it")
     error = _refused(lambda: AffinityPropagation().fit(np.zeros((50_000, 3))),
                      "50,000 points", "55.9 GiB", "3/4 of the RAM", "cluster a random subset")
