@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 
@@ -31,7 +32,7 @@ def test_a_stale_lock_is_taken_over(tmp_path):
     gone.wait()
     (tmp_path / LOCK_NAME).write_text(f"{gone.pid}\n")
     with locked_out(tmp_path):
-        assert (tmp_path / LOCK_NAME).read_text().strip() == str(__import__("os").getpid())
+        assert (tmp_path / LOCK_NAME).read_text().strip() == str(os.getpid())
 
 
 def test_undefined_figures_are_null_in_json(tmp_path, capsys):
