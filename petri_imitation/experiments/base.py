@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import math
+import numbers
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -35,9 +36,9 @@ class ExperimentError(PetriNetError):
 
 def check_seed(seed: Any, flag: str = "--seed") -> int:
     """``seed`` as an int in 0 .. :data:`SEED_MAX`; ExperimentError naming ``flag`` otherwise."""
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= int(seed) <= SEED_MAX:
         raise ExperimentError(f"{flag} must be a whole number from 0 to {SEED_MAX} (2**32 - 1), got {seed!r}")
-    return seed
+    return int(seed)
 
 
 _PROGRESS: contextvars.ContextVar[Callable[[int, int], None] | None] = contextvars.ContextVar(
@@ -157,9 +158,11 @@ class Option:
 
     def _check_number(self, value: Any) -> None:
         whole = self.kind is int
-        if isinstance(value, bool) or not isinstance(value, int if whole else (int, float)):
+        raw: Any = value  # kept un-narrowed: numpy's numbers convert with int() and float()
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral if whole else numbers.Real):
             raise ExperimentError(f"{self.flag} must be {'a whole number' if whole else 'a number'}, got {value!r}")
-        if not math.isfinite(value):
+        number: int | float = int(raw) if whole else float(raw)  # a whole number stays exact, however large
+        if not whole and not math.isfinite(number):
             raise ExperimentError(f"{self.flag} must be a finite number, got {value!r}")
         parts = []
         if self.above is not None:
@@ -168,8 +171,8 @@ class Option:
             parts.append(f"at least {self.low:g}")
         if self.high is not None:
             parts.append(f"at most {self.high:g}")
-        if ((self.above is not None and not value > self.above) or (self.low is not None and value < self.low)
-                or (self.high is not None and value > self.high)):
+        if ((self.above is not None and not number > self.above) or (self.low is not None and number < self.low)
+                or (self.high is not None and number > self.high)):
             raise ExperimentError(f"{self.flag} must be {' and '.join(parts)}, got {value!r}")
 
 

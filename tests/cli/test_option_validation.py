@@ -54,3 +54,16 @@ def test_option_ranges():
         count.validate(1.5)
     with pytest.raises(ExperimentError, match="--count must be above 0, got 0"):
         count.validate(0)
+
+
+def test_numpy_numbers_and_huge_whole_numbers():
+    import numpy as np
+
+    from petri_imitation.experiments.base import check_seed
+
+    runs = Option("runs", int, 1, "runs", low=1, high=5)
+    assert runs.validate(np.int64(3)) == 3 and check_seed(np.uint32(7)) == 7
+    with pytest.raises(ExperimentError, match="--runs must be at least 1 and at most 5"):
+        runs.validate(10**400)
+    with pytest.raises(ExperimentError, match="--seed must be a whole number"):
+        check_seed(2**64)
