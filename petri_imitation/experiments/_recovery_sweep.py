@@ -18,7 +18,6 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,6 +28,7 @@ from ..recovery.errors import RecoveryError
 from ..recovery.help import person_help
 from ..recovery.recheck import recheck_extension
 from ..task.tasknet import TaskNet
+from ._pool import map_in_processes
 from ._recovery_faults import FAULT_KINDS, TEACHABLE, FaultSpec, physical_world_for, world_for
 
 __all__ = ["EpisodeJob", "run_episode", "recovery_sweep", "SweepResult", "OUTCOMES"]
@@ -145,12 +145,21 @@ class SweepResult:
         }
 
 
+def _client_class() -> Any:
+    """``distributed.Client``; RecoveryError saying how to install it when the ``dask`` extra is absent."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise RecoveryError("--dask needs Dask's distributed scheduler, which is not installed: "
+                            "pip install 'petri_imitation[dask]' (or run without --dask)") from None
+    return Client
+
+
 def _connect(address: str) -> Any:
     """A ``distributed.Client`` on the scheduler at ``address``; RecoveryError naming it when none answers."""
-    from distributed import Client
-
+    client_class = _client_class()
     try:
-        return Client(address, timeout="10s")
+        return client_class(address, timeout="10s")
     except (OSError, TimeoutError, ValueError) as exc:
         raise RecoveryError(f"no Dask scheduler answers at {address!r} within 10 s: {exc}") from None
 
@@ -158,20 +167,56 @@ def _connect(address: str) -> Any:
 Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob]], Iterable[dict[str, Any]]]
 
 
+#: How long a sweep waits on a Dask cluster that has no worker left before it stops, in seconds.
+DASK_NO_WORKER_GRACE_S = 30.0
+
+
+def _wait_on_dask(client: Any, futures: list[Any], grace_s: float) -> None:
+    """Wait for ``futures``; RecoveryError when the cluster has had no worker for ``grace_s`` or is gone."""
+    from distributed import wait
+
+    idle_since: float | None = None
+    while True:
+        try:
+            wait(futures, timeout=1.0)
+            return
+        except TimeoutError:
+            pass
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {}))
+        except (OSError, TimeoutError) as exc:
+            raise RecoveryError(f"lost the Dask scheduler: {exc}") from None
+        if n_workers:
+            idle_since = None
+            continue
+        idle_since = time.monotonic() if idle_since is None else idle_since
+        if time.monotonic() - idle_since >= grace_s:
+            left = sum(not f.done() for f in futures)
+            raise RecoveryError(f"the Dask cluster has had no worker for {grace_s:g} s (all died or left); "
+                                f"{left} of {len(futures)} episodes unfinished")
+
+
 def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     if dask is not None:
-        from distributed import Client
-
-        client = dask if isinstance(dask, Client) else _connect(dask)
+        client = dask if isinstance(dask, _client_class()) else _connect(dask)
 
         def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
-            return list(client.gather(client.map(fn, list(jobs), pure=False)))
+            from distributed import KilledWorker
+
+            futures = client.map(fn, list(jobs), pure=False)
+            try:
+                _wait_on_dask(client, futures, DASK_NO_WORKER_GRACE_S)
+                return list(client.gather(futures))
+            except KilledWorker as exc:
+                raise RecoveryError(f"Dask workers died running an episode (distributed.KilledWorker: {exc})") from None
+            finally:
+                client.cancel([f for f in futures if not f.done()])
 
         return on_dask, f"dask {dask if isinstance(dask, str) else 'client'}"
     if workers > 1:
         def on_pool(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                return list(pool.map(fn, jobs, chunksize=max(1, len(jobs) // (4 * workers))))
+            # workers stopped with the sweep: on SIGTERM, an error, or their parent's death (.pool)
+            return map_in_processes(fn, jobs, workers, chunksize=max(1, len(jobs) // (4 * workers)))
 
         return on_pool, f"{workers} processes"
     return (lambda fn, jobs: [fn(j) for j in jobs]), "1 process"

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ._recovery_options import THESIS_RECOVERY_OPTIONS
-from .base import Experiment, ExperimentResult, Option
+from .base import CPU_CORES, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
 
@@ -23,13 +23,11 @@ def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str,
         world: str, hand: bool = False, perception: str = "vision", **_: Any) -> ExperimentResult:
     """Run ``trials`` episodes of the 3-block task with faults drawn from ``mix``."""
     from ._recovery_study import run_sweep_study
-    from .base import ExperimentError
+    from .base import report_progress
 
-    if trials < 1 or workers < 1 or not 0.0 <= blunder_rate <= 1.0:
-        raise ExperimentError("--trials and --workers must be at least 1, --blunder-rate within [0, 1]")
     data, files = run_sweep_study(seed=seed, out=out, trials=trials, workers=workers, dask=dask or None, mix=mix,
                                   blunder_rate=blunder_rate, world=world, arm=not hand,
-                                  perception=perception)
+                                  perception=perception, progress=report_progress)
     taught = data["episodes_teaching_per_variant"]
     summary = (f"{data['trials']} episodes: {data['recoverable_reached_goal']} of {data['recoverable']} recoverable "
                f"ended at the goal; taught {sum(taught.values())}x over {len(taught)} variants; "
@@ -40,17 +38,24 @@ def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str,
     return ExperimentResult("recovery", data, summary, files)
 
 
+def _check_mix(text: str) -> None:
+    from ._recovery_faults import parse_mix
+
+    parse_mix(text)
+
+
 EXPERIMENT = Experiment(
     name="recovery",
     description="seeded recovery sweeps on the 3-block task with a fault mix (processes or Dask)",
     run=run,
     options=(
-        Option("trials", int, 200, "episodes"),
-        Option("workers", int, 1, "worker processes (concurrent.futures)"),
+        Option("trials", int, 200, "episodes", low=1),
+        Option("workers", int, 1, f"worker processes (concurrent.futures; at most the {CPU_CORES} CPU cores)", low=1,
+               high=CPU_CORES),
         Option("dask", str, "", "Dask scheduler address (e.g. tcp://host:8786); overrides --workers"),
         Option("mix", str, _MIX, "fault kinds and weights kind=w,...; kinds: interference, help, slide, "
-               "misalign (or misalign_small/_medium/_large), fall, noise, none"),
-        Option("blunder_rate", float, 0.5, "chance that a person's first correction is wrong"),
+               "misalign (or misalign_small/_medium/_large), fall, noise, none", check=_check_mix),
+        Option("blunder_rate", float, 0.5, "chance that a person's first correction is wrong", low=0, high=1),
         *THESIS_RECOVERY_OPTIONS,
     ),
     default_seed=0,

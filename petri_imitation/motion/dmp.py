@@ -31,7 +31,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from sklearn.base import BaseEstimator
 
+from ..learners import check_memory, one_blas_thread
 from ._validate import as_trajectory
 from .errors import MotionError, NotFittedError
 from .fitting import derivatives, resample, solve_weights
@@ -40,6 +42,9 @@ from .phase import Phase, make_phase
 __all__ = ["DMP", "DMPRun"]
 
 _FORMULATIONS = ("modern", "thesis")
+#: The constructor's parameters in the order ``to_dict`` writes them.
+_PARAMETER_ORDER = ("n_basis", "formulation", "alpha_z", "beta_z", "method", "reg", "smoothing", "min_samples",
+                    "scaling", "scale_tol", "overlap", "alpha_err", "phase_parameters")
 
 
 def _expm(matrix: np.ndarray) -> np.ndarray:
@@ -57,8 +62,12 @@ def _expm(matrix: np.ndarray) -> np.ndarray:
     return result
 
 
-class DMP:
+class DMP(BaseEstimator):
     """A dynamic movement primitive over ``D`` DoFs with ``n_basis`` weights each.
+
+    A scikit-learn estimator for its parameters (``get_params``, ``set_params``, ``clone``);
+    ``fit(y, dt)`` learns one demonstration and its time step, so it is not a model of
+    many samples (``check_estimator`` does not apply, see docs/motion.md).
 
     Parameters: ``n_basis`` basis functions per DoF; ``formulation`` ``"modern"`` or
     ``"thesis"``; ``alpha_z`` (1/s, scaled by ``tau``) and ``beta_z`` (default
@@ -130,7 +139,15 @@ class DMP:
 
     # -- fitting -----------------------------------------------------------------------
     def fit(self, y: Any, dt: float) -> DMP:
-        """Learn the weights from one demonstration ``y`` (shape (samples, dofs)) sampled every ``dt`` s."""
+        """Learn the weights from one demonstration ``y`` (shape (samples, dofs)) sampled every ``dt`` s.
+
+        Runs on one BLAS thread (:func:`~petri_imitation.learners.one_blas_thread`): its products
+        are small, and a thread pool costs more than it saves (``analysis/bench_dmp_threads.py``).
+        """
+        with one_blas_thread():
+            return self._fit(y, dt)
+
+    def _fit(self, y: Any, dt: float) -> DMP:
         self._check_params()
         if not (isinstance(dt, int | float | np.floating) and dt > 0):
             raise MotionError(f"dt must be a positive number of seconds, got {dt!r}")
@@ -189,20 +206,29 @@ class DMP:
         return start, end
 
     def rollout(
-        self, y0: Any = None, goal: Any = None, duration: float | None = None, dt: float | None = None
+        self, y0: Any = None, goal: Any = None, duration: float | None = None, dt: float | None = None,
+        *, max_memory_mb: float | None = None,
     ) -> np.ndarray:
         """Positions from ``y0`` to ``goal`` over ``duration`` s sampled every ``dt`` s, shape (samples, D).
 
         Defaults are the demonstration's start, goal, duration and step. The linear part is
         integrated exactly (matrix exponential) with the forcing held over sub-steps of at
-        most ``duration / 400``.
+        most ``duration / 400``. A roll-out whose arrays (the samples and the forcing at every
+        sub-step, about ``(n_basis + 2 D + 1)`` floats per sub-step) would pass
+        ``max_memory_mb`` (default 3/4 of the RAM) is refused before they exist.
         """
         self._check_fitted()
         start, end = self._endpoints(y0, goal)
         tau = self.duration_ if duration is None else float(duration)
         step = self.dt_ if dt is None else float(dt)
-        if not (tau > 0 and step > 0):
+        if not (np.isfinite(tau) and np.isfinite(step) and tau > 0 and step > 0):
             raise MotionError(f"duration and dt must be positive seconds, got {tau} and {step}")
+        samples = tau / step + 1
+        sub_steps = max(1.0, np.ceil(step / (tau / 400.0))) * max(samples - 1, 0)
+        dofs = start.size
+        check_memory(8.0 * (sub_steps * (self.n_basis + 2 * dofs + 1) + samples * dofs),
+                     f"DMP.rollout of {tau:g} s every {step:g} s ({samples:,.0f} samples of {dofs} DoF)",
+                     "use a larger dt (samples = duration / dt + 1), or raise max_memory_mb", max_memory_mb)
         n_out = int(round(tau / step)) + 1
         sub = max(1, int(np.ceil(step / (tau / 400.0))))
         h = step / sub
@@ -242,30 +268,13 @@ class DMP:
         self._check_fitted()
         return np.asarray(self.weights_.ravel())
 
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "n_basis": self.n_basis,
-            "formulation": self.formulation,
-            "alpha_z": self.alpha_z,
-            "beta_z": self.beta_z,
-            "method": self.method,
-            "reg": self.reg,
-            "smoothing": self.smoothing,
-            "min_samples": self.min_samples,
-            "scaling": self.scaling,
-            "scale_tol": self.scale_tol,
-            "overlap": self.overlap,
-            "alpha_err": self.alpha_err,
-            "phase_parameters": self.phase_parameters,
-        }
-
     def to_dict(self) -> dict[str, Any]:
         """A plain-JSON description: ``formulation``, ``n_basis``, ``weights`` (D lists of n_basis),
         ``y0``, ``goal``, ``duration`` (s), ``dt`` (s) and ``parameters`` (every other setting and
         the demonstration's ``velocity0`` and ``range``). :meth:`from_dict` restores an equal DMP."""
         self._check_fitted()
         params = self.get_params()
-        parameters = {key: params[key] for key in params if key not in ("n_basis", "formulation")}
+        parameters = {key: params[key] for key in _PARAMETER_ORDER if key not in ("n_basis", "formulation")}
         parameters.update(velocity0=self.velocity0_.tolist(), range=self.range_.tolist(), beta_z_used=self.beta)
         return {
             "type": "petri_imitation.motion.DMP",
