@@ -7,7 +7,9 @@ millimetres to pixels: ``u = u0 + x_mm / mm_per_px`` (columns, to the right) and
 320 x 240 pixels span x = -240..+240 mm and y = -30..+330 mm (1.5 mm per pixel), and the
 table top (y = 0) is row 220.
 
-A frame is drawn with OpenCV: a textured wall, the table's wooden front, the blocks as
+A frame is drawn with OpenCV: a textured wall, the table's wooden front with a ruler of dark
+marks on it (:class:`RulerMarks`: every 25 mm, the mark at x = 0 longer; the pattern a robot
+calibrates itself from), the blocks as
 solid polygons (their true corners) and the hands in front of them (skin colour; a robot hand
 in white). Then the
 perturbations of :class:`Perturbations` are applied, each strength drawn uniformly from zero
@@ -37,13 +39,18 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import WorldError
 from .physics import BlockWorld
 
-__all__ = ["Camera", "CameraCalibration", "Frame", "Perturbations", "SKIN_RGB", "ROBOT_RGB", "WALL_RGB", "TABLE_RGB"]
+__all__ = [
+    "Camera", "CameraCalibration", "Frame", "Perturbations", "RulerMarks", "SKIN_RGB", "ROBOT_RGB", "WALL_RGB",
+    "TABLE_RGB", "RULER_RGB",
+]
 
 SKIN_RGB = (224, 172, 140)
 ROBOT_RGB = (228, 228, 232)
 """The NAO's white plastic hand."""
 WALL_RGB = (205, 208, 200)
 TABLE_RGB = (150, 128, 104)
+RULER_RGB = (62, 54, 48)
+"""The ruler marks on the table's front: dark, nearly neutral (never taken for a block's colour)."""
 _SHIFT = 4  # OpenCV fixed-point bits for sub-pixel polygon corners
 _CHANNELS = ("r", "g", "b")
 
@@ -84,6 +91,28 @@ class CameraCalibration:
         x = (np.asarray(u_px, dtype=float) - self.origin_px[0]) * self.mm_per_px
         y = (self.origin_px[1] - np.asarray(v_px, dtype=float)) * self.mm_per_px
         return x, y
+
+
+@dataclass(frozen=True)
+class RulerMarks:
+    """Dark marks on the table's front edge, a known pattern to calibrate a camera from.
+
+    A mark every ``spacing_mm`` along x (at x = k * spacing for every k whose mark lies within
+    ``extent_mm`` of the centre), each ``width_mm`` wide, from ``top_mm`` to ``bottom_mm``
+    (y, below the table top); the mark at x = 0 runs down to ``centre_bottom_mm``.
+    """
+
+    spacing_mm: float = 25.0
+    extent_mm: float = 300.0
+    width_mm: float = 2.0
+    top_mm: float = -3.0
+    bottom_mm: float = -12.0
+    centre_bottom_mm: float = -22.0
+
+    def positions_mm(self) -> list[float]:
+        """The x of every mark, left to right."""
+        count = int(self.extent_mm // self.spacing_mm)
+        return [k * self.spacing_mm for k in range(-count, count + 1)]
 
 
 @dataclass(frozen=True)
@@ -150,7 +179,7 @@ class Camera:
     ``fps``: frames per second an episode recorder takes; ``perturb``: scales every
     perturbation (0 = clean frames, 1 = the full mix); ``random_state``: seeds perturbations
     and the wall texture; ``occlusion_threshold``: fraction of a block's pixels the hand must
-    cover to count it occluded.
+    cover to count it occluded; ``ruler``: the marks on the table's front (None: a plain table).
     """
 
     def __init__(
@@ -162,6 +191,7 @@ class Camera:
         random_state: int = 0,
         perturbations: Perturbations | None = None,
         occlusion_threshold: float = 0.02,
+        ruler: RulerMarks | None = RulerMarks(),
     ) -> None:
         if not (0 < fps <= 240):
             raise WorldError(f"fps = {fps!r} must be in (0, 240]")
@@ -173,6 +203,7 @@ class Camera:
         self.random_state = int(random_state)
         self.perturbations = perturbations or Perturbations()
         self.occlusion_threshold = float(occlusion_threshold)
+        self.ruler = ruler
         self._background = self._make_background()
         h, w = self.calibration.height_px, self.calibration.width_px
         vv, uu = np.mgrid[0:h, 0:w].astype(np.float32)
@@ -194,7 +225,17 @@ class Camera:
             grain = 8.0 * np.sin(rows * 1.7 + rng.uniform(0, 6))[:, None] + rng.normal(0.0, 3.0, (len(rows), w))
             image[max(top, 0) :] = np.asarray(TABLE_RGB, dtype=float) + grain[..., None]
             image[max(top, 0)] = (95, 80, 66)  # the table's top edge
-        return np.clip(image, 0, 255).astype(np.uint8)
+        background = np.clip(image, 0, 255).astype(np.uint8)
+        if self.ruler is not None:
+            self._draw_ruler(background, self.ruler)
+        return background
+
+    def _draw_ruler(self, image: NDArray[np.uint8], ruler: RulerMarks) -> None:
+        half = ruler.width_mm / 2
+        for x in ruler.positions_mm():
+            bottom = ruler.centre_bottom_mm if x == 0 else ruler.bottom_mm
+            corners = [(x - half, ruler.top_mm), (x + half, ruler.top_mm), (x + half, bottom), (x - half, bottom)]
+            cv2.fillPoly(image, [_poly(self.calibration, corners)], RULER_RGB, lineType=cv2.LINE_AA, shift=_SHIFT)
 
     # ---- drawing ----------------------------------------------------------------------
 
