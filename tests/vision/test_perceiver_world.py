@@ -19,9 +19,11 @@ import pytest
 
 from petri_imitation.embodiment.protocols import Frame, Percept, Perception
 from petri_imitation.vision.perceiver import CameraPerceiver
+from petri_imitation.world.camera import Camera
+from petri_imitation.world.demonstrator import task_world
 from petri_imitation.world.layout import LOCATION_X_MM, nearest_location
 
-from .scripted import Demonstration, demonstrate
+from .scripted import SPECS, TASKS, Demonstration, demonstrate
 
 VISION = Path(__file__).resolve().parents[2] / "petri_imitation" / "vision"
 PERCEIVER_MODULES = ("calibrate.py", "discovery.py", "positions.py", "learned_states.py", "perceiver.py")
@@ -162,3 +164,24 @@ def test_perceiver_modules_never_import_the_truth_or_the_physics() -> None:
         source = (VISION / module).read_text(encoding="utf-8")
         for attribute in (".poses(", ".pose(", "true_scene", "true_states", ".occlusion", ".occluded", "is_stable"):
             assert attribute not in source, f"{module} reads {attribute}"
+
+
+def test_a_block_the_hand_covers_is_hidden(three_blocks: tuple[CameraPerceiver, Demonstration]) -> None:
+    perceiver = copy.deepcopy(three_blocks[0])
+    world = task_world(TASKS[3], specs=SPECS)
+    world.settle(0.5)
+    camera = Camera(random_state=3)
+    agree, judged = 0, 0
+    for y in np.linspace(80.0, -40.0, 25):
+        world.hand.move_to(-100.0, float(y))
+        world.step()
+        frame = camera.render(world)  # the camera's occlusion figure is the truth here, for scoring only
+        covered = frame.occlusion["red"]
+        if 0.35 < covered < 0.65:
+            continue
+        perceiver.reset()
+        percept = perceiver.perceive(Frame(frame.index, frame.time_s, frame.image))
+        judged += 1
+        agree += ("red" in percept.hidden) == (covered >= 0.5)
+        assert ("red" in percept.blocks) != ("red" in percept.hidden)
+    assert judged >= 10 and agree == judged
