@@ -14,7 +14,11 @@ No list of expected colours: a block is a hue that many strongly coloured pixels
    average is a candidate colour, its hue the basin's circular mean and its hue tolerance the
    half-width that holds all but ``tail`` of the basin (``hue_tolerance`` bounds it, and it
    stays below 0.45 of the distance to the nearest other peak).
-4. A candidate is a block when, in at least ``min_frames_share`` of the frames, its pixels
+4. Each colour is measured (:func:`.features.extract_features`) from its hue range and the
+   pixels with at least ``saturation_share`` of the median saturation of its pixels (at least
+   ``min_saturation``), so the washed-out pixels where a blurred block meets the table do
+   not count as the block.
+5. A candidate is a block when, in at least ``min_frames_share`` of the frames, its pixels
    form one region of at least ``min_area_mm2`` (a block-sized patch, not a speck).
 
 Names come from :data:`HUE_NAMES`, a naming vocabulary (a colour word per hue): each colour
@@ -79,6 +83,7 @@ class DiscoverySettings:
     hue_tolerance: tuple[float, float] = (7.0, 14.0)
     min_area_mm2: float = 300.0
     min_frames_share: float = 0.2
+    saturation_share: float = 0.7
 
 
 def coloured_mask(hsv: NDArray[np.uint8], settings: DiscoverySettings) -> NDArray[np.bool_]:
@@ -89,11 +94,14 @@ def coloured_mask(hsv: NDArray[np.uint8], settings: DiscoverySettings) -> NDArra
 
 
 def hue_histogram(hsv_images: Sequence[NDArray[np.uint8]], settings: DiscoverySettings) -> NDArray[np.float64]:
-    """Shape (180,): coloured pixels per OpenCV hue, summed over ``hsv_images`` (HSV, shape (H, W, 3))."""
-    counts = np.zeros(_BINS)
+    """Shape (180, 256): coloured pixels per OpenCV hue and saturation, summed over ``hsv_images``
+    (HSV, shape (H, W, 3)); ``.sum(axis=1)`` is the hue histogram."""
+    counts = np.zeros(_BINS * 256)
     for hsv in hsv_images:
-        counts += np.bincount(hsv[..., 0][coloured_mask(hsv, settings)], minlength=_BINS)[:_BINS]
-    return counts
+        mask = coloured_mask(hsv, settings)
+        codes = hsv[..., 0][mask].astype(np.int64) * 256 + hsv[..., 1][mask]
+        counts += np.bincount(codes, minlength=_BINS * 256)[: _BINS * 256]
+    return counts.reshape(_BINS, 256)
 
 
 def _basin(smooth: NDArray[np.float64], peak: int) -> NDArray[np.intp]:
@@ -172,6 +180,14 @@ def _block_sized(
     return hits / max(len(hsv_images), 1)
 
 
+def _median_saturation(counts: NDArray[np.float64], hue: float, tolerance: float) -> float:
+    """The median saturation of the coloured pixels within ``tolerance`` of ``hue`` (OpenCV units)."""
+    gap = np.abs((np.arange(_BINS) - hue + _BINS / 2) % _BINS - _BINS / 2)
+    by_saturation = counts[gap <= tolerance].sum(axis=0)
+    cumulative = np.cumsum(by_saturation)
+    return float(np.searchsorted(cumulative, 0.5 * cumulative[-1])) if cumulative[-1] > 0 else 0.0
+
+
 def discover_colours(
     hsv_images: Sequence[NDArray[np.uint8]],
     calibration: LinearCalibration,
@@ -181,11 +197,15 @@ def discover_colours(
     sorted by hue, named from :data:`HUE_NAMES`; :class:`VisionError` when there is no frame."""
     if not hsv_images:
         raise VisionError("colour discovery needs at least one frame")
-    peaks = hue_peaks(hue_histogram(hsv_images, settings), len(hsv_images), settings)
+    counts = hue_histogram(hsv_images, settings)
+    peaks = hue_peaks(counts.sum(axis=1), len(hsv_images), settings)
     min_area_px = settings.min_area_mm2 / calibration.mm2_per_px
     kept = []
     for hue, tolerance in sorted(peaks):
-        model = ColourModel("x", hue, tolerance, settings.min_saturation, settings.min_value)
+        saturation = max(
+            settings.min_saturation, int(settings.saturation_share * _median_saturation(counts, hue, tolerance))
+        )
+        model = ColourModel("x", hue, tolerance, saturation, settings.min_value)
         if _block_sized(hsv_images, model, min_area_px, settings) >= settings.min_frames_share:
             kept.append(model)
     names = name_hues([m.hue * 2.0 for m in kept])

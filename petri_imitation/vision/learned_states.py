@@ -21,11 +21,13 @@ from the samples alone. Each unit then reads back as an
 - ``aligned``: the unit's offset within ``offset_tolerance_mm`` (6 mm) and tilt within
   ``angle_tolerance_deg`` (5 degrees), the world's own rules for a misaligned block.
 
-A sample is read as the state of its best-matching unit among the units with its block and
-support. When even that unit lies farther than ``novelty`` (in scaled units) the sample is
-a situation never seen; :meth:`StateMap.learn` then gives it a unit of its own (a unit that
-won no sample, or else the least-used unit whose state another unit also reads), and every
-sample learned moves the map on by :meth:`~.som.SelfOrganizingMap.partial_fit`.
+A sample is read as the state of its best-matching unit among the units that read back its
+block, the position nearest its centre and its support as seen in the frame (so a unit never
+contradicts what is seen; alignment is the unit's). When even that unit lies farther than
+``novelty`` (in scaled units) the sample is a situation never seen; :meth:`StateMap.learn`
+then gives it a unit of its own (a unit that won no sample, or else the least-used unit whose
+state another unit also reads), and every sample learned moves the map on by
+:meth:`~.som.SelfOrganizingMap.partial_fit`.
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ class StateScales:
     """The size of one unit of each feature (see the module docstring)."""
 
     hue_deg: float = 10.0
-    x_mm: float = 5.0
+    x_mm: float = 2.5
     height_mm: float = 5.0
     offset_mm: float = 1.5
     tilt_deg: float = 1.5
@@ -188,33 +190,49 @@ class StateMap:
     # ---- reading and learning samples --------------------------------------------------
 
     def best_unit(
-        self, vector: NDArray[np.float64], block: str, support: str, colours: Mapping[str, float]
+        self,
+        vector: NDArray[np.float64],
+        seen: ObjectState,
+        colours: Mapping[str, float],
+        positions: Mapping[str, float],
     ) -> tuple[int | None, float]:
-        """The nearest unit with ``block`` and ``support``, and its distance (None, inf when there is none)."""
+        """The nearest unit that reads as ``seen``'s block, location and support (any alignment),
+        and its distance (None, inf when there is none)."""
         distances = np.linalg.norm(self.som_.weights_ - vector[None], axis=1)
-        best, best_distance = None, float("inf")
         for unit in np.argsort(distances):
-            unit = int(unit)
-            if self.unit_support(unit) == support and self.unit_block(unit, colours) == block:
-                best, best_distance = unit, float(distances[unit])
-                break
-        return best, best_distance
+            state = self.state_of(int(unit), colours, positions)
+            if state is not None and (state.block, state.location, state.support) == (
+                seen.block,
+                seen.location,
+                seen.support,
+            ):
+                return int(unit), float(distances[unit])
+        return None, float("inf")
 
-    def read(self, vector: NDArray[np.float64], block: str, support: str, colours: Mapping[str, float]) -> int | None:
-        """The unit a sample reads as, or None when it is a situation never seen (beyond ``novelty``)."""
-        unit, distance = self.best_unit(vector, block, support, colours)
+    def read(
+        self,
+        vector: NDArray[np.float64],
+        seen: ObjectState,
+        colours: Mapping[str, float],
+        positions: Mapping[str, float],
+    ) -> int | None:
+        """The unit a sample reads as, or None when it is a situation never seen (beyond ``novelty``).
+
+        ``seen``: the block, the position nearest its centre and its support, as measured in
+        the frame; only a unit that reads back the same can stand for the sample.
+        """
+        unit, distance = self.best_unit(vector, seen, colours, positions)
         return unit if unit is not None and distance <= self.novelty else None
 
     def learn(
         self,
         vector: NDArray[np.float64],
-        block: str,
-        support: str,
+        seen: ObjectState,
         colours: Mapping[str, float],
         positions: Mapping[str, float],
     ) -> int:
         """Learn one sample seen in a still frame; returns its unit (a new one for a new situation)."""
-        unit = self.read(vector, block, support, colours)
+        unit = self.read(vector, seen, colours, positions)
         if unit is None:
             unit = self._spare_unit(colours, positions)
             self.som_.weights_[unit] = vector
@@ -223,7 +241,7 @@ class StateMap:
             self.n_new_units_ += 1
         else:
             self.som_.partial_fit(vector[None])
-        self.supports_[unit][support] += 1
+        self.supports_[unit][seen.support] += 1
         self.n_won_[unit] += 1
         return unit
 

@@ -13,9 +13,10 @@ from the frames of demonstrations (:meth:`CameraPerceiver.fit`):
    bottom meets) with its offset from their centre;
 4. **stillness** (:class:`StillnessSettings`): a frame is still when over the last
    ``window`` frames the same blocks are seen, no block's centre moved more than
-   ``tolerance_mm`` nor its area changed by more than ``area_tolerance``, and the flattened,
-   blurred image, shrunk by ``downscale``, changed by more than ``motion_level`` grey levels
-   in at most ``motion_cells`` cells between consecutive frames (a moving hand breaks it);
+   ``tolerance_mm`` (2 mm) nor its area changed by more than ``area_tolerance`` (15%: a dark,
+   noisy frame shrinks a block's mask by up to 8%), and the flattened, blurred grey image,
+   shrunk by ``downscale``, changed by more than ``motion_level`` grey levels in at most
+   ``motion_cells`` cells between consecutive frames (a moving hand breaks it);
 5. **positions** (:mod:`.positions`): where blocks rest in still frames;
 6. **object states** (:mod:`.learned_states`): a self-organising map of continuous features
    of the resting blocks of still frames.
@@ -62,7 +63,7 @@ class StillnessSettings:
 
     window: int = 3
     tolerance_mm: float = 2.0
-    area_tolerance: float = 0.1
+    area_tolerance: float = 0.15
     motion_level: float = 45.0
     motion_cells: int = 2
     downscale: int = 4
@@ -70,7 +71,7 @@ class StillnessSettings:
 
 @dataclass(frozen=True)
 class Observation:
-    """What one image shows: ``features`` per seen block; ``motion``: the shrunk, flattened image."""
+    """What one image shows: ``features`` per seen block; ``motion``: the shrunk, flattened grey image."""
 
     features: Mapping[str, BlockFeatures]
     motion: NDArray[np.int16] = field(repr=False)
@@ -261,9 +262,8 @@ class CameraPerceiver:
         features = extract_features(flat, self.calibration_, self.colours_, self._segmentation)
         k = self._still_settings.downscale
         h, w = flat.shape[:2]
-        small = cv2.resize(
-            cv2.GaussianBlur(flat, (5, 5), 0), (max(1, w // k), max(1, h // k)), interpolation=cv2.INTER_AREA
-        )
+        grey = cv2.GaussianBlur(cv2.cvtColor(flat, cv2.COLOR_RGB2GRAY), (5, 5), 0)
+        small = cv2.resize(grey, (max(1, w // k), max(1, h // k)), interpolation=cv2.INTER_AREA)
         return Observation(features, np.asarray(small, dtype=np.int16))
 
     def observe(self, image: Image) -> Observation:
@@ -277,7 +277,7 @@ class CameraPerceiver:
         for before, after in zip(window[:-1], window[1:], strict=True):
             if before.motion.shape != after.motion.shape:
                 return False
-            changed = np.abs(after.motion - before.motion).max(axis=2) > settings.motion_level
+            changed = np.abs(after.motion - before.motion) > settings.motion_level
             if int(changed.sum()) > settings.motion_cells or set(after.features) != set(first.features):
                 return False
         for name, start in first.features.items():
@@ -349,17 +349,16 @@ class CameraPerceiver:
         if not is_resting(block) or visible < self.readable_above:
             return None
         vector = state_vector(block, frame, self._scales)
-        support = support_of(block)
+        settings = self._position_settings
+        if still and self.learn_online and nearest_position(self.positions_, block.x_mm, settings) is None:
+            self.positions_ = add_position(self.positions_, block.x_mm, settings)
+        location = nearest_position(self.positions_, block.x_mm, settings) or "?"
+        seen = ObjectState(block.block, location, support_of(block))
         if still and self.learn_online:
-            if nearest_position(self.positions_, block.x_mm, self._position_settings) is None:
-                self.positions_ = add_position(self.positions_, block.x_mm, self._position_settings)
-            unit = self.states_.learn(vector, block.block, support, self.hues_, self.positions_)
+            unit: int | None = self.states_.learn(vector, seen, self.hues_, self.positions_)
         else:
-            found = self.states_.read(vector, block.block, support, self.hues_)
-            if found is None:
-                return None
-            unit = found
-        return self.states_.state_of(unit, self.hues_, self.positions_, self._position_settings)
+            unit = self.states_.read(vector, seen, self.hues_, self.positions_)
+        return None if unit is None else self.states_.state_of(unit, self.hues_, self.positions_, settings)
 
     def _size(self, name: str, block: BlockFeatures) -> tuple[float, float]:
         """(width, height) in mm as if upright: the bounding box turned back by the tilt."""

@@ -4,7 +4,11 @@ Each case learns from one filmed demonstration (seeded person and camera, full p
 and is scored on another (other seeds). The truth (``world.truth``, block poses) is read here
 only. Tolerances: centres within 2 mm of the truth (1.5 mm pixels); learned positions within
 3 mm of where the person put blocks (the person's aim is off by up to 2.5 mm); object states
-right for at least 95% of the blocks in the frames that are still both truly and as perceived.
+right for at least 95% of the blocks in the frames that are still both truly and as perceived
+(the right location: the learned position nearest the block's true centre); no perceived still
+frame in which a block truly moved more than 3 mm over the 3-frame window (the 2 mm tolerance
+and a pixel); at least 90% of the
+perceived still frames with every block truly at rest, and of the truly still windows seen still.
 """
 
 from __future__ import annotations
@@ -18,10 +22,12 @@ import numpy as np
 import pytest
 
 from petri_imitation.embodiment.protocols import Frame, Percept, Perception
+from petri_imitation.vision.errors import VisionError
 from petri_imitation.vision.perceiver import CameraPerceiver
 from petri_imitation.world.camera import Camera
 from petri_imitation.world.demonstrator import task_world
-from petri_imitation.world.layout import LOCATION_X_MM, nearest_location
+from petri_imitation.world.layout import LOCATION_X_MM
+from petri_imitation.world.physics import BlockWorld
 
 from .scripted import SPECS, TASKS, Demonstration, demonstrate
 
@@ -39,6 +45,7 @@ class Score:
     max_centre_error_mm: float
     still_precision: float
     still_recall: float
+    moved_while_still: int
     wrong: list[str]
 
     @property
@@ -65,11 +72,11 @@ def score(perceiver: CameraPerceiver, demo: Demonstration) -> tuple[Score, list[
                 continue
             errors.append(float(np.hypot(view.centre_mm[0] - truth.x_mm, view.centre_mm[1] - truth.y_mm)))
             state = view.state
-            where = perceiver.positions_.get(state.location)
-            location = nearest_location(where) if where is not None else "?"
-            ok = (state.block, location, state.support, state.aligned) == (
+            # the right position: the learned one nearest the true centre
+            nearest = min(perceiver.positions_, key=lambda n: abs(perceiver.positions_[n] - truth.x_mm))
+            ok = (state.block, state.location, state.support, state.aligned) == (
                 truth.state.block,
-                truth.state.location,
+                nearest,
                 truth.state.support,
                 truth.state.aligned,
             )
@@ -77,8 +84,18 @@ def score(perceiver: CameraPerceiver, demo: Demonstration) -> tuple[Score, list[
             if not ok:
                 wrong.append(f"{k}:{state.place_id()} truly {truth.state.place_id()}")
     precision = float(resting[perceived].mean()) if perceived.any() else 0.0
+    poses = demo.episode.poses
+    moved = [
+        k
+        for k in range(2, len(percepts))
+        if perceived[k]
+        and max(
+            np.hypot(poses[k][b].x_mm - poses[k - 2][b].x_mm, poses[k][b].y_mm - poses[k - 2][b].y_mm) for b in poses[k]
+        )
+        > 3.0
+    ]
     recall = float(perceived[window_still].mean()) if window_still.any() else 0.0
-    return Score(len(scored), total, right, max(errors), precision, recall, wrong), percepts
+    return Score(len(scored), total, right, max(errors), precision, recall, len(moved), wrong), percepts
 
 
 @pytest.fixture(scope="module", params=[3, 4, 5], ids=lambda n: f"{n}blocks")
@@ -111,7 +128,7 @@ def test_states_and_centres_on_a_new_demonstration(learned: tuple[int, CameraPer
     assert result.scored_frames >= 15
     assert result.state_share >= 0.95, result.wrong[:10]
     assert result.max_centre_error_mm <= 2.0
-    assert result.still_precision >= 0.95 and result.still_recall >= 0.9, result
+    assert result.moved_while_still == 0 and result.still_precision >= 0.9 and result.still_recall >= 0.9, result
 
 
 @pytest.fixture(scope="module")
@@ -185,3 +202,17 @@ def test_a_block_the_hand_covers_is_hidden(three_blocks: tuple[CameraPerceiver, 
         agree += ("red" in percept.hidden) == (covered >= 0.5)
         assert ("red" in percept.blocks) != ("red" in percept.hidden)
     assert judged >= 10 and agree == judged
+
+
+def test_learning_from_a_blank_camera_or_perceiving_unlearned_fails_clearly() -> None:
+    blank = [Frame(k, k / 6.0, np.zeros((240, 320, 3), np.uint8)) for k in range(4)]
+    with pytest.raises(VisionError, match="no table front"):
+        CameraPerceiver().fit(blank)
+    with pytest.raises(VisionError, match="has not learned yet"):
+        CameraPerceiver().perceive(blank[0])
+    with pytest.raises(VisionError, match="symbolic"):
+        CameraPerceiver().fit([Frame(0, 0.0)])
+    empty = BlockWorld({})
+    camera = Camera(random_state=1)
+    with pytest.raises(VisionError, match="no coloured block"):
+        CameraPerceiver().fit([camera.render(empty).image for _ in range(4)])
