@@ -7,11 +7,13 @@ takes each local maximum holding at least ``min_count`` observations within
 ``separation_mm / 2`` as a position; maxima closer than ``separation_mm`` merge into the
 stronger. A position's x is the mean of the observations within ``separation_mm / 2`` of it.
 
-Names say where a position is, so they read left to right and a position learned later
-never renames one learned before: the side of the table's centre (``L`` left, ``R`` right,
-``C`` within ``centre_mm`` of x = 0) followed by the distance from the centre in mm, rounded
-to ``round_mm`` (e.g. ``L100``, ``L20``, ``C``, ``R20``, ``R165``). Two positions whose names
-would clash get names rounded to the millimetre; if those clash too, a letter is appended.
+Names say on which side of the table's centre a position lies and how far out it ranks, so
+they are the same for every demonstration of a task whatever the person's small errors, and
+a position learned later never renames one learned before: ``C`` for the position within
+``centre_mm`` of x = 0; ``L1``, ``L2``, ... on the left and ``R1``, ``R2``, ... on the right,
+counted outwards from the centre among the positions learned together (e.g. the 3-block task:
+``L2`` = -100, ``L1`` = -22, ``C``, ``R1`` = 22, ``R2`` = 100, ``R3`` = 165). A position learned
+later takes the next rank on its side (``R4``), or ``C`` if that is free and it lies there.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from numpy.typing import ArrayLike
 
 from .errors import VisionError
 
-__all__ = ["PositionSettings", "learn_positions", "position_name", "nearest_position", "add_position"]
+__all__ = ["PositionSettings", "learn_positions", "nearest_position", "add_position"]
 
 
 @dataclass(frozen=True)
@@ -37,31 +39,27 @@ class PositionSettings:
     separation_mm: float = 12.0
     min_count: int = 2
     radius_mm: float = 11.0
-    centre_mm: float = 2.5
-    round_mm: float = 5.0
+    centre_mm: float = 6.0
 
 
-def position_name(x_mm: float, settings: PositionSettings = PositionSettings(), round_mm: float | None = None) -> str:
-    """The name of a position at ``x_mm`` (see the module docstring)."""
+def _side(x_mm: float, settings: PositionSettings) -> str:
     if not np.isfinite(x_mm):
         raise VisionError(f"a position at x = {x_mm!r} mm is not finite")
-    if abs(x_mm) <= settings.centre_mm:
-        return "C"
-    step = settings.round_mm if round_mm is None else round_mm
-    distance = max(int(round(abs(x_mm) / step) * step), 1)
-    return ("L" if x_mm < 0 else "R") + str(distance)
+    return "C" if abs(x_mm) <= settings.centre_mm else ("L" if x_mm < 0 else "R")
 
 
-def _unique_names(xs: Sequence[float], settings: PositionSettings) -> list[str]:
-    names = [position_name(x, settings) for x in xs]
-    for k, name in enumerate(names):
-        if names.count(name) > 1:
-            names[k] = position_name(xs[k], settings, round_mm=1.0)
-    seen: dict[str, int] = {}
-    for k, name in enumerate(names):
-        seen[name] = seen.get(name, 0) + 1
-        if seen[name] > 1:
-            names[k] = name + "abcdefghijklmnopqrstuvwxyz"[seen[name] - 2]
+def _names(xs: Sequence[float], settings: PositionSettings) -> list[str]:
+    """Names of positions learned together (see the module docstring)."""
+    names = [""] * len(xs)
+    centre = [k for k, x in enumerate(xs) if _side(x, settings) == "C"]
+    if centre:
+        names[min(centre, key=lambda k: abs(xs[k]))] = "C"
+    for side in ("L", "R"):
+        outward = sorted(
+            (k for k, x in enumerate(xs) if not names[k] and (x < 0) == (side == "L")), key=lambda k: abs(xs[k])
+        )
+        for rank, k in enumerate(outward, start=1):
+            names[k] = f"{side}{rank}"
     return names
 
 
@@ -85,7 +83,7 @@ def learn_positions(xs_mm: ArrayLike, settings: PositionSettings = PositionSetti
             continue
         centres.append(float(near.mean()))
     centres.sort()
-    return dict(zip(_unique_names(centres, settings), centres, strict=True))
+    return dict(zip(_names(centres, settings), centres, strict=True))
 
 
 def nearest_position(
@@ -102,12 +100,13 @@ def add_position(
     positions: Mapping[str, float], x_mm: float, settings: PositionSettings = PositionSettings()
 ) -> dict[str, float]:
     """``positions`` with a new one at ``x_mm`` (named as in the module docstring), sorted left to right."""
-    name = position_name(x_mm, settings)
-    if name in positions:
-        name = position_name(x_mm, settings, round_mm=1.0)
-    suffix = iter("abcdefghijklmnopqrstuvwxyz")
-    base = name
-    while name in positions:
-        name = base + next(suffix)
+    side = _side(x_mm, settings)
+    if side == "C" and "C" in positions:
+        side = "L" if x_mm < 0 else "R"
+    if side == "C":
+        name = "C"
+    else:
+        ranks = [int(n[1:]) for n in positions if n[:1] == side and n[1:].isdigit()]
+        name = f"{side}{max(ranks, default=0) + 1}"
     merged = dict(positions) | {name: float(x_mm)}
     return dict(sorted(merged.items(), key=lambda item: item[1]))

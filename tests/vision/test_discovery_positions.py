@@ -8,7 +8,7 @@ import pytest
 
 from petri_imitation.vision.calibration import LinearCalibration
 from petri_imitation.vision.discovery import HUE_NAMES, discover_colours, name_hues
-from petri_imitation.vision.positions import add_position, learn_positions, nearest_position, position_name
+from petri_imitation.vision.positions import add_position, learn_positions, nearest_position
 
 CALIBRATION = LinearCalibration(160.0, 220.0, 1.5, 1.5)
 
@@ -51,11 +51,13 @@ def test_positions_cluster_resting_x_and_read_left_to_right() -> None:
     centres = [-165.0, -100.0, -22.0, 0.0, 22.0, 100.0, 165.0]
     xs = np.concatenate([c + rng.normal(0, 1.0, 30) for c in centres])
     positions = learn_positions(rng.permutation(xs))
-    assert list(positions) == ["L165", "L100", "L20", "C", "R20", "R100", "R165"]
+    assert list(positions) == ["L3", "L2", "L1", "C", "R1", "R2", "R3"]
     np.testing.assert_allclose(list(positions.values()), centres, atol=0.6)
-    assert nearest_position(positions, -95.0) == "L100" and nearest_position(positions, 60.0) is None
+    assert nearest_position(positions, -95.0) == "L2" and nearest_position(positions, 60.0) is None
     grown = add_position(positions, 60.0)
-    assert list(grown)[5] == "R60" and position_name(-1.0) == "C"
+    assert list(grown)[5] == "R4" and grown["R4"] == 60.0  # a later position never renames the others
+    assert add_position({"L1": -50.0}, 3.0) == {"L1": -50.0, "C": 3.0}
+    assert list(add_position(positions, 3.0)) == ["L3", "L2", "L1", "C", "R4", "R1", "R2", "R3"]
 
 
 def test_a_single_sighting_is_no_position() -> None:
