@@ -51,6 +51,7 @@ def run(n_blocks: int, seed: int, misplace: float) -> dict[str, object]:
         "still_precision": round(result.still_precision, 3),
         "still_recall": round(result.still_recall, 3),
         "moved_while_still": result.moved_while_still,
+        "hidden_right": round(result.hidden_right, 4),
         "new_units": perceiver.states_.n_new_units_,
         "fit_s": round(fit_s, 2),
         "perceive_ms_per_frame": round(per_frame_ms, 1),

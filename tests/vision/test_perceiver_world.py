@@ -22,11 +22,13 @@ import numpy as np
 import pytest
 
 from petri_imitation.embodiment.protocols import Frame, Percept, Perception
+from petri_imitation.states import ObjectState
 from petri_imitation.vision.errors import VisionError
 from petri_imitation.vision.perceiver import CameraPerceiver
 from petri_imitation.world.camera import Camera
-from petri_imitation.world.demonstrator import task_world
-from petri_imitation.world.layout import LOCATION_X_MM
+from petri_imitation.world.demonstrator import Demonstrator, task_world
+from petri_imitation.world.episode import EpisodeRecorder
+from petri_imitation.world.layout import LOCATION_X_MM, Placement
 from petri_imitation.world.physics import BlockWorld
 
 from .scripted import SPECS, TASKS, Demonstration, demonstrate
@@ -46,6 +48,7 @@ class Score:
     still_precision: float
     still_recall: float
     moved_while_still: int
+    hidden_right: float
     wrong: list[str]
 
     @property
@@ -95,7 +98,14 @@ def score(perceiver: CameraPerceiver, demo: Demonstration) -> tuple[Score, list[
         > 3.0
     ]
     recall = float(perceived[window_still].mean()) if window_still.any() else 0.0
-    return Score(len(scored), total, right, max(errors), precision, recall, len(moved), wrong), percepts
+    judged = [
+        (name in percepts[k].hidden) == (covered >= 0.5)
+        for k, frame in enumerate(demo.episode.frames)
+        for name, covered in frame.occlusion.items()
+        if not 0.35 < covered < 0.65
+    ]
+    hidden_right = float(np.mean(judged)) if judged else 1.0
+    return Score(len(scored), total, right, max(errors), precision, recall, len(moved), hidden_right, wrong), percepts
 
 
 @pytest.fixture(scope="module", params=[3, 4, 5], ids=lambda n: f"{n}blocks")
@@ -128,6 +138,7 @@ def test_states_and_centres_on_a_new_demonstration(learned: tuple[int, CameraPer
     assert result.scored_frames >= 15
     assert result.state_share >= 0.95, result.wrong[:10]
     assert result.max_centre_error_mm <= 2.0
+    assert result.hidden_right >= 0.98  # against the camera's occlusion figure (the truth, read here only)
     assert result.moved_while_still == 0 and result.still_precision >= 0.9 and result.still_recall >= 0.9, result
 
 
@@ -216,3 +227,22 @@ def test_learning_from_a_blank_camera_or_perceiving_unlearned_fails_clearly() ->
     camera = Camera(random_state=1)
     with pytest.raises(VisionError, match="no coloured block"):
         CameraPerceiver().fit([camera.render(empty).image for _ in range(4)])
+
+
+def test_the_robots_white_hand_carrying_a_block(three_blocks: tuple[CameraPerceiver, Demonstration]) -> None:
+    perceiver = copy.deepcopy(three_blocks[0])
+    world = task_world(TASKS[3], specs=SPECS)
+    robot = world.add_hand("robot", -150.0, 200.0, kind="robot")
+    with EpisodeRecorder(world, Camera(random_state=7)) as recorder:
+        Demonstrator(world, hand=robot, random_state=7).place(Placement("red", "C"))
+    episode = recorder.episode
+    percepts = [perceiver.perceive(Frame(f.index, f.time_s, f.image)) for f in episode.frames]
+    # in the air: held more than the 6 mm table tolerance above the table
+    in_the_air = [k for k, truth in enumerate(episode.truth) if truth["red"].airborne and truth["red"].y_mm > 27.0]
+    assert in_the_air
+    assert all("red" in percepts[k].hidden or percepts[k].blocks["red"].state is None for k in in_the_air)
+    assert not any(percepts[k].still for k in in_the_air)
+    final = percepts[-1]
+    assert final.still and set(final.blocks) == {"red", "blue", "yellow"}
+    assert final.scene["red"] == ObjectState("red", "C", "table", True)
+    assert abs(final.blocks["red"].centre_mm[0] - episode.truth[-1]["red"].x_mm) < 1.5  # type: ignore[index]
