@@ -232,14 +232,15 @@ def _measure(
     if not parts:
         return None
     points = np.concatenate(parts).reshape(-1, 2)
-    keep = np.zeros_like(mask)
-    cv2.drawContours(keep, parts, -1, 255, thickness=cv2.FILLED)
-    keep &= mask
+    left, top, width, height = cv2.boundingRect(points)
+    window = (slice(top, top + height), slice(left, left + width))  # the parts' box: the rest is empty
+    keep = np.zeros((height, width), np.uint8)
+    cv2.drawContours(keep, parts, -1, 255, thickness=cv2.FILLED, offset=(-left, -top))
+    keep &= mask[window]
     moments = cv2.moments(keep, binaryImage=True)
     if moments["m00"] <= 0:
         return None
-    centroid_px = (moments["m10"] / moments["m00"], moments["m01"] / moments["m00"])
-    left, top, width, height = cv2.boundingRect(points)
+    centroid_px = (left + moments["m10"] / moments["m00"], top + moments["m01"] / moments["m00"])
     area_px = int(np.count_nonzero(keep))
     (cx, cy), (w, h), angle = cv2.minAreaRect(points.astype(np.float32))
     x_mm, y_mm = calibration.to_mm(centroid_px)
@@ -258,7 +259,7 @@ def _measure(
         left_mm=float(left_mm),
         right_mm=float(right_mm),
         area_px=area_px,
-        hue_deg=_mean_hue_deg(hsv[keep > 0, 0]),
+        hue_deg=_mean_hue_deg(hsv[window][keep > 0, 0]),
     )
 
 
