@@ -51,6 +51,7 @@ from .errors import VisionError
 from .features import BlockFeatures, ColourModel, SegmentationParams, extract_features, normalise_illumination
 from .learned_states import StateMap, StateScales, is_resting, state_vector, support_of
 from .positions import PositionSettings, add_position, learn_positions, nearest_position
+from .stillness import still_frames
 
 __all__ = ["CameraPerceiver", "StillnessSettings", "Observation"]
 
@@ -272,22 +273,20 @@ class CameraPerceiver:
         return self._measure(normalise_illumination(_as_image(image)))
 
     def _quiet(self, window: Sequence[Observation]) -> bool:
+        """Nothing moved over ``window``: the image (``motion``) and the blocks (:func:`.stillness.still_frames`)."""
         settings = self._still_settings
-        first = window[0]
         for before, after in zip(window[:-1], window[1:], strict=True):
             if before.motion.shape != after.motion.shape:
                 return False
-            changed = np.abs(after.motion - before.motion) > settings.motion_level
-            if int(changed.sum()) > settings.motion_cells or set(after.features) != set(first.features):
+            if int((np.abs(after.motion - before.motion) > settings.motion_level).sum()) > settings.motion_cells:
                 return False
-        for name, start in first.features.items():
-            for later in window[1:]:
-                block = later.features[name]
-                if np.hypot(block.x_mm - start.x_mm, block.y_mm - start.y_mm) > settings.tolerance_mm:
-                    return False
-                if abs(block.area_mm2 - start.area_mm2) > settings.area_tolerance * max(start.area_mm2, 1e-9):
-                    return False
-        return True
+        if not any(obs.features for obs in window):
+            return True  # nothing seen, nothing moved (a blank camera)
+        blocks = [obs.features for obs in window]
+        flags = still_frames(
+            blocks, window=len(window), tolerance_mm=settings.tolerance_mm, area_tolerance=settings.area_tolerance
+        )
+        return bool(flags[-1])
 
     def _still_flags(self, observations: Sequence[Observation]) -> NDArray[np.bool_]:
         window = self._still_settings.window
