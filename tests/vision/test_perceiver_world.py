@@ -28,7 +28,7 @@ from petri_imitation.vision.perceiver import CameraPerceiver
 from petri_imitation.world.camera import Camera
 from petri_imitation.world.demonstrator import Demonstrator, task_world
 from petri_imitation.world.episode import EpisodeRecorder
-from petri_imitation.world.layout import LOCATION_X_MM, Placement
+from petri_imitation.world.layout import LOCATION_X_MM, BlockSpec, Placement
 from petri_imitation.world.physics import BlockWorld
 
 from .scripted import SPECS, TASKS, Demonstration, demonstrate
@@ -246,3 +246,32 @@ def test_the_robots_white_hand_carrying_a_block(three_blocks: tuple[CameraPercei
     assert final.still and set(final.blocks) == {"red", "blue", "yellow"}
     assert final.scene["red"] == ObjectState("red", "C", "table", True)
     assert abs(final.blocks["red"].centre_mm[0] - episode.truth[-1]["red"].x_mm) < 1.5  # type: ignore[index]
+
+
+MORE = SPECS | {
+    "cyan": BlockSpec("cyan", 40.0, 40.0, (30, 170, 190)),
+    "orange": BlockSpec("orange", 40.0, 40.0, (230, 120, 20)),
+    "magenta": BlockSpec("magenta", 40.0, 40.0, (200, 40, 160)),
+}
+
+
+@pytest.mark.parametrize(
+    "blocks",
+    [
+        {"red": -100.0, "blue": 100.0},
+        {"purple": -215.0, "yellow": -160.0, "red": -100.0, "cyan": -40.0, "blue": 40.0, "green": 120.0},
+        {"orange": -215.0, "magenta": -160.0, "red": -100.0, "cyan": -40.0, "blue": 40.0, "green": 120.0},
+    ],
+    ids=["2", "6", "6-orange-beside-red"],
+)
+def test_two_to_six_blocks_are_found_with_their_places(blocks: dict[str, float]) -> None:
+    world = BlockWorld(blocks, specs=MORE, hand_start_mm=(170.0, 230.0))
+    world.settle(0.5)
+    camera = Camera(random_state=4)
+    perceiver = CameraPerceiver().fit([camera.render(world).image for _ in range(8)])
+    assert sorted(perceiver.blocks_) == sorted(blocks)
+    np.testing.assert_allclose(sorted(perceiver.positions_.values()), sorted(blocks.values()), atol=1.0)
+    percept = perceiver.perceive(Frame(0, 0.0, camera.render(world).image))
+    assert {b: s.location for b, s in percept.scene.items()} == {
+        b: min(perceiver.positions_, key=lambda n: abs(perceiver.positions_[n] - x)) for b, x in blocks.items()
+    }
