@@ -45,8 +45,8 @@ def test_runtime_dependencies_are_ranges_and_dask_is_an_extra():
 
 
 def test_sweep_without_distributed_says_how_to_install_it(monkeypatch):
+    from petri_imitation.experiments._recovery_sweep import _mapper
     from petri_imitation.recovery import RecoveryError
-    from petri_imitation.recovery.sweep import _mapper
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
     with pytest.raises(RecoveryError, match=r"pip install 'petri_imitation\[dask\]'"):

@@ -55,10 +55,10 @@ def _run(context: DemoContext, task: Any, faults: dict[str, Any], attempt: int) 
         world: Any = physical_world(definition.initial_scene(), definition.initial_x_mm,
                                     seed=int(context.seed) * 100 + 50 + attempt, executor="nao",
                                     jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault,
-                                    **faults.get("physics", {}))
+                                    positions_mm=task.positions_mm, **faults.get("physics", {}))
         perception = context.require("perception", "recover")
     else:
-        world = SymbolicWorld(dict(definition.initial_scene()), faults=faults.get("symbolic", {}))
+        world = SymbolicWorld(task.scene(task.net.initial_marking), faults=faults.get("symbolic", {}))
         perception = SymbolicPerception()
     return run_task(task, world, perception, helper=person_help(world), film=context.world == "physics")
 
@@ -72,7 +72,7 @@ def _where(context: DemoContext) -> str:
 def run_recover(context: DemoContext) -> StageResult:
     """A person undoes the robot's first action; the robot notices and recovers by search in the net."""
     task = context.require("task", "recover")
-    start = dict(context.definition.initial_scene())
+    start = task.scene(task.net.initial_marking)
     first = (task.plan() or ["?"])[0]
 
     def put_back(before: dict[str, Any], after: dict[str, Any], transition: str) -> dict[str, Any]:

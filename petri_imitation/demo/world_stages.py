@@ -113,7 +113,7 @@ def run_perceive(context: DemoContext) -> StageResult:
     percepts, recordings, observations = perceive_demonstrations([frames_of(e) for e in episodes], perception,
                                                                  names=names)
     context.values.update({"perception": perception, "observations": observations})
-    scores = [score_percepts(p, e) for p, e in zip(percepts, episodes, strict=True)]
+    scores = [score_percepts(p, e, perception.positions_mm) for p, e in zip(percepts, episodes, strict=True)]
     still = sum(s["still_frames"] for s in scores)
     correct = sum(s["correct"] for s in scores)
     result = StageResult(blocks=[Paragraph(
@@ -141,7 +141,7 @@ def run_perceive(context: DemoContext) -> StageResult:
         Image(context.relative(paths), caption="Trajectories of every motion perceived"),
         Paragraph(f"Start: {_scene_text(observations[0].scenes[0])}. Goal: {_scene_text(observations[0].scenes[-1])}."),
     ]
-    units = len(set(perception.recognizer.canonical_units_.tolist()))
+    units = int((perception.states_.n_won_ > 0).sum())
     result.summary.append(f"Perceived through the camera: {sum(len(o.motions) for o in observations)} motions; "
                           f"object states right in {correct} of {still} still frames, learned without labels")
     result.data.update({"source": "camera", "frames": sum(s["frames"] for s in scores), "still_frames": still,
@@ -200,7 +200,8 @@ def run_imitate(context: DemoContext) -> StageResult:
     perception = context.require("perception", "imitate")
     definition = context.definition
     world = physical_world(definition.initial_scene(), definition.initial_x_mm, seed=int(context.seed) * 100 + 99,
-                           executor="nao", jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault)
+                           executor="nao", jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault,
+                           positions_mm=task.positions_mm)
     run, film = run_task(task, world, perception, film=True)
     if not run.world_at_goal:
         raise RuntimeError(f"the robot did not reach the goal: {run.reason}")

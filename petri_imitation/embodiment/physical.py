@@ -27,6 +27,7 @@ misaligned blocks into line, puts other blocks where they should be). Both the p
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -39,7 +40,7 @@ from ..world.camera import Camera
 from ..world.demonstrator import Demonstrator
 from ..world.episode import Episode
 from ..world.hand_motion import reach_trajectory
-from ..world.layout import LOCATION_X_MM, Placement
+from ..world.layout import LOCATION_X_MM, Placement, nearest_location
 from ..world.physics import BlockWorld
 from ..world.truth import true_scene
 from .protocols import Action, Frame, Outcome
@@ -280,17 +281,28 @@ class PhysicalWorld:
         return Outcome(True, detail={"arm": "tap"})
 
     # ------------------------------------------------------------------ the person
+    def in_world_terms(self, scene: Mapping[str, ObjectState]) -> dict[str, ObjectState]:
+        """``scene`` with each location named as the world's layout names the position nearest its x
+        (the robot names the positions it learned its own way; ``location_x_mm`` knows both names)."""
+        out = {}
+        for block, state in scene.items():
+            x = self.location_x_mm.get(state.location)
+            out[block] = state if x is None else replace(state, location=nearest_location(x))
+        return out
+
     def arrange(self, target: Scene) -> None:
         """A person puts the blocks into ``target``: to the table first (blocks on top first), then the stacked."""
         truth = self.truth()
-        wrong = [b for b in target if truth.get(b) != target[b]]
+        world_target = self.in_world_terms(target)
+        wrong = [b for b in target if truth.get(b) != world_target[b]]
         for block in sorted(wrong, key=lambda b: (target[b].support != TABLE, truth[b].support == TABLE, b)):
-            state = target[block]
+            state, there = target[block], world_target[block]
             onto = () if state.support == TABLE else tuple(state.support.split("+"))
-            offset = 0.0
-            if state == self.home.get(block):  # back to where it started (two blocks may start "at R")
-                offset = self.home_x_mm[block] - self.location_x_mm[state.location]
-            self.person.place(Placement(block, state.location, onto), offset_mm=offset)
+            offset = self.location_x_mm.get(state.location, LOCATION_X_MM[there.location]) - LOCATION_X_MM[
+                there.location]
+            if there == self.home.get(block):  # back to where it started (two blocks may start "at R")
+                offset = self.home_x_mm[block] - LOCATION_X_MM[there.location]
+            self.person.place(Placement(block, there.location, onto), offset_mm=offset)
 
     def correct(self, target: Mapping[str, ObjectState]) -> dict[str, Any]:
         """The person corrects the error towards ``target``: taps misaligned blocks, places the others.
@@ -301,6 +313,7 @@ class PhysicalWorld:
         truth = self.truth()
         if not self.helps or set(truth) != set(target) or any(self.world.block(b).pose().y_mm < 0 for b in truth):
             raise LookupError("no correction: the person cannot help with this")
+        target = self.in_world_terms(target)
         if self.person_blunders > 0:
             self.person_blunders -= 1
             wrong = sorted(b for b in target if truth[b] != target[b])

@@ -15,18 +15,18 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..embodiment.physical import PhysicalWorld, frames_of
+from ..embodiment.physical import frames_of
 from ..files import write_json_atomic, write_text_atomic
-from ..task.blocksworld import Problem, block_specs, initial_scene, placements, plan, read_problem
+from ..task.blocksworld import Problem, block_specs, coloured, initial_scene, placements, plan, read_problem
 from ..task.errors import TaskError
 from ..task.tasknet import TaskNet
 from ..task.watch import watch
-from ..vision.pipeline import Perception
+from ..vision.perceiver import CameraPerceiver
 from ..world.camera import Camera
 from ..world.demonstrator import film_demonstration
 from ..world.physics import BlockWorld
 from ..world.staging import staged_world
-from .session import PERTURB, make_robot, new_perception, run_task
+from .session import PERTURB, new_perception, physical_world, run_task
 
 __all__ = ["learn_problem", "run_blocksworld_study"]
 
@@ -43,7 +43,7 @@ def _world(problem: Problem, scene: dict[str, Any], *, seed: int, jitter_mm: flo
                         specs=block_specs(problem))
 
 
-def learn_problem(problem: Problem, *, seed: int, fps: float = 6.0) -> tuple[TaskNet, Perception, dict[str, Any]]:
+def learn_problem(problem: Problem, *, seed: int, fps: float = 6.0) -> tuple[TaskNet, CameraPerceiver, dict[str, Any]]:
     """Plan, demonstrate (filmed) and learn one problem from the frames; the net, the perception, the timings (s)."""
     t0 = time.perf_counter()
     moves = plan(problem)
@@ -54,14 +54,14 @@ def learn_problem(problem: Problem, *, seed: int, fps: float = 6.0) -> tuple[Tas
     episode = film_demonstration(world, placements(problem, moves), Camera(fps=fps, perturb=PERTURB,
                                                                            random_state=seed), random_state=seed)
     t1 = time.perf_counter()
-    perception = new_perception(seed, block_specs(problem))
+    perception = new_perception(seed)
     task = watch([frames_of(episode)], perception, random_state=seed, names=[problem.name], name=problem.name).task
     learn_s = time.perf_counter() - t1
     return task, perception, {"plan_s": round(plan_s, 4), "learn_s": round(learn_s, 4), "plan_length": len(moves),
                               "demonstration_s": round(float(episode.times_s[-1]), 2)}
 
 
-def _episodes(problem: Problem, task: TaskNet, perception: Perception, *, runs: int, seed: int,
+def _episodes(problem: Problem, task: TaskNet, perception: CameraPerceiver, *, runs: int, seed: int,
               executor: str) -> list[dict[str, Any]]:
     markings = task.reachable_markings()
     starts = [("exact", markings[0])] + [("subset", m) for m in markings[1:] if not task.is_goal(m)]
@@ -69,9 +69,9 @@ def _episodes(problem: Problem, task: TaskNet, perception: Perception, *, runs: 
     for r in range(runs):
         for k, (kind, marking) in enumerate(starts):
             s = seed * 100_000 + r * 1000 + k
-            world = PhysicalWorld(_world(problem, task.scene(marking), seed=s, jitter_mm=2.0),
-                                  robot=make_robot(executor, s), camera=Camera(perturb=PERTURB, random_state=s),
-                                  random_state=s)
+            home = {b: _location_x()[st.location] for b, st in initial_scene(problem).items() if st.on_table}
+            world = physical_world(task.scene(marking), home, seed=s, executor=executor, jitter_mm=2.0,
+                                   specs=block_specs(problem), positions_mm=task.positions_mm)
             result, _ = run_task(task, world, perception)
             row = result.to_dict()
             row.pop("events")
@@ -119,7 +119,8 @@ def run_blocksworld_study(paths: list[Path], *, seed: int, out: Path, runs: int,
 
     out.mkdir(parents=True, exist_ok=True)
     rows, files, failures = [], [], []
-    problems = [(read_problem(p), str(p)) for p in paths] + [(generated_problem(n), "generated") for n in generated]
+    problems = [(coloured(read_problem(p)), str(p)) for p in paths] + [(coloured(generated_problem(n)), "generated")
+                                                                  for n in generated]  # named by their colours
     for problem, source in problems:
         task, perception, times = learn_problem(problem, seed=seed)
         episodes = _episodes(problem, task, perception, runs=runs, seed=seed, executor=executor)

@@ -63,7 +63,7 @@ def markdown_table(rows: list[dict[str, Any]], columns: list[str], headers: list
 def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, Any], *, seed: int,
              jitter_mm: float, executor: str) -> dict[str, Any]:
     world = physical_world(scene, scenario.home_x_mm, seed=seed, executor=executor, jitter_mm=jitter_mm,
-                           specs=scenario.specs)
+                           specs=scenario.specs, positions_mm=learned.task.positions_mm)
     start_xy = {b: round(world.world.block(b).pose().x_mm, 2) for b in sorted(world.world.blocks)}
     result, _ = run_task(learned.task, world, learned.perception)
     arm = [{"block": e["block"], "side": e["side"], "max_error_mm": round(e["max_error_mm"], 2),
@@ -150,7 +150,8 @@ def _perception_data(learned: Learned) -> dict[str, Any]:
             "correct_still_frames": correct, "accuracy": round(correct / still, 4) if still else None,
             "blocks_seen": sorted({b for s in scores for b in s["blocks_seen"]}),
             "blocks_true": sorted({b for s in scores for b in s["blocks_true"]}),
-            "units": int(len(set(learned.perception.recognizer.canonical_units_.tolist()))),
+            "units": int((learned.perception.states_.n_won_ > 0).sum()),
+            "positions_mm": dict(learned.perception.positions_mm),
             "demonstrations": scores}
 
 

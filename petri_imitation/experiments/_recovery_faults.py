@@ -196,6 +196,7 @@ def physical_world_for(spec: FaultSpec, task: TaskNet, run: list[Marking], *, se
     name = task.net.name or ""
     home = TASKS[name].initial_x_mm if name in TASKS else {}
     return physical_world(task.scene(task.net.initial_marking), home, seed=seed, executor=executor,
+                          positions_mm=task.positions_mm,
                           person_blunders=spec.blunders, **options)
 
 

@@ -6,27 +6,48 @@ experiments and the demo score their results here, after the fact:
 - :func:`score_run`: did the world really end in the goal scene (``RunResult.world_at_goal``);
 - :func:`score_percepts`: how often the states the robot read in the frames it judged still
   match the world's true states at those frames.
+
+The robot names the positions it learned its own way (``C``, ``L1``, ``R2`` ...); the world's
+truth uses the layout's names (``L``, ``CL``, ``C`` ...). :func:`in_world_terms` translates a
+scene of the robot's into the world's: each named position to the layout's position nearest
+its x.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
 from ..embodiment.protocols import Embodiment, Percept
 from ..recovery.executor import RunResult
+from ..states import ObjectState
 from ..world.episode import Episode
+from ..world.layout import nearest_location
 
-__all__ = ["score_percepts", "score_run"]
+__all__ = ["in_world_terms", "score_percepts", "score_run"]
+
+
+def in_world_terms(scene: Mapping[str, ObjectState], positions_mm: Mapping[str, float]) -> dict[str, ObjectState]:
+    """``scene`` with each location named as the world's layout names the position nearest its x
+    (``positions_mm``: x of the scene's position names; a name it lacks is kept)."""
+    out = {}
+    for block, state in scene.items():
+        x = positions_mm.get(state.location)
+        location = nearest_location(x) if x is not None else state.location
+        out[block] = replace(state, location=location)
+    return out
 
 
 def score_run(result: RunResult, world: Embodiment) -> RunResult:
     """Set ``result.world_at_goal`` from the world's true scene; returns ``result``."""
-    result.world_at_goal = world.truth() == result.task.scene(result.goal)
+    where = result.task.positions_mm
+    result.world_at_goal = in_world_terms(world.truth(), where) == in_world_terms(result.task.scene(result.goal), where)
     return result
 
 
-def score_percepts(percepts: Sequence[Percept], episode: Episode) -> dict[str, Any]:
+def score_percepts(percepts: Sequence[Percept], episode: Episode,
+                   positions_mm: Mapping[str, float] | None = None) -> dict[str, Any]:
     """The perceived states of the still frames against the truth of the same frames.
 
     Returns JSON: ``frames`` (all), ``still_frames`` (judged still by the robot), ``correct``
@@ -37,7 +58,8 @@ def score_percepts(percepts: Sequence[Percept], episode: Episode) -> dict[str, A
         raise ValueError(f"{len(percepts)} percepts for an episode of {len(episode.frames)} frames")
     still = [k for k, p in enumerate(percepts) if p.still]
     truths = [{b: t.state for b, t in episode.truth[k].items()} for k in still]
-    correct = sum(percepts[k].scene == truth for k, truth in zip(still, truths, strict=True))
+    where = dict(positions_mm or {})
+    correct = sum(in_world_terms(percepts[k].scene, where) == truth for k, truth in zip(still, truths, strict=True))
     seen = sorted({b for p in percepts for b in p.blocks})
     true_blocks = sorted(episode.truth[0]) if episode.truth else []
     return {"frames": len(percepts), "still_frames": len(still), "correct": int(correct),

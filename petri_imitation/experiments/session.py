@@ -1,6 +1,7 @@
 """The pipeline's steps as the demo and the experiments use them: watch a person, learn, run the robot.
 
-- :func:`new_perception`: the robot's camera perception (colour features, stillness, SOM states);
+- :func:`new_perception`: the robot's camera perception (:class:`~petri_imitation.vision.perceiver.CameraPerceiver`:
+  its own calibration, the blocks, positions and object states learned from frames alone);
 - :func:`learn_by_watching`: a person demonstrates a task in the world, filmed; the robot learns
   the task net from the frames alone (:func:`petri_imitation.task.watch.watch`);
 - :func:`physical_world`: a fresh pymunk world staged in a scene, as an embodiment with the NAO
@@ -24,12 +25,11 @@ from ..robot.executor import NaoRobot
 from ..states import ObjectState
 from ..task.tasknet import TaskNet
 from ..task.watch import Watched, watch
-from ..vision.features import colour_model
-from ..vision.pipeline import Perception as CameraPerception
-from ..world.camera import Camera, CameraCalibration
+from ..vision.perceiver import CameraPerceiver
+from ..world.camera import Camera
 from ..world.demonstrator import film_demonstrations
 from ..world.episode import Episode, EpisodeRecorder
-from ..world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, TaskDefinition
+from ..world.layout import LOCATION_X_MM, BlockSpec, TaskDefinition
 from ..world.staging import staged_world
 from .base import ExperimentError
 from .scoring import score_percepts, score_run
@@ -50,11 +50,9 @@ def make_robot(executor: str, seed: int) -> NaoRobot | None:
     return NaoRobot(random_state=seed) if executor == "nao" else None
 
 
-def new_perception(seed: int, specs: Mapping[str, BlockSpec] | None = None) -> CameraPerception:
-    """The robot's camera perception, not yet learned (colours of ``specs``, default the built-in blocks)."""
-    blocks = BLOCKS if specs is None else specs
-    colours = [colour_model(name, spec.rgb) for name, spec in blocks.items()]
-    return CameraPerception(CameraCalibration(), colours, random_state=seed)
+def new_perception(seed: int) -> CameraPerceiver:
+    """The robot's camera perception, not yet learned: it is told no block, colour, position or state."""
+    return CameraPerceiver(random_state=seed)
 
 
 @dataclass(frozen=True)
@@ -80,7 +78,7 @@ class Learned:
     perception that learned it, the filmed episodes and how well the robot read them (scored)."""
 
     watched: Watched
-    perception: CameraPerception
+    perception: CameraPerceiver
     episodes: list[Episode]
     perception_scores: list[dict[str, Any]]
 
@@ -98,24 +96,32 @@ def learn_by_watching(task: TaskDefinition | Scenario, *, demos: int, seed: int,
     episodes = film_demonstrations(scenario.start, scenario.orders, home_x_mm=scenario.home_x_mm, demos=demos,
                                    seed=seed, jitter_mm=jitter_mm, perturb=perturb, fps=fps,
                                    camera_fault=camera_fault, specs=scenario.specs)
-    perception = new_perception(seed, scenario.specs)
+    perception = new_perception(seed)
     names = [f"{scenario.name}-demo{k + 1}" for k in range(demos)]
     watched = watch([frames_of(e) for e in episodes], perception, recognise=recognise, random_state=seed,
                     names=names, name=scenario.name)
-    scores = [score_percepts(p, e) for p, e in zip(watched.percepts, episodes, strict=True)]
+    scores = [score_percepts(p, e, perception.positions_mm) for p, e in zip(watched.percepts, episodes, strict=True)]
     return Learned(watched, perception, episodes, scores)
 
 
 def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
                    executor: str = "nao", jitter_mm: float = 3.0, perturb: float = PERTURB,
                    specs: Mapping[str, BlockSpec] | None = None, camera_fault: str | None = None,
-                   **faults: Any) -> PhysicalWorld:
+                   positions_mm: Mapping[str, float] | None = None, **faults: Any) -> PhysicalWorld:
     """A fresh world standing in ``scene`` (blocks at home stand at ``home_x_mm``), seeded jitter, as an
-    embodiment with the robot of ``executor`` and a camera; ``faults`` go to :class:`PhysicalWorld`."""
-    world = staged_world(dict(scene), dict(LOCATION_X_MM), dict(home_x_mm), jitter_mm=jitter_mm,
+    embodiment with the robot of ``executor`` and a camera; ``faults`` go to :class:`PhysicalWorld`.
+
+    ``positions_mm``: x of the scene's position names when they are not the built-in layout's (e.g. a
+    learned net's ``positions_mm``: the person sets the blocks there).
+    """
+    own_names = any(s.location not in LOCATION_X_MM for s in scene.values())
+    where = dict(positions_mm) if positions_mm and own_names else dict(LOCATION_X_MM)
+    world = staged_world(dict(scene), where, dict(home_x_mm), jitter_mm=jitter_mm,
                          random_state=seed, specs=dict(specs) if specs is not None else None)
     camera = Camera(perturb=perturb, random_state=seed, fault=camera_fault)
-    return PhysicalWorld(world, robot=make_robot(executor, seed), camera=camera, random_state=seed, **faults)
+    names = {**LOCATION_X_MM, **dict(positions_mm or {})}  # the person knows both names of a position
+    return PhysicalWorld(world, robot=make_robot(executor, seed), camera=camera, random_state=seed,
+                         location_x_mm=names, **faults)
 
 
 def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper: HelpProvider | None = None,

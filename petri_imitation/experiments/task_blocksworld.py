@@ -56,8 +56,8 @@ EXPERIMENT = Experiment(
                low=1),
         Option("data", str, "", "folder of PDDL problems (default ../shared/data/blocksworld)"),
         Option("executor", str, "hand", "who executes: an exact hand, or the NAO arms", ("hand", "nao")),
-        Option("max_blocks", int, 7, "also generated towers of 6 .. max_blocks blocks (planning time grows fast)",
-               low=0),
+        Option("max_blocks", int, 6, "also generated towers of 6 .. max_blocks blocks (one colour each: at most 6)",
+               low=0, high=6),
     ),
     default_seed=0,
 )

@@ -180,6 +180,7 @@ class _Run:
         self.plan: list[str] = []
         self.percept: Percept | None = None
         self.looks: list[tuple[Frame, Percept]] = []
+        self.last_seen: dict[str, ObjectState] = {}
         self.stop_reason = ""
 
     # -------------------------------------------------------------- helpers
@@ -209,7 +210,18 @@ class _Run:
             percept = self.perception.perceive(frame)
         self.percept = percept
         self.looks.append((frame, percept))
-        return percept.scene
+        return self.believed(percept)
+
+    def believed(self, percept: Percept) -> dict[str, ObjectState]:
+        """The scene the robot believes in: what it sees, and each hidden block it has seen before in
+        its last seen state at an unknown location ``"?"`` (a block hidden by another is not gone)."""
+        scene = percept.scene
+        for block in percept.hidden:
+            last = self.last_seen.get(block)
+            if block not in scene and last is not None:
+                scene[block] = ObjectState(block, "?", last.support, last.aligned)
+        self.last_seen.update({b: s for b, s in scene.items() if s.location != "?"})
+        return scene
 
     def replan(self, start: Marking) -> bool:
         plan = self.task.plan(start, max_states=self.ex.max_states)
@@ -233,8 +245,8 @@ class _Run:
         self.history = [first.marking]
         if first.known and self.replan(first.marking):
             return True
-        return self.learn(compare(self.task, self.goal, self.percept.scene if self.percept else {}, None), None,
-                          None)
+        return self.learn(compare(self.task, self.goal, self.believed(self.percept) if self.percept else {}, None),
+                          None, None)
 
     def go(self) -> RunResult:
         if not self.start():
@@ -305,7 +317,7 @@ class _Run:
     # -------------------------------------------------------------- learning
     def learn(self, report: MonitorReport, before: Marking | None, failed: str | None) -> bool:
         """Ask for a correction, extend, verify; True when an accepted extension lets the run go on."""
-        error_scene = dict(self.percept.scene) if self.percept is not None else {}
+        error_scene = self.believed(self.percept) if self.percept is not None else {}
         refused: list[str] = []
         for _ in range(self.ex.max_asks):
             if self.ex.helper is None:

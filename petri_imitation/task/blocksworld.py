@@ -27,8 +27,8 @@ from ..petrinet.net import PetriNet
 from ..states import TABLE, ObjectState
 from .errors import TaskError
 
-__all__ = ["Problem", "Move", "read_problem", "generated_problem", "random_problem", "plan", "placements", "SPOTS",
-           "block_specs", "goal_scene"]
+__all__ = ["Problem", "Move", "read_problem", "generated_problem", "random_problem", "coloured", "plan", "placements",
+           "SPOTS", "block_specs", "goal_scene"]
 
 SPOTS: tuple[str, ...] = ("L", "CL", "CR", "R")
 """Table spots a tower can stand on, left to right."""
@@ -133,6 +133,23 @@ def generated_problem(n_blocks: int) -> Problem:
         tower.append(block)
     goal = {blocks[k]: blocks[k + 1] for k in range(n_blocks - 1)}
     return Problem(f"tower-{n_blocks}", blocks, on, goal, {b: b for b in blocks})
+
+
+def coloured(problem: Problem) -> Problem:
+    """The problem with its blocks named by the colours they are painted (:data:`petri_imitation.world.layout.PALETTE`,
+    in block order), as a camera that names blocks by their colour sees them; at most six blocks."""
+    from ..world.layout import PALETTE
+
+    if len(problem.blocks) > len(PALETTE):
+        raise TaskError(f"{problem.name}: {len(problem.blocks)} blocks, but only {len(PALETTE)} colours to paint them")
+    colour = dict(zip(problem.blocks, sorted(PALETTE), strict=False))
+
+    def rename(b: str) -> str:
+        return b if b == TABLE else colour[b]
+
+    names = {colour[b]: problem.names.get(b, b) for b in problem.blocks}
+    return Problem(problem.name, tuple(sorted(colour.values())), {rename(b): rename(s) for b, s in problem.on.items()},
+                   {rename(b): rename(s) for b, s in problem.goal_on.items()}, names)
 
 
 def _towers(blocks: list[str], rng: Any, spots: int) -> dict[str, str]:

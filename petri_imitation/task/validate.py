@@ -5,10 +5,14 @@ that a file edited by hand or by another tool fails at once, naming the file and
 instead of deep inside imitation with a raw ``OverflowError``, ``KeyError`` or ``TypeError``.
 
 Checked: ``meta["task"]`` (``goal`` a non-empty list of distinct place ids, one per block;
-``blocks`` and ``initial_scenes`` lists of names), and per transition ``meta["block"]`` and
-``meta["motion"]``: present, a known ``kind``, every number finite, a duration of at most
-:data:`MAX_DURATION_S` and at most :data:`MAX_SAMPLES` samples, and a trial roll-out from its
-own start to its own goal that stays finite and within :data:`MAX_COORDINATE_MM` of the origin.
+``blocks`` and ``initial_scenes`` lists of names; ``positions_mm`` a mapping of names to finite
+x), and per action ``meta["block"]`` and, when present, ``meta["motion"]``: a known ``kind``,
+every number finite, a duration of at most :data:`MAX_DURATION_S` and at most
+:data:`MAX_SAMPLES` samples, and a trial roll-out from its own start to its own goal that stays
+finite and within :data:`MAX_COORDINATE_MM` of the origin. An action with no motion model (a net
+written from a plan) is carried along a straight lift-carry-place stroke. Failure outcomes are
+not actions; a learned correction may carry the record of the person's correction instead of a
+motion model.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import numpy as np
 from ..petrinet.net import PetriNet
 from .errors import TaskError
 from .motions import rollout
+from .planning import CORRECTION, FAILURE_OUTCOME
 from .tasknet import state_from_meta
 
 __all__ = ["validate_task_net", "MAX_DURATION_S", "MAX_SAMPLES", "MAX_COORDINATE_MM"]
@@ -37,7 +42,37 @@ def validate_task_net(net: PetriNet, source: str) -> None:
     """Raise TaskError (``"{source}: ..."``, naming the field or transition) unless the task can be executed."""
     _check_task(net, source)
     for tid, transition in net.transitions.items():
+        kind = transition.meta.get("kind")
+        if kind == FAILURE_OUTCOME or (kind == CORRECTION and not _replayable(transition.meta.get("motion"))):
+            continue
         _check_transition(tid, transition.meta, source)
+
+
+def _check_positions(positions: object, source: str) -> None:
+    if not isinstance(positions, Mapping) or not all(
+            isinstance(k, str) and isinstance(v, int | float) and np.isfinite(v) for k, v in positions.items()):
+        raise TaskError(f"{source}: the task's positions_mm must map position names to finite x in mm, "
+                        f"got {positions!r}")
+
+
+def _trial_rollout(model: Mapping[str, Any]) -> None:
+    """Roll ``model`` out from its own start to its own goal; TaskError when that is not sane."""
+    start, goal, duration, samples = _extent(model)
+    if not (0.0 < duration <= MAX_DURATION_S):
+        raise TaskError(f"duration {duration} s is not in (0, {MAX_DURATION_S:g}]")
+    if samples > MAX_SAMPLES:
+        raise TaskError(f"a roll-out would take {samples:.3g} samples (limit {MAX_SAMPLES:,})")
+    with np.errstate(over="raise", invalid="raise"):
+        path = rollout(model, start, goal, samples=8)
+    if not np.isfinite(path).all():
+        raise TaskError("its trial roll-out is not finite")
+    if np.abs(path).max() > MAX_COORDINATE_MM:
+        raise TaskError(f"its trial roll-out reaches {np.abs(path).max():.3g} mm from the origin "
+                        f"(limit {MAX_COORDINATE_MM:g} mm)")
+
+
+def _replayable(model: object) -> bool:
+    return isinstance(model, Mapping) and model.get("kind") in ("path", "dmp")
 
 
 def _check_task(net: PetriNet, source: str) -> None:
@@ -59,6 +94,7 @@ def _check_task(net: PetriNet, source: str) -> None:
         value = task.get(key, [])
         if not isinstance(value, list):
             raise TaskError(f"{source}: the task's {key} must be a list, got {value!r}")
+    _check_positions(task.get("positions_mm", {}), source)
     for scene in task.get("initial_scenes", []):
         if not isinstance(scene, list) or not all(isinstance(p, str) and net.is_place(p) for p in scene):
             raise TaskError(f"{source}: an initial scene must be a list of place ids, got {scene!r}")
@@ -69,24 +105,15 @@ def _check_transition(tid: str, meta: Mapping[str, Any], source: str) -> None:
     if not isinstance(meta.get("block"), str):
         raise TaskError(f"{where} names no block it moves (meta 'block': {meta.get('block')!r})")
     model = meta.get("motion")
+    if model is None:
+        return  # carried along a straight stroke
     if not isinstance(model, Mapping):
-        raise TaskError(f"{where} has no motion model (meta 'motion': {model!r})")
+        raise TaskError(f"{where}: its motion model is not a mapping (meta 'motion': {model!r})")
     bad = _non_finite(model, "motion")
     if bad is not None:
         raise TaskError(f"{where}: {bad} is not a finite number")
     try:
-        start, goal, duration, samples = _extent(model)
-        if not (0.0 < duration <= MAX_DURATION_S):
-            raise TaskError(f"duration {duration} s is not in (0, {MAX_DURATION_S:g}]")
-        if samples > MAX_SAMPLES:
-            raise TaskError(f"a roll-out would take {samples:.3g} samples (limit {MAX_SAMPLES:,})")
-        with np.errstate(over="raise", invalid="raise"):
-            path = rollout(model, start, goal, samples=8)
-        if not np.isfinite(path).all():
-            raise TaskError("its trial roll-out is not finite")
-        if np.abs(path).max() > MAX_COORDINATE_MM:
-            raise TaskError(f"its trial roll-out reaches {np.abs(path).max():.3g} mm from the origin "
-                            f"(limit {MAX_COORDINATE_MM:g} mm)")
+        _trial_rollout(model)
     except TaskError as exc:
         raise TaskError(f"{where}: motion cannot be replayed: {exc}") from None
     except (FloatingPointError, OverflowError, KeyError, TypeError, ValueError, IndexError) as exc:  # MotionError too

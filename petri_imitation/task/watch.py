@@ -33,7 +33,7 @@ class LearningPerception(Protocol):
         """Learn from the still frames of each recording (no labels)."""
         ...
 
-    def reset(self) -> None:
+    def reset(self) -> object:
         """Forget the recent frames (a new recording starts)."""
         ...
 

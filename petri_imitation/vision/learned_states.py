@@ -32,7 +32,6 @@ state another unit also reads), and every sample learned moves the map on by
 
 from __future__ import annotations
 
-import inspect
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -97,11 +96,8 @@ def state_vector(block: BlockFeatures, frame: Mapping[str, BlockFeatures], scale
 
 
 def _som(rows: int, cols: int, epochs: int, random_state: int) -> tuple[SelfOrganizingMap, dict[str, int]]:
-    """A map, and the keyword arguments its ``fit`` takes (``epochs`` moves to ``__init__`` in
-    scikit-learn style maps)."""
-    if "epochs" in inspect.signature(SelfOrganizingMap.__init__).parameters:
-        return SelfOrganizingMap(rows=rows, cols=cols, epochs=epochs, random_state=random_state), {}  # type: ignore[call-arg]
-    return SelfOrganizingMap(rows=rows, cols=cols, random_state=random_state), {"epochs": epochs}
+    """A map (every hyperparameter in ``__init__``, scikit-learn style), and the keyword arguments of its ``fit``."""
+    return SelfOrganizingMap(rows=rows, cols=cols, epochs=epochs, random_state=random_state), {}
 
 
 class StateMap:

@@ -178,7 +178,11 @@ class CameraPerceiver:
         if not frames:
             raise VisionError("CameraPerceiver.fit needs at least one frame")
         if not hasattr(self, "calibration_"):
-            self.calibrate(np.median(np.stack(frames[:5]), axis=0).astype(np.uint8))
+            try:
+                self.calibrate(np.median(np.stack(frames[:5]), axis=0).astype(np.uint8))
+            except VisionError as exc:
+                raise VisionError(f"the robot cannot calibrate its camera from the first frames ({exc}): is the "
+                                  "camera blank or covered?") from None
         flat = [normalise_illumination(image) for image in frames]
         self._discover(flat)
         observations = [self._measure(image) for image in flat]
@@ -207,6 +211,16 @@ class CameraPerceiver:
         self.n_frames_, self.n_still_, self.n_samples_ = len(frames), int(np.sum(still)), len(samples)
         self.reset()
         return self
+
+    def learn_frames(self, recordings: Sequence[Sequence[Frame]]) -> CameraPerceiver:
+        """:meth:`fit` on the frames of several demonstrations, one after the other; returns self."""
+        return self.fit([frame for frames in recordings for frame in frames])
+
+    @property
+    def positions_mm(self) -> dict[str, float]:
+        """x (mm) of each named position the perceived states use (:attr:`positions_`)."""
+        self._check_fitted("positions_mm")
+        return dict(self.positions_)
 
     @property
     def _scales(self) -> StateScales:

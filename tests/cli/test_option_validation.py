@@ -18,7 +18,6 @@ CASES = [
     ("experiment motion-small --noise-mm -5", "--noise-mm must be at least 0, got -5.0"),
     ("experiment recovery --mix interference=nan", "--mix: fault mix item 'interference=nan': weight must be a finite"),
     ("experiment recovery --mix interference=inf", "--mix: fault mix item 'interference=inf': weight must be a finite"),
-    ("experiment recovery --perception vision --world symbolic", "--perception vision needs --world physics"),
     ("experiment task-blocksworld --runs 0", "--runs must be at least 1, got 0"),
     ("experiment motion-large --hmm-draws 0", "--hmm-draws must be at least 1, got 0"),
     ("experiment recovery-unknown --offset-mm nan", "--offset-mm must be a finite number, got nan"),

@@ -41,9 +41,13 @@ def test_the_thesis_markings_come_first(full_run):
 
 
 def test_learned_net_is_the_three_block_net(full_run):
+    from petri_imitation.experiments.scoring import in_world_terms
+    from petri_imitation.states import parse_place_id
+
     data = full_run.results["learn"].data
-    assert sorted(data["places"]) == sorted(["red_L_table", "blue_R_table", "green_R_table", "red_CL_table",
-                                             "blue_CR_table", "green_C_blue+red"])
+    in_world = [in_world_terms({"b": parse_place_id(pid)}, data["positions_mm"])["b"] for pid in data["places"]]
+    assert sorted(s.place_id() for s in in_world) == sorted([  # the robot names positions its own way
+        "red_L_table", "blue_R_table", "green_R_table", "red_CL_table", "blue_CR_table", "green_C_blue+red"])
     assert data["plan"] in (["t1", "t2", "t3"], ["t2", "t1", "t3"])
     reach = full_run.results["reachability"].data
     assert (reach["states"], reach["edges"]) == (5, 5)  # the five markings of thesis table 6.1
@@ -55,7 +59,8 @@ def test_learned_net_is_the_three_block_net(full_run):
 def test_verification_checks_hold_with_the_block_conservation_checked(full_run):
     checks = full_run.results["properties"].data["task_checks"]
     assert all(c["verdict"] is True for c in checks.values())
-    assert "red_L_table + red_CL_table = 1" in checks["one_token_per_block"]["formula"]
+    red = [p for p in full_run.results["learn"].data["places"] if p.startswith("red_")]
+    assert " + ".join(red) + " = 1" in checks["one_token_per_block"]["formula"]
 
 
 def test_imitation_recovery_and_teaching(full_run):

@@ -38,12 +38,14 @@ def test_the_misaligned_green_block_is_seen_taught_once_then_corrected_alone():
     assert second.asked == 0 and second.fired == ["t1", "t2", "t3", "t4"] and second.world_at_goal
 
 
-def test_without_incremental_learning_the_camera_snaps_the_error_to_the_goal_and_scoring_sees_it():
+def test_without_online_learning_the_new_situation_is_unreadable_not_snapped_to_the_goal():
     seen = learned()
     blind = copy.deepcopy(seen.perception)
-    blind.incremental = False
+    blind.learn_online = False  # the map of the demonstrations alone, no new unit for the new situation
     result, _ = run_task(seen.task, _misaligned(seen.task, seen), blind)
-    assert result.reached_goal and not result.world_at_goal  # the robot thinks it is done; the truth says no
+    unknown = [e for e in result.events if e.kind == "unknown_error"]
+    assert not result.reached_goal and not result.world_at_goal and unknown  # noticed, not snapped to the goal
+    assert unknown[0].detail["unseen"] == ["green"] and unknown[0].detail["unknown"] == []  # no unit reads it
 
 
 def test_a_person_undoing_a_step_is_recovered_by_search():

@@ -40,7 +40,7 @@ def _edited(saved: Path, tmp_path: Path, edit: Any, text: str | None = None) -> 
 
 def test_the_saved_net_loads(saved: Path) -> None:
     task = load_task_net(saved)
-    assert task.plan().sequence == ["t1", "t2", "t3"]
+    assert task.plan() == ["t1", "t2", "t3"]
 
 
 def _set_weight(value: float):
@@ -78,7 +78,8 @@ def _set_dmp(key: str, value: float):
     (_set_weight(1e308), None, r"transition 't1': motion cannot be replayed"),
     (_set_point(SENTINEL), "Infinity", r"transition 't2': motion\.points_mm\[3\]\[1\] = inf is not a finite"),
     (_set_point(1e308), None, r"transition 't2': motion cannot be replayed"),
-    (_drop("t3", "motion"), None, r"transition 't3' has no motion model"),
+    (lambda net: net.transition("t3").meta.__setitem__("motion", 5), None,
+     r"transition 't3': its motion model is not a mapping"),
     (_drop("t2", "block"), None, r"transition 't2' names no block"),
     (_set_dmp("duration", 1e300), None, r"transition 't1': motion cannot be replayed: duration 1e\+300 s"),
     (_set_dmp("dt", 1e-12), None, r"transition 't1': motion cannot be replayed: a roll-out would take"),

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from petri_imitation.experiments.scoring import in_world_terms
 from petri_imitation.experiments.session import physical_world, run_task
 from petri_imitation.states import ObjectState
 from petri_imitation.task import TaskError, load_task_net, rollout, trace_of, train
@@ -24,7 +25,7 @@ def test_watched_demonstrations_in_both_orders_give_the_concurrent_net() -> None
     observations = seen.watched.observations
     for observation, order in zip(observations, td.orders(), strict=True):
         assert [m.block for m in observation.motions] == [p.block for p in order]
-        assert observation.final == td.goal_scene()
+        assert in_world_terms(observation.final, seen.task.positions_mm) == td.goal_scene()  # named its own way
     task = train(observations)
     assert task.net.n_places == 6 and task.net.n_transitions == 3
     assert [trace_of(task, o) for o in observations] == [["t1", "t2", "t3"], ["t2", "t1", "t3"]]
@@ -35,7 +36,8 @@ def test_the_watched_scenes_are_the_true_ones_and_the_tracks_close_to_the_true_c
     seen = learned("three_blocks", 2, 0)
     for episode, recording in zip(seen.episodes, seen.watched.recordings, strict=True):
         true_scenes = {tuple(sorted(s.items())) for s in episode.scenes}
-        assert {tuple(sorted(s.items())) for s in recording.scenes} <= true_scenes
+        where = seen.task.positions_mm
+        assert {tuple(sorted(in_world_terms(s, where).items())) for s in recording.scenes} <= true_scenes
         final_true = episode.block_track_mm("red")[-1]
         assert np.linalg.norm(recording.positions_mm("red")[-1] - final_true) < 5.0
 
@@ -82,9 +84,11 @@ def test_exact_and_subset_imitation_in_the_world() -> None:
     run, _ = run_task(task, physical_world(td.initial_scene(), td.initial_x_mm, seed=1, executor="hand"),
                       seen.perception)
     assert run.world_at_goal and run.reached_goal and run.fired == ["t1", "t2"]
-    middle = task.scene(task.net.fire(task.net.initial_marking, "t1"))
-    run, _ = run_task(task, physical_world(middle, td.initial_x_mm, seed=2, executor="hand"), seen.perception)
-    assert run.world_at_goal and run.fired == ["t2"] and run.start == {"red_C_table": 1, "blue_R_table": 1}
+    after_t1 = task.net.fire(task.net.initial_marking, "t1")
+    middle = task.scene(after_t1)
+    world = physical_world(middle, td.initial_x_mm, seed=2, executor="hand", positions_mm=task.positions_mm)
+    run, _ = run_task(task, world, seen.perception)
+    assert run.world_at_goal and run.fired == ["t2"] and run.start == dict(after_t1.named())
 
 
 def test_an_unknown_start_state_stops_imitation_with_its_cause() -> None:
@@ -93,7 +97,7 @@ def test_an_unknown_start_state_stops_imitation_with_its_cause() -> None:
     scene = {"red": ObjectState("red", "L"), "blue": ObjectState("blue", "CR")}
     run, _ = run_task(task, physical_world(scene, {}, seed=3, executor="hand"), seen.perception)
     assert not run.reached_goal and run.fired == [] and not run.world_at_goal
-    assert "nobody to ask" in run.reason and "blue block on the table at CR" in run.reason
+    assert "nobody to ask" in run.reason and "unknown states: blue block on the table at" in run.reason
 
 
 @pytest.mark.parametrize("task_name", ["two_blocks", "three_blocks"])
