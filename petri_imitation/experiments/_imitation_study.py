@@ -156,7 +156,7 @@ def _perception_data(learned: Learned) -> dict[str, Any]:
 
 
 def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: int, fps: float = 6.0,
-                   jitter_mm: float = 3.0, other_jitter_mm: float = 20.0, executor: str = "nao",
+                   jitter_mm: float = 3.0, other_jitter_mm: float = 8.0, executor: str = "nao",
                    perception: str = "vision", progress: Callable[[int, int], None] | None = None,
                    scenario: Scenario | None = None) -> tuple[dict[str, Any], list[Path]]:
     """Run the study (see the module docstring); returns the JSON data and the files written.
