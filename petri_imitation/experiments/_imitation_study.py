@@ -13,7 +13,8 @@
    (``"nao"``: the NAO arms through IK; ``"hand"``: an exact hand) and perceived through the
    camera: one *exact* run from the demonstrations' initial state, one *subset* run from each
    intermediate marking of the net (table 5.8), each in a freshly staged world; plus one
-   *other-start* run with the blocks set out up to ``other_jitter_mm`` away;
+   *other-start* run with the blocks set out up to ``other_jitter_mm`` away (8 mm: within the
+   11 mm radius of a position the perception learned; farther is a new position);
 4. tables (structure, place meanings, subset results, perception scores) as markdown and JSON,
    the nets and the reachability tree as PNG, the nets as PNML, into ``out``.
 
