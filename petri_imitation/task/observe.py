@@ -8,8 +8,9 @@ block whose state cannot be read keeps its last read state).
 Rules:
 
 - a frame is *moving* when some block moved faster than ``speed_mm_s`` since the last
-  frame; runs of moving frames separated by fewer than ``min_still`` still frames are one
-  motion (hysteresis);
+  frame, or when some block was out of sight in it (its position only carried over); runs
+  of moving frames separated by fewer than ``min_still`` still frames are one motion
+  (hysteresis);
 - the moved block is the one displaced by more than ``occlusion_mm`` between the still
   frames before and after the motion; other blocks' apparent motions below that are put
   down to occlusion and their states carried over unchanged; a motion with no such block
@@ -44,6 +45,8 @@ class Recording:
     positions: list[dict[str, tuple[float, float]]] = field(default_factory=list)
     scenes: list[dict[str, ObjectState]] = field(default_factory=list)
     name: str = "demonstration"
+    gaps: list[bool] = field(default_factory=list)
+    """Per frame (when recorded from percepts): some block was not seen, its position carried over."""
 
     def positions_mm(self, block: str) -> np.ndarray:
         """The centre of ``block`` in every frame, shape (T, 2)."""
@@ -75,6 +78,8 @@ class Recording:
             rec.times_s.append(float(percept.time_s))
             rec.positions.append(dict(last_xy))
             rec.scenes.append(dict(last_state))
+            rec.gaps.append(any(view.centre_mm is None for view in percept.blocks.values())
+                            or len(percept.blocks) < len(blocks))
         if not blocks or len(rec.times_s) < 2:
             raise TaskError(f"{name}: the camera never saw every block with its state "
                             f"({len(percepts)} frames, blocks seen: {', '.join(blocks) or 'none'})")
@@ -89,6 +94,8 @@ def motion_segments(recording: Recording, *, speed_mm_s: float = 15.0, min_still
     dt = np.diff(np.asarray(recording.times_s))
     speed = np.linalg.norm(np.diff(xy, axis=0), axis=2).max(axis=1) / dt  # (T-1,)
     moving = np.concatenate([[False], speed > speed_mm_s])
+    if len(recording.gaps) == len(moving):
+        moving |= np.asarray(recording.gaps, dtype=bool)  # a block out of sight: no evidence it stands still
     segments: list[list[int]] = []
     still_run = min_still
     for k, m in enumerate(moving):
