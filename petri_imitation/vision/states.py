@@ -10,7 +10,7 @@ whose support indicators it carries) and whether it is misaligned (its misalignm
 indicators). Perceiving a block is finding its best-matching unit and reading that unit's
 state, so equal situations land on the same unit and get the same readable description.
 
-The tolerances match the world's ground-truth rules (``petri_imitation.world.truth``:
+The tolerances match the world's own rules for its true states (the world layer's ``truth`` module:
 6 mm off-centre, 5 degrees of tilt).
 """
 
