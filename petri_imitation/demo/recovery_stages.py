@@ -46,17 +46,18 @@ def _events_table(run: Any, caption: str) -> Table:
 
 def _run(context: DemoContext, task: Any, faults: dict[str, Any], attempt: int) -> tuple[Any, Any]:
     """One run of the executor in a fresh world; (result, film) (film None in the symbolic world)."""
+    from ..embodiment.physical import PhysicalWorld
     from ..embodiment.symbolic import SymbolicPerception, SymbolicWorld
     from ..experiments.session import physical_world, run_task
     from ..recovery import person_help
 
     definition = context.definition
     if context.world == "physics":
-        world: Any = physical_world(definition.initial_scene(), definition.initial_x_mm,
+        world: PhysicalWorld | SymbolicWorld = physical_world(definition.initial_scene(), definition.initial_x_mm,
                                     seed=int(context.seed) * 100 + 50 + attempt, executor="nao",
                                     jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault,
                                     positions_mm=task.positions_mm, **faults.get("physics", {}))
-        perception = context.require("perception", "recover")
+        perception: Any = context.require("perception", "recover")
     else:
         world = SymbolicWorld(task.scene(task.net.initial_marking), faults=faults.get("symbolic", {}))
         perception = SymbolicPerception()

@@ -10,10 +10,13 @@ the truth is read from the settled world.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from ..world.physics import BlockWorld
 
 KINDS: dict[str, float] = {"table": 0.3, "stack": 0.3, "bridge": 0.25, "fall": 0.15}
 _TABLE_X = (-165.0, -100.0, -22.0, 0.0, 22.0, 100.0, 165.0)
@@ -88,7 +91,7 @@ def _build(kind: str, rng: np.random.Generator) -> Any:
     return world
 
 
-def _place_hand(world: Any, rng: np.random.Generator) -> None:
+def _place_hand(world: BlockWorld, rng: np.random.Generator) -> None:
     if rng.random() < _OCCLUDE_SHARE:
         target = world.blocks[str(rng.choice(sorted(world.blocks)))].pose()
         x, y = target.x_mm + rng.uniform(-8, 8), target.y_mm + rng.uniform(-5, 10)
@@ -156,7 +159,7 @@ def record(
     return records
 
 
-def _demonstrate(world: Any, rng: np.random.Generator, name: str) -> None:
+def _demonstrate(world: BlockWorld, rng: np.random.Generator, name: str) -> None:
     """The demonstrator does task ``name`` in a seeded order; sometimes misplaces a block on another, then taps it."""
     from ..world.demonstrator import Demonstrator
     from ..world.layout import task
