@@ -1,0 +1,109 @@
+"""Exact folds over a CUDD decision diagram in Python: counts, extremes, membership, a pick.
+
+CUDD's own ``count`` is a double, wrong past 2**53 markings; these folds visit every node
+once (iteratively: diagrams of 25,000 levels are deeper than Python's recursion) and use
+Python integers. ``dd.cudd``'s ``low`` and ``high`` are the children of the regular node,
+so a complemented ``f`` has the complements as its children (:func:`_children`); a
+node's key is ``int(f)``, complement bit included.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
+__all__ = ["exact_count", "max_true", "contains", "pick_assignment"]
+
+T = TypeVar("T")
+
+
+def _children(f: Any) -> tuple[Any, Any]:
+    """The cofactors of ``f`` (else, then), complemented edges resolved."""
+    if f.negated:
+        return ~f.low, ~f.high
+    return f.low, f.high
+
+
+def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
+          combine: Callable[[int, int, T, int, T], T]) -> tuple[T, int]:
+    """Bottom-up value of ``root`` and its level; ``combine(level, low_level, low, high_level, high)``."""
+    true_key, false_key = int(bdd.true), int(bdd.false)
+    memo: dict[int, tuple[T, int]] = {true_key: (on_true, n_levels), false_key: (on_false, n_levels)}
+    children: dict[int, tuple[Any, Any]] = {}
+    stack = [root]
+    while stack:
+        f = stack[-1]
+        key = int(f)
+        if key in memo:
+            stack.pop()
+            continue
+        kids = children.get(key)
+        if kids is None:
+            kids = children[key] = _children(f)
+        low, high = kids
+        low_key, high_key = int(low), int(high)
+        if low_key in memo and high_key in memo:
+            (lv, ll), (hv, hl) = memo[low_key], memo[high_key]
+            level = f.level
+            memo[key] = (combine(level, ll, lv, hl, hv), level)
+            del children[key]
+            stack.pop()
+            continue
+        if low_key not in memo:
+            stack.append(low)
+        if high_key not in memo:
+            stack.append(high)
+    return memo[int(root)]
+
+
+def exact_count(bdd: Any, root: Any, n_levels: int) -> int:
+    """Satisfying assignments of ``root`` over the ``n_levels`` variables of the manager, exactly."""
+
+    def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
+        return (lv << (ll - level - 1)) + (hv << (hl - level - 1))
+
+    value, level = _fold(bdd, root, n_levels, 1, 0, combine)
+    return value << level
+
+
+_NONE = -(1 << 62)
+
+
+def max_true(bdd: Any, root: Any, n_levels: int) -> int | None:
+    """Most variables true at once in a satisfying assignment (free ones count), None when unsatisfiable."""
+
+    def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
+        return max(lv + (ll - level - 1), hv + 1 + (hl - level - 1))
+
+    value, level = _fold(bdd, root, n_levels, 0, _NONE, combine)
+    return None if value < 0 else value + level
+
+
+def contains(bdd: Any, root: Any, values: Sequence[bool], var_index: dict[str, int]) -> bool:
+    """Whether the full assignment ``values`` (by variable index) satisfies ``root``: one walk down."""
+    true_key, false_key = int(bdd.true), int(bdd.false)
+    f = root
+    flip = False
+    while True:
+        key = int(f)
+        if key == true_key or key == false_key:
+            return (key == true_key) != flip
+        flip ^= f.negated
+        f = f.high if values[var_index[f.var]] else f.low
+
+
+def pick_assignment(bdd: Any, root: Any, var_index: dict[str, int], n_vars: int) -> list[bool] | None:
+    """One satisfying full assignment of ``root`` by variable index (free variables false), or None."""
+    false_key, true_key = int(bdd.false), int(bdd.true)
+    if int(root) == false_key:
+        return None
+    values = [False] * n_vars
+    f = root
+    while int(f) != true_key:
+        low, high = _children(f)
+        if int(low) != false_key:
+            f = low
+        else:
+            values[var_index[f.var]] = True
+            f = high
+    return values

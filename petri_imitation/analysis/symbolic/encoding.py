@@ -1,0 +1,146 @@
+"""The safe encoding of a net: one decision-diagram variable per place, one image per transition.
+
+In a safe net a place holds 0 or 1 token, so a marking is an assignment of one Boolean
+per place. A transition's image of a set of markings is then a cofactor and a cube:
+fix the places it reads to the values that enable it, forget them, and put in their
+values after firing. Markings whose successor would put a second token in a place are
+detected on the way (:class:`UnsafeFiring`): the encoding is exact up to the first
+unsafe marking, so the engine decides safeness itself. When the net is proven safe
+beforehand (every place bound <= 1) that check is skipped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ...petrinet.net import PetriNet
+
+__all__ = ["Event", "UnsafeFiring", "SafeEncoding"]
+
+
+class UnsafeFiring(Exception):
+    """Firing ``transition`` from some marking of ``markings`` puts two tokens in a place."""
+
+    def __init__(self, transition: int, markings: Any) -> None:
+        super().__init__(transition)
+        self.transition = transition
+        self.markings = markings
+
+
+@dataclass
+class Event:
+    """One transition on the safe encoding.
+
+    ``guard`` fixes the variables that enable it safely (``{var: value}``), ``after``
+    is the cube of their values after firing (None: the transition never fires on
+    safe markings). ``unsafe_all`` are the variables whose enabled values always
+    overflow, ``unsafe_if_true`` those that overflow when already true.
+    """
+
+    index: int
+    name: str
+    guard: dict[str, bool]
+    after: Any
+    wide_guard: dict[str, bool]
+    unsafe_all: bool
+    unsafe_if_true: tuple[str, ...]
+    top: int
+    bottom: int
+    after_values: dict[str, bool]
+    guard_cube: Any
+
+    def image(self, bdd: Any, markings: Any, check: bool) -> Any:
+        """Successors of ``markings`` by this transition; UnsafeFiring when one would overflow."""
+        if check and (self.unsafe_all or self.unsafe_if_true):
+            enabled = bdd.let(self.wide_guard, markings) if self.wide_guard else markings
+            if enabled != bdd.false:
+                if self.unsafe_all:
+                    raise UnsafeFiring(self.index, markings & bdd.cube(self.wide_guard))
+                for var in self.unsafe_if_true:
+                    if bdd.let({var: True}, enabled) != bdd.false:
+                        raise UnsafeFiring(self.index, markings & bdd.cube({**self.wide_guard, var: True}))
+        if self.after is None:
+            return bdd.false
+        return bdd.let(self.guard, markings) & self.after
+
+    def preimage(self, bdd: Any, markings: Any) -> Any:
+        """Predecessors of ``markings`` by this transition (safe markings that enable it)."""
+        if self.after is None:
+            return bdd.false
+        return bdd.let(self.after_values, markings) & self.guard_cube
+
+    def preimage_marking(self, values: list[bool], var_index: dict[str, int]) -> list[bool]:
+        """The unique marking that this transition maps to ``values`` (a full assignment by place)."""
+        before = list(values)
+        for var, value in self.guard.items():
+            before[var_index[var]] = value
+        return before
+
+
+def _place_values(a: int, b: int, cap: int | None) -> tuple[list[int], list[int]]:
+    """For a place with input weight ``a``, output weight ``b``: (safe values, overflowing values) before firing."""
+    safe, over = [], []
+    for m in (0, 1):
+        after = m - a + b
+        if m < a or (cap is not None and after > cap):
+            continue
+        (over if after >= 2 else safe).append(m)
+    return safe, over
+
+
+class SafeEncoding:
+    """Variables ``x<place index>`` declared in ``order`` (top level first) and one :class:`Event` per transition."""
+
+    def __init__(self, net: PetriNet, bdd: Any, order: list[int]) -> None:
+        self.net = net
+        self.bdd = bdd
+        self.order = order
+        self.var_names = [f"x{i}" for i in range(net.n_places)]
+        bdd.declare(*(self.var_names[i] for i in order))
+        self.var_index = {name: i for i, name in enumerate(self.var_names)}
+        self.level = [0] * net.n_places
+        for level, place in enumerate(order):
+            self.level[place] = level
+        self.events = [self._event(t) for t in range(net.n_transitions)]
+
+    def _event(self, t: int) -> Event:
+        inputs, changes = self.net.firing_table()[t]
+        caps = self.net.capacities
+        pre = dict(inputs)
+        delta = dict(changes)
+        guard: dict[str, bool] = {}
+        after: dict[str, bool] = {}
+        wide: dict[str, bool] = {}
+        unsafe_all, unsafe_if_true, dead = False, [], False
+        for place in sorted(set(pre) | set(delta)):
+            a = pre.get(place, 0)
+            b = a + delta.get(place, 0)
+            safe, over = _place_values(a, b, caps[place])
+            var = self.var_names[place]
+            if not safe and not over:
+                dead = True
+                continue
+            if len(safe) + len(over) == 1:
+                wide[var] = bool((safe or over)[0])
+                unsafe_all = unsafe_all or not safe
+            elif over:
+                unsafe_if_true.append(var)
+            if safe:
+                guard[var] = bool(safe[0])
+                after[var] = bool(safe[0] - a + b)
+        levels = [self.level[i] for i in (set(pre) | set(delta))] or [0]
+        cube = None if dead or unsafe_all else self.bdd.cube(after)
+        return Event(t, self.net.transition_ids[t], guard, cube, wide, unsafe_all and not dead,
+                     tuple(unsafe_if_true) if not dead else (), min(levels), max(levels), after,
+                     self.bdd.cube(guard))
+
+    def marking_cube(self, tokens: tuple[int, ...]) -> Any:
+        """The singleton set of a 0/1 marking."""
+        return self.bdd.cube({self.var_names[i]: bool(v) for i, v in enumerate(tokens)})
+
+    def enabled(self, event: Event) -> Any:
+        """The markings (safe ones) that enable ``event``: the cube of its guard, or false."""
+        if event.after is None and not event.unsafe_all:
+            return self.bdd.false
+        return self.bdd.cube(event.guard) if event.guard else self.bdd.true

@@ -1,0 +1,127 @@
+"""The figures of ``analyze`` read off a symbolic reachable set (exact integers, witnesses by replay).
+
+:func:`symbolic_figures` gives the keys of the explicit engine's report for a safe net:
+state and edge counts, deadlocks with a witness path, bounds, quasi-liveness with a
+witness per transition, reversibility and liveness by backward saturation, stable places.
+A figure the time left does not allow is None with a ``<key>_reason``.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from . import _walk
+from .saturation import Stopped, _Saturator
+from .space import SymbolicStateSpace, _Limits
+
+__all__ = ["symbolic_figures", "MAX_WITNESS_TRANSITIONS", "EXACT_EDGE_WORK"]
+
+#: Transitions up to which the report lists a firing witness for each live one.
+MAX_WITNESS_TRANSITIONS = 200
+
+#: Seconds the backward fixpoints of liveness and reversibility may take at most.
+LIVENESS_SECONDS = 5.0
+
+#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states.
+EXACT_EDGE_WORK = 2_000_000
+
+
+def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
+    """Reachable (marking, transition) pairs, exactly: CUDD's double below 2**53, else Python folds."""
+    bdd, n = space.bdd, space.net.n_places
+    reach = space.reachable
+    if space.n_states < 2**53:
+        return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
+    if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
+        return None
+    return sum(space.count(reach & e) for e in enabled if e != bdd.false)
+
+
+def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
+    dead = space.reachable
+    for e in enabled:
+        if dead == space.bdd.false:
+            break
+        dead = dead & ~e
+    return dead
+
+
+def _stable(space: SymbolicStateSpace) -> dict[str, int]:
+    """Places with the same count in every reachable marking, with that count."""
+    bdd, enc = space.bdd, space.encoding
+    out = {}
+    for i, pid in enumerate(space.net.place_ids):
+        var = enc.var_names[i]
+        if bdd.let({var: True}, space.reachable) == bdd.false:
+            out[pid] = 0
+        elif bdd.let({var: False}, space.reachable) == bdd.false:
+            out[pid] = 1
+    return out
+
+
+def _backward(space: SymbolicStateSpace, limits: _Limits) -> _Saturator:
+    return _Saturator(space.encoding, False, limits.exceeded, backward=True)
+
+
+def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, dead_transitions: list[str],
+              deadline: float | None) -> tuple[bool | None, bool | None, str | None]:
+    """(live, reversible, reason when one is None) by backward saturation within ``deadline``."""
+    bdd, reach = space.bdd, space.reachable
+    left = LIVENESS_SECONDS if deadline is None else max(0.0, min(LIVENESS_SECONDS, deadline - time.perf_counter()))
+    limits = _Limits(left, None)
+    sat = _backward(space, limits)
+    live: bool | None = False if (space.net.n_transitions and (dead_found or dead_transitions)) else None
+    reversible: bool | None = None
+    reason = None
+    try:
+        start = space.encoding.marking_cube(space.net.initial_marking.tokens)
+        reversible = (sat.run(start) & reach) == reach
+        if live is None:
+            live = all((sat.run(e & reach) & reach) == reach for e in enabled)
+    except Stopped:
+        reason = "the time limit stopped the backward fixpoints of liveness and reversibility"
+    return live, reversible, reason
+
+
+def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None) -> dict:
+    """The report keys of a complete safe state space (``space.complete``), within ``deadline``."""
+    bdd, enc, net = space.bdd, space.encoding, space.net
+    enabled = [enc.enabled(e) for e in enc.events]
+    reach = space.reachable
+    n = net.n_places
+    dead = _dead_set(space, enabled)
+    deadlock = dead != bdd.false
+    dead_transitions = [net.transition_ids[i] for i, e in enumerate(enabled) if (reach & e) == bdd.false]
+    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    targets: dict[str, Any] = {"deadlock": dead} if deadlock else {}
+    if net.n_transitions <= MAX_WITNESS_TRANSITIONS:
+        targets.update({f"t:{t}": enabled[i] for i, t in enumerate(net.transition_ids) if t not in dead_transitions})
+    paths = space.paths_to(targets, max_seconds=remaining) if targets else {}
+    stable = _stable(space)
+    bounds = {pid: (0 if stable.get(pid) == 0 else 1) for pid in net.place_ids}
+    live, reversible, live_reason = _liveness(space, enabled, deadlock, dead_transitions, deadline)
+    edges = _edges(space, enabled)
+    figures: dict[str, Any] = {
+        "states": space.n_states, "edges": edges, "complete": True, "stop_reason": None,
+        "states_found": space.n_states, "edges_found": edges, "bounded": True, "safe": True,
+        "max_tokens_in_place": max(bounds.values(), default=0),
+        "max_tokens_in_marking": _walk.max_true(bdd, reach, n) or 0,
+        "deadlock_reachable": deadlock, "dead_markings": space.count(dead) if deadlock else 0,
+        "deadlock_witness": paths.get("deadlock") if deadlock else None,
+        "quasi_live": not dead_transitions, "dead_transitions": dead_transitions,
+        "live": live, "non_live_transitions": None, "reversible": reversible, "home_markings": None,
+        "stable_marking": bool(stable), "stable_places": stable, "place_bounds": bounds,
+        "bdd_nodes": reach.dag_size,
+    }
+    if edges is None:
+        figures["edges_reason"] = (f"the exact edge count past 2**53 states would visit more than "
+                                   f"{EXACT_EDGE_WORK:,} diagram nodes")
+    if deadlock and figures["deadlock_witness"] is None:
+        figures["deadlock_witness_reason"] = "the witness search stopped at the time limit"
+    if live_reason:
+        figures["live_reason"] = live_reason
+    if net.n_transitions <= MAX_WITNESS_TRANSITIONS:
+        figures["transition_witnesses"] = {t: (None if paths.get(f"t:{t}") is None else [*paths[f"t:{t}"], t])
+                                           for t in net.transition_ids if t not in dead_transitions}
+    return figures

@@ -1,0 +1,124 @@
+"""Saturation (Ciardo, Marmorstein and Siminiceanu, 2001) on CUDD diagrams of a safe net.
+
+A transition touches only the places at and below its top level; so it is fired on the
+sub-diagrams rooted at that level, never on the whole set. ``saturate(level, f)``
+saturates the children of ``f`` first (every transition below is at its fixpoint
+there), rebuilds the node, then fires the transitions whose top is this level until
+nothing is added, re-saturating what they add. Results are kept per (level, node), so a
+sub-diagram shared by many markings is saturated once. The recursion is run on an
+explicit stack of generators: diagrams have as many levels as the net has places.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Generator
+from typing import Any
+
+from .encoding import Event, SafeEncoding
+
+__all__ = ["saturate", "Stopped"]
+
+
+class Stopped(Exception):
+    """A limit (``reason``: ``"max_seconds"`` or ``"max_memory"``) stopped the saturation."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+_Frame = Generator[tuple[int, Any], Any, Any]
+
+
+class _Saturator:
+    def __init__(self, encoding: SafeEncoding, check: bool, poll: Callable[[], str | None],
+                 backward: bool = False) -> None:
+        self.bdd = encoding.bdd
+        self.check = check
+        self.poll = poll
+        self.backward = backward
+        n = encoding.net.n_places
+        self.n = n
+        self.vars = [self.bdd.var(encoding.var_names[p]) for p in encoding.order]  # by level
+        self.at: list[list[Event]] = [[] for _ in range(n + 1)]
+        for event in encoding.events:
+            if event.after is not None or event.unsafe_all or event.unsafe_if_true:
+                self.at[event.top].append(event)
+        self.next = [n] * (n + 1)  # the first level >= k that has transitions
+        for k in range(n - 1, -1, -1):
+            self.next[k] = k if self.at[k] else self.next[k + 1]
+        self.memo: dict[tuple[int, int], tuple[Any, Any]] = {}
+        self.false = self.bdd.false
+
+    def _fire(self, event: Event, g: Any) -> Any:
+        if self.backward:
+            return event.preimage(self.bdd, g)
+        return event.image(self.bdd, g, self.check)
+
+    def frame(self, k: int, f: Any) -> _Frame:
+        bdd = self.bdd
+        j = self.next[k]
+        level = f.level if int(f) not in (int(bdd.true), int(self.false)) else self.n
+        if level < j:  # a level without transitions of its own: only the children
+            low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
+            g0 = yield (level + 1, low)
+            g1 = yield (level + 1, high)
+            return bdd.ite(self.vars[level], g1, g0)
+        if level == j:
+            low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
+        else:
+            low = high = f
+        g0 = yield (j + 1, low)
+        g1 = g0 if high == low else (yield (j + 1, high))
+        g = bdd.ite(self.vars[j], g1, g0) if g0 != g1 else g0
+        grown = g
+        for event in self.at[j]:
+            new = self._fire(event, grown)
+            if new != self.false:
+                grown = grown | new
+            reason = self.poll()
+            if reason is not None:
+                raise Stopped(reason)
+        if grown == g:
+            return g
+        return (yield (j, grown))
+
+    def run(self, root: Any) -> Any:
+        """``root`` saturated: every marking reachable from one of its markings."""
+        stack: list[tuple[tuple[int, int], Any, _Frame]] = []
+        result: Any = None
+        request: tuple[int, Any] | None = (0, root)
+        while True:
+            if request is not None:
+                k, f = request
+                request = None
+                key = (self.next[k], int(f))
+                if key[0] >= self.n or int(f) == int(self.false):
+                    result = f
+                else:
+                    hit = self.memo.get(key)
+                    if hit is not None:
+                        result = hit[1]
+                    else:
+                        stack.append((key, f, self.frame(k, f)))
+                        result = None
+            if not stack:
+                return result
+            key, f, gen = stack[-1]
+            try:
+                request = gen.send(result)
+            except StopIteration as done:
+                stack.pop()
+                result = done.value
+                self.memo[key] = (f, result)  # f kept alive: its node id stays its own
+
+
+def saturate(encoding: SafeEncoding, start: Any, *, check: bool, poll: Callable[[], str | None],
+             backward: bool = False) -> Any:
+    """Every marking reachable from ``start`` (``backward``: every marking reaching ``start``).
+
+    Raises :class:`Stopped` when ``poll()`` names a limit, and
+    :class:`~petri_imitation.analysis.symbolic.encoding.UnsafeFiring` when ``check`` and a
+    firing overflows a place.
+    """
+    return _Saturator(encoding, check, poll, backward).run(start)

@@ -1,0 +1,247 @@
+"""The reachable set of a safe net as a binary decision diagram (CUDD through ``dd``).
+
+:func:`symbolic_state_space` computes the reachable markings by saturation
+(:mod:`.saturation`) on a FORCE order (:mod:`.order`); the count is exact (Python
+integers). :meth:`SymbolicStateSpace.paths_to` finds firing sequences to given sets by
+chained rounds from the start (each applies every transition in turn to the set grown
+so far), stopped as soon as every target is hit, and traced back (:mod:`.witness`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from ...petrinet.net import PetriNet
+from . import _walk
+from .encoding import Event, SafeEncoding, UnsafeFiring
+from .order import force_order
+
+__all__ = ["SymbolicStateSpace", "symbolic_state_space", "UnsafeWitness", "new_manager", "process_memory",
+           "SymbolicExplorer"]
+
+
+def new_manager(max_bytes: int | None = None) -> Any:
+    """A CUDD manager without dynamic reordering (the static order is chosen for the net)."""
+    import dd.cudd
+
+    bdd = dd.cudd.BDD(memory_estimate=min(max_bytes or 2**30, 2**30))
+    bdd.configure(reordering=False)
+    if max_bytes is not None:
+        bdd.configure(max_memory=int(max_bytes))
+    return bdd
+
+
+def process_memory() -> int:
+    """Resident bytes of this process now (``/proc/self/statm``; 0 where it is missing)."""
+    try:
+        with open("/proc/self/statm", "rb") as f:
+            pages = int(f.read().split()[1])
+    except (OSError, ValueError, IndexError):
+        return 0
+    import os
+
+    return pages * os.sysconf("SC_PAGE_SIZE")
+
+
+@dataclass(frozen=True)
+class UnsafeWitness:
+    """A firing sequence from the start whose last transition puts a second token in ``place``."""
+
+    path: list[str]
+    place: str
+
+
+@dataclass
+class SymbolicStateSpace:
+    """The reachable markings of a safe net as a diagram, with what is needed to replay paths.
+
+    ``reachable`` is the set found (all of it when ``complete``; the start alone when a
+    limit stopped the saturation). ``stop_reason`` is None, ``"max_seconds"``,
+    ``"max_memory"`` or ``"not_safe"`` (then ``unsafe`` holds a witness, or None when
+    its search was stopped). ``peak_bytes`` is the process's largest resident size seen.
+    """
+
+    net: PetriNet
+    encoding: SafeEncoding
+    reachable: Any
+    complete: bool
+    stop_reason: str | None
+    check_safe: bool
+    seconds: float
+    unsafe: UnsafeWitness | None = None
+    peak_bytes: int = 0
+    _count: int | None = field(default=None, repr=False)
+
+    @property
+    def bdd(self) -> Any:
+        """The CUDD manager holding the diagrams."""
+        return self.encoding.bdd
+
+    @property
+    def n_states(self) -> int:
+        """The exact number of markings in ``reachable``."""
+        if self._count is None:
+            self._count = _walk.exact_count(self.bdd, self.reachable, self.net.n_places)
+        return self._count
+
+    def count(self, subset: Any) -> int:
+        """The exact number of markings in a diagram ``subset`` over the same variables."""
+        return _walk.exact_count(self.bdd, subset, self.net.n_places)
+
+    def contains(self, tokens: Sequence[int]) -> bool:
+        """Whether the 0/1 marking ``tokens`` (by place index) is in ``reachable``."""
+        return _walk.contains(self.bdd, self.reachable, [bool(v) for v in tokens], self.encoding.var_index)
+
+    def pick(self, subset: Any) -> tuple[int, ...] | None:
+        """One marking of ``subset`` (places set by no constraint are empty), or None."""
+        values = _walk.pick_assignment(self.bdd, subset, self.encoding.var_index, self.net.n_places)
+        return None if values is None else tuple(int(v) for v in values)
+
+    def markings(self, limit: int = 1_000_000) -> list[tuple[int, ...]]:
+        """Every reachable marking, sorted (at most ``limit``; ValueError past it). For tests and small nets."""
+        if self.n_states > limit:
+            raise ValueError(f"{self.n_states} markings, more than the limit {limit}")
+        names = self.encoding.var_names
+        out = []
+        for assignment in self.bdd.pick_iter(self.reachable, care_vars=set(names)):
+            out.append(tuple(int(assignment[name]) for name in names))
+        return sorted(out)
+
+    def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None) -> dict[str, list[str] | None]:
+        """A firing sequence from the start to some marking of each target set.
+
+        None for a target no marking of ``reachable`` is in, or that the search did not
+        reach within ``max_seconds``.
+        """
+        limits = _Limits(max_seconds, None)
+        return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, limits.exceeded)
+
+
+def _chain_order(encoding: SafeEncoding) -> list[Event]:
+    """Transitions in the order the rounds apply them: deepest bottom level first, then by top level."""
+    return sorted(encoding.events, key=lambda e: (-e.bottom, -e.top, e.index))
+
+
+class _Limits:
+    """Time and memory limits polled between images."""
+
+    def __init__(self, max_seconds: float | None, max_bytes: int | None) -> None:
+        self.start = time.perf_counter()
+        self.deadline = None if max_seconds is None else self.start + max_seconds
+        self.max_bytes = max_bytes
+        self.peak = process_memory()
+        self._calls = 0
+
+    def exceeded(self) -> str | None:
+        """``"max_seconds"``, ``"max_memory"`` or None."""
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            return "max_seconds"
+        self._calls += 1
+        if self._calls % 16 == 0:
+            self.peak = max(self.peak, process_memory())
+            if self.max_bytes is not None and self.peak > self.max_bytes:
+                return "max_memory"
+        return None
+
+
+class SymbolicExplorer:
+    """Saturation of one net that can be stopped by a limit and resumed where it stopped.
+
+    The saturated sub-diagrams are kept between calls of :meth:`explore`, so a second call
+    redoes only what the first left unfinished.
+    """
+
+    def __init__(self, net: PetriNet, *, max_bytes: int | None = None, proven_safe: bool = False,
+                 order: list[int] | None = None, bdd: Any = None) -> None:
+        from .saturation import _Saturator
+
+        start_tokens = net.initial_marking.tokens
+        if any(v > 1 for v in start_tokens):
+            raise ValueError(f"net {net.id!r} starts with more than one token in a place: not a safe net")
+        self.net = net
+        self.max_bytes = max_bytes
+        self.check = not proven_safe
+        self.encoding = SafeEncoding(net, bdd if bdd is not None else new_manager(max_bytes),
+                                     order or force_order(net))
+        self.start = self.encoding.marking_cube(start_tokens)
+        self._limits = _Limits(None, max_bytes)
+        self._saturator = _Saturator(self.encoding, self.check, lambda: self._limits.exceeded())
+        self.seconds = 0.0
+        self.peak = 0
+
+    def explore(self, max_seconds: float | None = None) -> SymbolicStateSpace:
+        """Saturate for at most ``max_seconds`` more; the state space, complete or stopped."""
+        from .saturation import Stopped
+
+        self._limits = limits = _Limits(max_seconds, self.max_bytes)
+        stop: str | None = None
+        unsafe: UnsafeWitness | None = None
+        reach = self.start
+        try:
+            reach = self._saturator.run(self.start)
+        except Stopped as stopped:
+            stop = stopped.reason
+        except UnsafeFiring as over:
+            stop = "not_safe"
+            unsafe = _unsafe_witness(self.encoding, over, limits)
+        except (MemoryError, RuntimeError) as error:  # CUDD out of memory under the process limit
+            if "memory" not in str(error).lower() and not isinstance(error, MemoryError):
+                raise
+            stop = "max_memory"
+        self.seconds += time.perf_counter() - limits.start
+        self.peak = max(self.peak, limits.peak, process_memory())
+        return SymbolicStateSpace(self.net, self.encoding, reach, stop is None, stop, self.check,
+                                  self.seconds, unsafe, self.peak)
+
+
+def symbolic_state_space(net: PetriNet, *, max_seconds: float | None = None, max_bytes: int | None = None,
+                         proven_safe: bool = False, order: list[int] | None = None,
+                         bdd: Any = None) -> SymbolicStateSpace:
+    """The reachable markings of ``net`` read as a safe net, by saturation on a FORCE order.
+
+    ``proven_safe`` skips the overflow check (give it only when every place bound <= 1
+    is proven). A net that turns out unsafe stops with ``stop_reason="not_safe"`` and a
+    witness; the time and memory limits (resident bytes of the process) stop it with
+    ``"max_seconds"`` / ``"max_memory"``. Raises ValueError when the start is not 0/1.
+
+    Examples
+    --------
+    >>> from petri_imitation.petrinet import thesis_example_net
+    >>> symbolic_state_space(thesis_example_net()).n_states
+    5
+    """
+    explorer = SymbolicExplorer(net, max_bytes=max_bytes, proven_safe=proven_safe, order=order, bdd=bdd)
+    return explorer.explore(max_seconds)
+
+
+def _unsafe_witness(encoding: SafeEncoding, over: UnsafeFiring, limits: _Limits) -> UnsafeWitness | None:
+    """The path to a marking that enables the overflowing transition, then that transition (None past the limits)."""
+    start = encoding.marking_cube(encoding.net.initial_marking.tokens)
+    space = SymbolicStateSpace(encoding.net, encoding, start, False, "not_safe", True, 0.0)
+    event = encoding.events[over.transition]
+    path = _replay_paths(space, {"over": encoding.bdd.cube(event.wide_guard)}, limits.exceeded).get("over")
+    if path is None:
+        return None
+    marking = path_marking(space, path)
+    changes = encoding.net.firing_table()[over.transition][1]
+    place = next((encoding.net.place_ids[i] for i, d in changes if marking[i] + d >= 2),
+                 encoding.net.place_ids[changes[0][0]] if changes else encoding.net.place_ids[0])
+    return UnsafeWitness([*path, event.name], place)
+
+
+def path_marking(space: SymbolicStateSpace, path: list[str]) -> tuple[int, ...]:
+    """The marking reached by firing ``path`` from the start (by the net's firing rule)."""
+    return space.net.fire_sequence(None, path)[-1].tokens if path else space.net.initial_marking.tokens
+
+
+def _replay_paths(space: SymbolicStateSpace, targets: dict[str, Any],
+                  poll: Callable[[], str | None] | None = None) -> dict[str, list[str] | None]:
+    """Chained rounds from the start until every target is hit, then each is traced back to the start."""
+    from .witness import chain_until, trace_back
+
+    chain = _chain_order(space.encoding)
+    rounds = chain_until(space, targets, chain, poll or (lambda: None))
+    return trace_back(space, rounds, targets, chain)
