@@ -573,7 +573,8 @@ def _remaining(deadline: float | None) -> float | None:
 
 
 def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATES,
-                    max_seconds: float | None = None, semiflow_seconds: float = 5.0) -> dict:
+                    max_seconds: float | None = None, semiflow_seconds: float = 5.0,
+                    engine: str = "explicit", max_bytes: int | None = None) -> dict:
     """Every figure of ``petri-imitation analyze`` as one JSON-ready dict.
 
     Boundedness is decided first, so that exploration never runs on: the state
@@ -583,6 +584,11 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     ``"inf"`` for the unbounded figures; a bounded one is explored within the limits and
     every property is read off its graph. A figure the limits kept from being known is
     None; on an incomplete graph ``states_found`` / ``edges_found`` count what was seen.
+
+    ``engine`` is ``"explicit"``, ``"symbolic"`` (decision diagrams, safe nets; another net
+    falls back to the explicit engine) or ``"auto"`` (:mod:`~petri_imitation.analysis.engines`);
+    ``engine`` and ``engine_reason`` in the report say which answered and why. ``max_bytes``
+    stops either engine past that resident size with ``stop_reason: "max_memory"``.
 
     Examples
     --------
@@ -597,6 +603,31 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
 
     t0 = time.perf_counter()
     deadline = None if max_seconds is None else t0 + max_seconds
+    from .engines import ENGINES, symbolic_first
+
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    start = np.asarray(net.initial_marking.tokens, dtype=np.int64)
+    report: dict = {
+        "net": net.id, "places": net.n_places, "transitions": net.n_transitions,
+        "arcs": len(net.arcs),
+    }
+    clock = _StageClock(t0, deadline)
+    if engine != "explicit":
+        done, engine_reason = symbolic_first(net, engine, max_states=max_states, deadline=deadline,
+                                             max_bytes=max_bytes, clock=clock)
+        if done is not None:
+            report.update(done)
+            counts, stopped = _semiflow_counts(net, semiflow_seconds if deadline is None
+                                               else min(semiflow_seconds, _remaining(deadline) or 0.0))
+            report.update(counts)
+            clock.done("semiflows", stopped=stopped)
+            report["unbounded_places"] = []
+            report.update(clock.figures())
+            report["seconds"] = round(time.perf_counter() - t0, 6)
+            return report
+    else:
+        engine_reason = "asked for (--engine explicit)"
     cells = net.n_places * net.n_transitions
     if cells > MAX_DENSE_CELLS:
         from .errors import AnalysisError
@@ -605,12 +636,8 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
             f"net {net.id!r} has {net.n_places:,} places and {net.n_transitions:,} transitions: the engine's "
             f"dense matrices (I, O, C) would take {3 * 8 * cells / 2**30:.1f} GB; nets past "
             f"{MAX_DENSE_CELLS:,} place x transition cells need a sparse engine, which this version lacks")
-    start = np.asarray(net.initial_marking.tokens, dtype=np.int64)
-    report: dict = {
-        "net": net.id, "places": net.n_places, "transitions": net.n_transitions,
-        "arcs": len(net.arcs),
-    }
-    clock = _StageClock(t0, deadline)
+    report["engine"] = "explicit"
+    report["engine_reason"] = engine_reason
     bounds = known_bounds(net, start)
     clock.done("bounds")
     bounded: bool | None
@@ -650,9 +677,27 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
 def _bounded_figures(net: PetriNet, max_states: int | None, deadline: float | None, bounds: list[int | None],
                      bounded: bool | None, clock: _StageClock) -> dict:
     """The figures of :func:`analysis_report` read off the reachability graph of a net not shown unbounded."""
-    g = reachability_graph(net, max_states=max_states, max_seconds=_remaining(deadline),
-                           bounds=bounds)
+    try:
+        g = reachability_graph(net, max_states=max_states, max_seconds=_remaining(deadline),
+                               bounds=bounds)
+    except MemoryError:
+        clock.done("exploration")
+        return out_of_memory_figures()
     clock.done("exploration", stopped=g.stop_reason == "max_seconds")
+    return graph_figures(g, bounded, clock)
+
+
+def out_of_memory_figures() -> dict:
+    """The figures of an exploration the memory limit stopped: every one unknown, ``stop_reason: "max_memory"``."""
+    keys = ("states", "edges", "states_found", "edges_found", "bounded", "safe", "max_tokens_in_place",
+            "max_tokens_in_marking", "deadlock_reachable", "dead_markings", "deadlock_witness", "quasi_live",
+            "dead_transitions", "live", "non_live_transitions", "reversible", "home_markings",
+            "stable_marking", "stable_places", "place_bounds")
+    return {**dict.fromkeys(keys), "complete": False, "stop_reason": "max_memory"}
+
+
+def graph_figures(g: ReachabilityGraph, bounded: bool | None, clock: _StageClock) -> dict:
+    """The bounded-net figures of :func:`analysis_report` read off an explored graph."""
     complete = g.complete
     b = place_bounds(g)
     d = deadlocks(g)

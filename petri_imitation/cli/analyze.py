@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "add_engine_argument", "engine_memory_bytes"]
 
 _ORDER = [
     ("places", "places"), ("transitions", "transitions"), ("arcs", "arcs"),
@@ -41,8 +41,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     from .common import add_memory_argument
 
+    add_engine_argument(parser)
+
     add_memory_argument(parser)
     parser.set_defaults(func=run)
+
+
+def add_engine_argument(parser: argparse.ArgumentParser) -> None:
+    """``--engine auto|explicit|symbolic`` (default auto), shared by ``analyze`` and ``check``."""
+    parser.add_argument("--engine", choices=("auto", "explicit", "symbolic"), default="auto",
+                        help="explicit: every marking stored; symbolic: decision diagrams (safe nets); "
+                             "auto (default): chosen from the structure and short trials; the JSON says which "
+                             "answered and why")
+
+
+def engine_memory_bytes(args: argparse.Namespace) -> int | None:
+    """The resident size (bytes) past which an engine stops with ``stop_reason: "max_memory"``:
+    nine tenths of ``--max-memory``, so that it stops before the process limit is hit."""
+    mb = getattr(args, "max_memory", None)
+    return None if mb is None else int((mb << 20) * 0.9)
 
 
 def _text(value: object) -> str:
@@ -61,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
 
     check_limits(args)
     net = load_net(args)  # within --max-memory: main() sets the limit around every command
-    report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds)
+    report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds,
+                             engine=args.engine, max_bytes=engine_memory_bytes(args))
     if args.json:
         from .main import print_json
 
@@ -86,6 +104,7 @@ def _print_unbounded(report: dict[str, Any]) -> None:
 def _print_report(report: dict[str, Any]) -> None:
     """The report as aligned text lines, witnesses and limits included."""
     print(f"net {report['net']}")
+    print(f"  {'engine':28s} {report.get('engine')} ({report.get('engine_reason')})")
     for key, label in _ORDER:
         print(f"  {label:28s} {_text(report.get(key))}")
     if not report["complete"] and report.get("stop_reason"):

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-__all__ = ["exact_count", "max_true", "contains", "pick_assignment"]
+__all__ = ["exact_count", "max_true", "contains", "pick_assignment", "level_values"]
 
 T = TypeVar("T")
 
@@ -86,7 +86,7 @@ def contains(bdd: Any, root: Any, values: Sequence[bool], var_index: dict[str, i
     flip = False
     while True:
         key = int(f)
-        if key == true_key or key == false_key:
+        if key in (true_key, false_key):
             return (key == true_key) != flip
         flip ^= f.negated
         f = f.high if values[var_index[f.var]] else f.low
@@ -107,3 +107,46 @@ def pick_assignment(bdd: Any, root: Any, var_index: dict[str, int], n_vars: int)
             values[var_index[f.var]] = True
             f = high
     return values
+
+
+def level_values(bdd: Any, root: Any, n_levels: int) -> list[set[bool]]:
+    """Per level, the values its variable takes in the satisfying assignments of ``root`` (one pass over the nodes).
+
+    A level an edge jumps over is free: both values.
+    """
+    false_key, true_key = int(bdd.false), int(bdd.true)
+    seen_values: list[set[bool]] = [set() for _ in range(n_levels)]
+    free = [0] * (n_levels + 1)  # difference array of the levels skipped by an edge
+    if int(root) == false_key:
+        return seen_values
+
+    def level_of(f: Any) -> int:
+        return n_levels if int(f) in (false_key, true_key) else f.level
+
+    top = level_of(root)
+    free[0] += 1
+    free[top] -= 1
+    seen = {int(root)}
+    stack = [root]
+    while stack:
+        f = stack.pop()
+        if int(f) == true_key:
+            continue
+        level = f.level
+        for value, child in zip((False, True), _children(f), strict=True):
+            key = int(child)
+            if key == false_key:
+                continue
+            seen_values[level].add(value)
+            below = level_of(child)
+            free[level + 1] += 1
+            free[below] -= 1
+            if key not in seen:
+                seen.add(key)
+                stack.append(child)
+    running = 0
+    for level in range(n_levels):
+        running += free[level]
+        if running > 0:
+            seen_values[level] = {False, True}
+    return seen_values

@@ -80,7 +80,8 @@ class Event:
 
 def _place_values(a: int, b: int, cap: int | None) -> tuple[list[int], list[int]]:
     """For a place with input weight ``a``, output weight ``b``: (safe values, overflowing values) before firing."""
-    safe, over = [], []
+    safe: list[int] = []
+    over: list[int] = []
     for m in (0, 1):
         after = m - a + b
         if m < a or (cap is not None and after > cap):

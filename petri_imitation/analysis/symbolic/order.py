@@ -31,8 +31,10 @@ def _flatten(edges: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return owner, members
 
 
-def total_span(position: np.ndarray, owner: np.ndarray, members: np.ndarray, n_edges: int) -> int:
-    """Sum over hyperedges of (last position - first position) under ``position`` (place -> level)."""
+def total_span(position: np.ndarray, owner: np.ndarray, members: np.ndarray, n_edges: int,
+               weights: np.ndarray | None = None) -> float:
+    """Sum over hyperedges of (last position - first position) under ``position`` (place -> level),
+    each times its weight (default 1)."""
     if members.size == 0:
         return 0
     pos = position[members]
@@ -41,7 +43,10 @@ def total_span(position: np.ndarray, owner: np.ndarray, members: np.ndarray, n_e
     np.maximum.at(high, owner, pos)
     np.minimum.at(low, owner, pos)
     used = high >= 0
-    return int((high[used] - low[used]).sum())
+    span = (high - low).astype(np.float64)
+    if weights is not None:
+        span *= weights
+    return float(span[used].sum())
 
 
 def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
@@ -49,8 +54,10 @@ def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
 
     Starts from the net's place order, moves each place to the mean centre of gravity of
     the transitions touching it, for ``iterations`` rounds (0: about ``2 log2(places)``
-    rounds, at least 20), and returns the order of least total span seen. Places no
-    transition touches keep their relative order. Time O(rounds * arcs).
+    rounds, at least 20), and returns the order of least total span seen. A transition
+    of ``k`` places pulls and counts with weight ``1/k**2``: one transition touching
+    every voter of a referendum must not crowd the voters' own places together. Places
+    no transition touches keep their relative order. Time O(rounds * arcs).
     """
     n = net.n_places
     edges = hyperedges(net)
@@ -59,19 +66,19 @@ def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
         return list(range(n))
     rounds = iterations or max(20, 2 * int(np.log2(n + 1)))
     sizes = np.bincount(owner, minlength=len(edges)).astype(np.float64)
-    degree = np.bincount(members, minlength=n).astype(np.float64)
+    weights = 1.0 / np.maximum(sizes, 1.0) ** 2
+    degree = np.bincount(members, weights=weights[owner], minlength=n)
     order = np.arange(n, dtype=np.int64)
     position = np.empty(n, dtype=np.int64)
     position[order] = np.arange(n)
-    best_order, best_span = order.copy(), total_span(position, owner, members, len(edges))
+    best_order, best_span = order.copy(), total_span(position, owner, members, len(edges), weights)
     for _ in range(rounds):
-        centre = np.bincount(owner, weights=position[members].astype(np.float64), minlength=len(edges))
-        centre /= np.maximum(sizes, 1.0)
-        pull = np.bincount(members, weights=centre[owner], minlength=n)
-        target = np.where(degree > 0, pull / np.maximum(degree, 1.0), position.astype(np.float64))
+        centre = np.bincount(owner, weights=position[members].astype(np.float64), minlength=len(edges)) / np.maximum(sizes, 1.0)
+        pull = np.bincount(members, weights=centre[owner] * weights[owner], minlength=n)
+        target = np.where(degree > 0, pull / np.where(degree > 0, degree, 1.0), position.astype(np.float64))
         order = np.lexsort((position, target))  # ties keep the previous order
         position[order] = np.arange(n)
-        span = total_span(position, owner, members, len(edges))
+        span = total_span(position, owner, members, len(edges), weights)
         if span < best_span:
             best_order, best_span = order.copy(), span
     return [int(i) for i in best_order]

@@ -39,6 +39,11 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
 
 
 def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
+    """The reachable markings that enable no transition, one transition removed at a time.
+
+    (The union of the enabling cubes first can be far larger than the set: a DNF over
+    places far apart in the order.)
+    """
     dead = space.reachable
     for e in enabled:
         if dead == space.bdd.false:
@@ -48,15 +53,14 @@ def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
 
 
 def _stable(space: SymbolicStateSpace) -> dict[str, int]:
-    """Places with the same count in every reachable marking, with that count."""
-    bdd, enc = space.bdd, space.encoding
+    """Places with the same count in every reachable marking, with that count (one pass over the diagram)."""
+    enc = space.encoding
+    by_level = _walk.level_values(space.bdd, space.reachable, space.net.n_places)
     out = {}
     for i, pid in enumerate(space.net.place_ids):
-        var = enc.var_names[i]
-        if bdd.let({var: True}, space.reachable) == bdd.false:
-            out[pid] = 0
-        elif bdd.let({var: False}, space.reachable) == bdd.false:
-            out[pid] = 1
+        values = by_level[enc.level[i]]
+        if len(values) == 1:
+            out[pid] = int(next(iter(values)))
     return out
 
 
@@ -67,7 +71,7 @@ def _backward(space: SymbolicStateSpace, limits: _Limits) -> _Saturator:
 def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, dead_transitions: list[str],
               deadline: float | None) -> tuple[bool | None, bool | None, str | None]:
     """(live, reversible, reason when one is None) by backward saturation within ``deadline``."""
-    bdd, reach = space.bdd, space.reachable
+    reach = space.reachable
     left = LIVENESS_SECONDS if deadline is None else max(0.0, min(LIVENESS_SECONDS, deadline - time.perf_counter()))
     limits = _Limits(left, None)
     sat = _backward(space, limits)
@@ -76,7 +80,8 @@ def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, d
     reason = None
     try:
         start = space.encoding.marking_cube(space.net.initial_marking.tokens)
-        reversible = (sat.run(start) & reach) == reach
+        # a dead marking other than the start never returns to it
+        reversible = False if dead_found and space.n_states > 1 else (sat.run(start) & reach) == reach
         if live is None:
             live = all((sat.run(e & reach) & reach) == reach for e in enabled)
     except Stopped:
@@ -92,7 +97,7 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     n = net.n_places
     dead = _dead_set(space, enabled)
     deadlock = dead != bdd.false
-    dead_transitions = [net.transition_ids[i] for i, e in enumerate(enabled) if (reach & e) == bdd.false]
+    dead_transitions = [t for i, t in enumerate(net.transition_ids) if i not in space.fired]
     remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
     targets: dict[str, Any] = {"deadlock": dead} if deadlock else {}
     if net.n_transitions <= MAX_WITNESS_TRANSITIONS:
@@ -122,6 +127,10 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     if live_reason:
         figures["live_reason"] = live_reason
     if net.n_transitions <= MAX_WITNESS_TRANSITIONS:
-        figures["transition_witnesses"] = {t: (None if paths.get(f"t:{t}") is None else [*paths[f"t:{t}"], t])
-                                           for t in net.transition_ids if t not in dead_transitions}
+        witnesses: dict[str, list[str] | None] = {}
+        for t in net.transition_ids:
+            if t not in dead_transitions:
+                path = paths.get(f"t:{t}")
+                witnesses[t] = None if path is None else [*path, t]
+        figures["transition_witnesses"] = witnesses
     return figures

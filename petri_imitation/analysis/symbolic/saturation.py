@@ -49,6 +49,7 @@ class _Saturator:
             self.next[k] = k if self.at[k] else self.next[k + 1]
         self.memo: dict[tuple[int, int], tuple[Any, Any]] = {}
         self.false = self.bdd.false
+        self.fired: set[int] = set()  # transitions some saturated sub-diagram enables
 
     def _fire(self, event: Event, g: Any) -> Any:
         if self.backward:
@@ -75,6 +76,7 @@ class _Saturator:
         for event in self.at[j]:
             new = self._fire(event, grown)
             if new != self.false:
+                self.fired.add(event.index)
                 grown = grown | new
             reason = self.poll()
             if reason is not None:

@@ -61,7 +61,9 @@ class SymbolicStateSpace:
     ``reachable`` is the set found (all of it when ``complete``; the start alone when a
     limit stopped the saturation). ``stop_reason`` is None, ``"max_seconds"``,
     ``"max_memory"`` or ``"not_safe"`` (then ``unsafe`` holds a witness, or None when
-    its search was stopped). ``peak_bytes`` is the process's largest resident size seen.
+    its search was stopped). ``peak_bytes`` is the process's largest resident size seen;
+    ``fired`` the indices of the transitions that fired during the fixpoint (on a
+    complete space: exactly those enabled in some reachable marking).
     """
 
     net: PetriNet
@@ -73,6 +75,7 @@ class SymbolicStateSpace:
     seconds: float
     unsafe: UnsafeWitness | None = None
     peak_bytes: int = 0
+    fired: frozenset[int] = frozenset()
     _count: int | None = field(default=None, repr=False)
 
     @property
@@ -194,7 +197,7 @@ class SymbolicExplorer:
         self.seconds += time.perf_counter() - limits.start
         self.peak = max(self.peak, limits.peak, process_memory())
         return SymbolicStateSpace(self.net, self.encoding, reach, stop is None, stop, self.check,
-                                  self.seconds, unsafe, self.peak)
+                                  self.seconds, unsafe, self.peak, fired=frozenset(self._saturator.fired))
 
 
 def symbolic_state_space(net: PetriNet, *, max_seconds: float | None = None, max_bytes: int | None = None,

@@ -1,0 +1,162 @@
+"""Which engine answers ``analyze``: explicit (every marking stored) or symbolic (decision diagrams).
+
+``auto`` decides from the structure and bounded trials, never by running both to the
+end:
+
+1. a net the safe encoding cannot take (a start with more than one token in a place)
+   goes to the explicit engine, and so does a net the symbolic engine finds unsafe;
+2. the explicit engine first explores at most :data:`TRIAL_STATES` markings for at most
+   :data:`TRIAL_EXPLICIT_SECONDS`: a small state space is answered there, at the cost of
+   that trial only;
+3. the symbolic engine then saturates for at most :data:`TRIAL_SECONDS`;
+4. if it has not finished, the explicit engine gets :data:`EXPLICIT_SECONDS` more (a
+   few million markings), and past that the symbolic engine resumes where it stopped,
+   with whatever time is left.
+
+Every report says which engine answered (``engine``) and why (``engine_reason``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from ..petrinet.net import PetriNet
+
+if TYPE_CHECKING:
+    from .symbolic.space import SymbolicExplorer, SymbolicStateSpace
+
+__all__ = ["ENGINES", "TRIAL_STATES", "TRIAL_SECONDS", "EXPLICIT_SECONDS", "symbolic_refusal", "symbolic_first"]
+
+#: The values of ``--engine``.
+ENGINES = ("auto", "explicit", "symbolic")
+
+#: Markings the explicit trial of ``auto`` explores at most.
+TRIAL_STATES = 100_000
+
+#: Seconds the explicit trial of ``auto`` takes at most.
+TRIAL_EXPLICIT_SECONDS = 1.0
+
+#: Seconds of the symbolic trial of ``auto``.
+TRIAL_SECONDS = 2.0
+
+#: Seconds the explicit engine gets in ``auto`` after the symbolic trial did not finish.
+EXPLICIT_SECONDS = 4.0
+
+
+def symbolic_refusal(start: tuple[int, ...], bounds: list[int | None]) -> str | None:
+    """Why the symbolic engine (safe encoding) cannot take a net, or None when it can try.
+
+    ``bounds`` are the proven place bounds (None: none known); the net may still prove
+    unsafe while the engine runs, which it reports with a witness.
+    """
+    over = next((i for i, v in enumerate(start) if v > 1), None)
+    if over is not None:
+        return f"the start puts {start[over]} tokens in a place: the symbolic engine takes safe nets only"
+    return None
+
+
+#: Place x transition cells past which ``auto`` skips the explicit trial (its matrices are dense).
+TRIAL_MAX_CELLS = 4_000_000
+
+
+def _left(deadline: float | None) -> float | None:
+    import time
+
+    return None if deadline is None else max(0.0, deadline - time.perf_counter())
+
+
+def _explicit(net: PetriNet, max_states: int | None, seconds: float | None, clock: Any, stage: str,
+              reason: str) -> dict | None:
+    """The explicit engine's figures when it finishes within ``max_states`` and ``seconds``, else None."""
+    from .properties import graph_figures
+    from .reachability import reachability_graph
+
+    try:
+        g = reachability_graph(net, max_states=max_states, max_seconds=seconds)
+    except MemoryError:
+        clock.done(stage)
+        return None
+    clock.done(stage)
+    if not g.complete:
+        return None
+    figures = graph_figures(g, True, clock)
+    figures.update(engine="explicit", engine_reason=reason.format(states=g.n_states))
+    return figures
+
+
+def _incomplete(space: SymbolicStateSpace, reason: str) -> dict:
+    from .properties import out_of_memory_figures
+
+    figures = out_of_memory_figures()
+    figures.update(stop_reason=space.stop_reason, engine="symbolic", engine_reason=reason,
+                   symbolic_peak_bytes=space.peak_bytes)
+    return figures
+
+
+def _explicit_then_resume(net: PetriNet, explorer: SymbolicExplorer, max_states: int | None,
+                          deadline: float | None, clock: Any) -> tuple[dict | None, SymbolicStateSpace | None, str]:
+    """After a symbolic trial that did not finish: the explicit engine for :data:`EXPLICIT_SECONDS`,
+    then the symbolic engine resumed with the time left. (explicit figures or None, space, reason)."""
+    left = _left(deadline)
+    seconds = EXPLICIT_SECONDS if left is None else min(left, EXPLICIT_SECONDS)
+    done = _explicit(net, max_states, seconds, clock, "explicit run",
+                     f"auto: the symbolic trial did not finish in {TRIAL_SECONDS:g} s; the explicit "
+                     f"engine did within {seconds:g} s ({{states:,}} markings)")
+    why = (f"auto: neither the symbolic trial ({TRIAL_SECONDS:g} s) nor the explicit engine "
+           f"({seconds:g} s) finished; the symbolic engine resumed")
+    if done is not None:
+        return done, None, why
+    space = explorer.explore(_left(deadline))
+    clock.done("exploration", stopped=space.stop_reason == "max_seconds")
+    return None, space, why
+
+
+def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadline: float | None,
+                   max_bytes: int | None, clock: Any) -> tuple[dict | None, str]:
+    """``(figures, "")`` when the symbolic engine, or the explicit trial of ``auto``, answered;
+    ``(None, why)`` when the explicit engine's full analysis is left to answer."""
+    from .symbolic.report import symbolic_figures
+    from .symbolic.space import SymbolicExplorer
+
+    refusal = symbolic_refusal(net.initial_marking.tokens, [])
+    if refusal is not None:
+        return None, refusal
+    small = net.n_places * net.n_transitions <= TRIAL_MAX_CELLS
+    if engine == "auto" and small:
+        trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
+        left = _left(deadline)
+        done = _explicit(net, trial, TRIAL_EXPLICIT_SECONDS if left is None else min(left, TRIAL_EXPLICIT_SECONDS),
+                         clock, "explicit trial",
+                         f"auto: the explicit trial ({trial:,} markings at most) finished with {{states:,}}")
+        if done is not None:
+            return done, ""
+    explorer = SymbolicExplorer(net, max_bytes=max_bytes)
+    clock.done("symbolic order")
+    budget = _left(deadline)
+    if engine == "auto":
+        budget = TRIAL_SECONDS if budget is None else min(budget, TRIAL_SECONDS)
+    space = explorer.explore(budget)
+    clock.done("symbolic trial" if engine == "auto" else "exploration")
+    why = "asked for (--engine symbolic)" if engine == "symbolic" else (
+        "auto: the net is safe so far and the explicit trial did not finish" if small else
+        f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit trial's "
+        f"{TRIAL_MAX_CELLS:,} cells")
+    if space.stop_reason == "not_safe":
+        witness = space.unsafe
+        where = f" (firing {' '.join(witness.path)} puts 2 tokens in {witness.place})" if witness else ""
+        return None, f"the net is not safe{where}: the symbolic engine takes safe nets only"
+    left = _left(deadline)
+    if engine == "auto" and space.stop_reason == "max_seconds" and (left is None or left > 0):
+        done, resumed, why = _explicit_then_resume(net, explorer, max_states, deadline, clock)
+        if done is not None or resumed is None:
+            return done, ""
+        space = resumed
+        if space.stop_reason == "not_safe":
+            return None, "the net is not safe: the symbolic engine takes safe nets only"
+    if not space.complete:
+        return _incomplete(space, why), ""
+    figures = symbolic_figures(space, deadline=deadline)
+    clock.done("diagram analyses")
+    figures.update(engine="symbolic", engine_reason=why, symbolic_peak_bytes=space.peak_bytes,
+                   symbolic_seconds=round(space.seconds, 6))
+    return figures, ""
