@@ -73,7 +73,8 @@ def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
     position[order] = np.arange(n)
     best_order, best_span = order.copy(), total_span(position, owner, members, len(edges), weights)
     for _ in range(rounds):
-        centre = np.bincount(owner, weights=position[members].astype(np.float64), minlength=len(edges)) / np.maximum(sizes, 1.0)
+        moments = np.bincount(owner, weights=position[members].astype(np.float64), minlength=len(edges))
+        centre = moments / np.maximum(sizes, 1.0)
         pull = np.bincount(members, weights=centre[owner] * weights[owner], minlength=n)
         target = np.where(degree > 0, pull / np.where(degree > 0, degree, 1.0), position.astype(np.float64))
         order = np.lexsort((position, target))  # ties keep the previous order
