@@ -20,12 +20,13 @@ __all__ = ["Event", "UnsafeFiring", "SafeEncoding"]
 
 
 class UnsafeFiring(Exception):
-    """Firing ``transition`` from some marking of ``markings`` puts two tokens in a place."""
+    """Firing ``transition`` from a reachable marking that satisfies ``literals`` (``{var: value}``)
+    puts two tokens in a place."""
 
-    def __init__(self, transition: int, markings: Any) -> None:
+    def __init__(self, transition: int, literals: dict[str, bool]) -> None:
         super().__init__(transition)
         self.transition = transition
-        self.markings = markings
+        self.literals = literals
 
 
 @dataclass
@@ -56,10 +57,10 @@ class Event:
             enabled = bdd.let(self.wide_guard, markings) if self.wide_guard else markings
             if enabled != bdd.false:
                 if self.unsafe_all:
-                    raise UnsafeFiring(self.index, markings & bdd.cube(self.wide_guard))
+                    raise UnsafeFiring(self.index, dict(self.wide_guard))
                 for var in self.unsafe_if_true:
                     if bdd.let({var: True}, enabled) != bdd.false:
-                        raise UnsafeFiring(self.index, markings & bdd.cube({**self.wide_guard, var: True}))
+                        raise UnsafeFiring(self.index, {**self.wide_guard, var: True})
         if self.after is None:
             return bdd.false
         return bdd.let(self.guard, markings) & self.after
