@@ -84,8 +84,15 @@ def run(args: argparse.Namespace) -> int:
         from .main import print_json
 
         print_json(report)
-        return 0
-    _print_report(report)
+    else:
+        _print_report(report)
+    if report.get("stop_reason") == "max_memory":
+        import sys
+
+        print(f"petri-imitation analyze: the {report.get('engine')} engine stopped incomplete: the limit of "
+              f"{args.max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
+              file=sys.stderr)
+        return 3
     return 0
 
 
