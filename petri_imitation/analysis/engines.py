@@ -146,7 +146,7 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
         where = f" (firing {' '.join(witness.path)} puts 2 tokens in {witness.place})" if witness else ""
         return None, f"the net is not safe{where}: the symbolic engine takes safe nets only"
     left = _left(deadline)
-    if engine == "auto" and space.stop_reason == "max_seconds" and (left is None or left > 0):
+    if engine == "auto" and small and space.stop_reason == "max_seconds" and (left is None or left > 0):
         done, resumed, why = _explicit_then_resume(net, explorer, max_states, deadline, clock)
         if done is not None or resumed is None:
             return done, ""

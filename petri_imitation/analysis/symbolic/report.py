@@ -20,6 +20,9 @@ __all__ = ["symbolic_figures", "MAX_WITNESS_TRANSITIONS", "EXACT_EDGE_WORK"]
 #: Transitions up to which the report lists a firing witness for each live one.
 MAX_WITNESS_TRANSITIONS = 200
 
+#: Seconds the search for witness paths (deadlock, transitions) may take at most.
+WITNESS_SECONDS = 10.0
+
 #: Seconds the backward fixpoints of liveness and reversibility may take at most.
 LIVENESS_SECONDS = 5.0
 
@@ -39,17 +42,12 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
 
 
 def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
-    """The reachable markings that enable no transition, one transition removed at a time.
+    """The reachable markings that enable no transition, removed level by level
+    (:func:`~petri_imitation.analysis.symbolic.saturation.dead_markings`; the union of the
+    enabling cubes first can be far larger than the set: a DNF over places far apart)."""
+    from .saturation import dead_markings
 
-    (The union of the enabling cubes first can be far larger than the set: a DNF over
-    places far apart in the order.)
-    """
-    dead = space.reachable
-    for e in enabled:
-        if dead == space.bdd.false:
-            break
-        dead = dead & ~e
-    return dead
+    return dead_markings(space.encoding, space.reachable, lambda: None)
 
 
 def _stable(space: SymbolicStateSpace) -> dict[str, int]:
@@ -98,7 +96,8 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     dead = _dead_set(space, enabled)
     deadlock = dead != bdd.false
     dead_transitions = [t for i, t in enumerate(net.transition_ids) if i not in space.fired]
-    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    remaining = WITNESS_SECONDS if deadline is None else max(0.0, min(WITNESS_SECONDS,
+                                                                      deadline - time.perf_counter()))
     targets: dict[str, Any] = {"deadlock": dead} if deadlock else {}
     if net.n_transitions <= MAX_WITNESS_TRANSITIONS:
         targets.update({f"t:{t}": enabled[i] for i, t in enumerate(net.transition_ids) if t not in dead_transitions})
@@ -123,7 +122,8 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         figures["edges_reason"] = (f"the exact edge count past 2**53 states would visit more than "
                                    f"{EXACT_EDGE_WORK:,} diagram nodes")
     if deadlock and figures["deadlock_witness"] is None:
-        figures["deadlock_witness_reason"] = "the witness search stopped at the time limit"
+        figures["deadlock_witness_reason"] = (f"the witness search stopped at its time limit "
+                                              f"({WITNESS_SECONDS:g} s at most)")
     if live_reason:
         figures["live_reason"] = live_reason
     if net.n_transitions <= MAX_WITNESS_TRANSITIONS:

@@ -16,7 +16,7 @@ from typing import Any
 
 from .encoding import Event, SafeEncoding
 
-__all__ = ["saturate", "Stopped"]
+__all__ = ["saturate", "dead_markings", "Stopped"]
 
 
 class Stopped(Exception):
@@ -32,11 +32,12 @@ _Frame = Generator[tuple[int, Any], Any, Any]
 
 class _Saturator:
     def __init__(self, encoding: SafeEncoding, check: bool, poll: Callable[[], str | None],
-                 backward: bool = False) -> None:
+                 backward: bool = False, dead: bool = False) -> None:
         self.bdd = encoding.bdd
         self.check = check
         self.poll = poll
         self.backward = backward
+        self.dead = dead  # remove the markings that enable a transition, instead of firing it
         n = encoding.net.n_places
         self.n = n
         self.vars = [self.bdd.var(encoding.var_names[p]) for p in encoding.order]  # by level
@@ -72,6 +73,11 @@ class _Saturator:
         g0 = yield (j + 1, low)
         g1 = g0 if high == low else (yield (j + 1, high))
         g = bdd.ite(self.vars[j], g1, g0) if g0 != g1 else g0
+        if self.dead:
+            for event in self.at[j]:
+                if event.after is not None:
+                    g = g & ~event.guard_cube
+            return g
         grown = g
         for event in self.at[j]:
             new = self._fire(event, grown)
@@ -113,6 +119,15 @@ class _Saturator:
                 stack.pop()
                 result = done.value
                 self.memo[key] = (f, result)  # f kept alive: its node id stays its own
+
+
+def dead_markings(encoding: SafeEncoding, markings: Any, poll: Callable[[], str | None]) -> Any:
+    """The markings of ``markings`` that enable no transition, one sub-diagram at a time.
+
+    Each transition's enabling cube depends only on the levels from its top down, so it is
+    removed at the nodes of that level, never from the whole diagram.
+    """
+    return _Saturator(encoding, False, poll, dead=True).run(markings)
 
 
 def saturate(encoding: SafeEncoding, start: Any, *, check: bool, poll: Callable[[], str | None],
