@@ -1,0 +1,93 @@
+"""Benchmark: the explicit engine, the symbolic engine and ``auto`` side by side (``analyze`` figures).
+
+Each run is a fresh process (``analysis_report(net, engine=...)``), timed around the report
+only (loading the net excluded), with its peak RSS (``ru_maxrss``) and a timeout. Nets: the
+shipped ``../shared/models/symbolic`` ones, a few MCC nets, and Philosophers-PT-N built by
+``analysis/philosophers.py`` for the growth with N. Output: a Markdown table on stdout.
+
+    python analysis/bench_symbolic.py [--timeout 120] [--engines explicit,symbolic,auto]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT.parent / "shared" if (ROOT.parent / "shared").is_dir() else Path("/work/shared")
+
+CHILD = r"""
+import json, resource, sys, time
+sys.path.insert(0, {analysis!r})
+from petri_imitation.analysis.properties import analysis_report
+spec, engine = sys.argv[1], sys.argv[2]
+if spec.startswith("philosophers:"):
+    from philosophers import philosophers_net
+    net = philosophers_net(int(spec.split(":")[1]))
+else:
+    from petri_imitation.pnml import load
+    net = load(spec)
+t = time.perf_counter()
+r = analysis_report(net, engine=engine, max_seconds={seconds})
+seconds = time.perf_counter() - t
+print(json.dumps({{"seconds": seconds, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "states": r["states"], "engine": r["engine"], "complete": r["complete"],
+                  "deadlock": r["deadlock_reachable"]}}))
+"""
+
+
+def _nets() -> list[tuple[str, str]]:
+    out = [(p.name, str(p / "model.pnml")) for p in sorted((SHARED / "models" / "symbolic").iterdir())]
+    for name in ("LamportFastMutEx-PT-4", "SharedMemory-PT-000005", "Dekker-PT-010", "TokenRing-PT-005",
+                 "Peterson-PT-2"):
+        out.append((name, str(SHARED / "models" / "mcc" / name / "model.pnml")))
+    out += [(f"Philosophers-PT-{n:06d} (built)", f"philosophers:{n}") for n in (10, 50, 200, 500, 1000)]
+    return out
+
+
+def _run(spec: str, engine: str, timeout: float) -> dict | None:
+    code = CHILD.format(analysis=str(ROOT / "analysis"), seconds=timeout)
+    try:
+        done = subprocess.run([sys.executable, "-c", code, spec, engine], capture_output=True, text=True,
+                              timeout=timeout + 30, cwd=ROOT)
+    except subprocess.TimeoutExpired:
+        return None
+    if done.returncode != 0:
+        return {"error": done.stderr.strip().splitlines()[-1] if done.stderr.strip() else "failed"}
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def _cell(r: dict | None) -> str:
+    if r is None:
+        return "timeout"
+    if "error" in r:
+        return "error"
+    state = "" if r["complete"] else " (incomplete)"
+    return f"{r['seconds']:.2f} s, {r['peak_mb']:.0f} MB{state}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--timeout", type=float, default=120.0)
+    parser.add_argument("--engines", default="explicit,symbolic,auto")
+    parser.add_argument("--only", default=None, help="comma-separated net names (prefix match)")
+    args = parser.parse_args()
+    engines = args.engines.split(",")
+    print("| net | states | " + " | ".join(engines) + " | auto chose |")
+    print("|---|---|" + "---|" * len(engines) + "---|")
+    for name, spec in _nets():
+        if args.only and not any(name.startswith(o) for o in args.only.split(",")):
+            continue
+        results = {e: _run(spec, e, args.timeout) for e in engines}
+        states = next((r["states"] for r in results.values() if r and r.get("states") is not None), None)
+        shown = f"{states:.3e}" if isinstance(states, int) and states > 10**9 else str(states)
+        chose = (results.get("auto") or {}).get("engine", "-")
+        print(f"| {name} | {shown} | " + " | ".join(_cell(results[e]) for e in engines) + f" | {chose} |",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
