@@ -8,10 +8,14 @@ end:
 2. the explicit engine first explores at most :data:`TRIAL_STATES` markings for at most
    :data:`TRIAL_EXPLICIT_SECONDS`: a small state space is answered there, at the cost of
    that trial only;
-3. the symbolic engine then saturates for at most :data:`TRIAL_SECONDS`;
-4. if it has not finished, the explicit engine gets :data:`EXPLICIT_SECONDS` more (a
-   few million markings), and past that the symbolic engine resumes where it stopped,
-   with whatever time is left.
+3. a trial that went :data:`DEEP_LEVELS` breadth-first levels deep or more met a narrow
+   state space (mutual exclusion protocols: LamportFastMutEx, Peterson), where the
+   explicit engine is the faster: it runs for :data:`EXPLICIT_SECONDS`, then the symbolic
+   engine takes the time left;
+4. a shallower trial met a wide state space (Philosophers: 20,000 markings at depth 2),
+   the symbolic engine's kind: it saturates for :data:`TRIAL_SECONDS`, then the explicit
+   engine gets :data:`EXPLICIT_SECONDS`, then the symbolic engine resumes where it stopped;
+5. nets past :data:`TRIAL_MAX_CELLS` place x transition cells go to the symbolic engine.
 
 Every report says which engine answered (``engine``) and why (``engine_reason``).
 """
@@ -36,11 +40,14 @@ TRIAL_STATES = 100_000
 #: Seconds the explicit trial of ``auto`` takes at most.
 TRIAL_EXPLICIT_SECONDS = 1.0
 
-#: Seconds of the symbolic trial of ``auto``.
-TRIAL_SECONDS = 2.0
+#: Breadth-first depth of the explicit trial from which ``auto`` calls a state space narrow.
+DEEP_LEVELS = 10
 
-#: Seconds the explicit engine gets in ``auto`` after the symbolic trial did not finish.
-EXPLICIT_SECONDS = 4.0
+#: Seconds of the symbolic trial of ``auto`` on a wide state space.
+TRIAL_SECONDS = 10.0
+
+#: Seconds the explicit engine gets in ``auto`` on a narrow state space, or after the symbolic trial.
+EXPLICIT_SECONDS = 10.0
 
 
 def symbolic_refusal(start: tuple[int, ...], bounds: list[int | None]) -> str | None:
@@ -66,8 +73,9 @@ def _left(deadline: float | None) -> float | None:
 
 
 def _explicit(net: PetriNet, max_states: int | None, seconds: float | None, clock: Any, stage: str,
-              reason: str) -> dict | None:
-    """The explicit engine's figures when it finishes within ``max_states`` and ``seconds``, else None."""
+              reason: str) -> tuple[dict | None, int]:
+    """The explicit engine's figures when it finishes within ``max_states`` and ``seconds``, else None;
+    and the breadth-first depth it reached."""
     from .properties import graph_figures
     from .reachability import reachability_graph
 
@@ -75,13 +83,14 @@ def _explicit(net: PetriNet, max_states: int | None, seconds: float | None, cloc
         g = reachability_graph(net, max_states=max_states, max_seconds=seconds)
     except MemoryError:
         clock.done(stage)
-        return None
+        return None, 0
     clock.done(stage)
+    depth = g.depth(g.n_states - 1) if g.n_states else 0
     if not g.complete:
-        return None
+        return None, depth
     figures = graph_figures(g, True, clock)
     figures.update(engine="explicit", engine_reason=reason.format(states=g.n_states))
-    return figures
+    return figures, depth
 
 
 def _incomplete(space: SymbolicStateSpace, reason: str) -> dict:
@@ -99,7 +108,7 @@ def _explicit_then_resume(net: PetriNet, explorer: SymbolicExplorer, max_states:
     then the symbolic engine resumed with the time left. (explicit figures or None, space, reason)."""
     left = _left(deadline)
     seconds = EXPLICIT_SECONDS if left is None else min(left, EXPLICIT_SECONDS)
-    done = _explicit(net, max_states, seconds, clock, "explicit run",
+    done, _ = _explicit(net, max_states, seconds, clock, "explicit run",
                      f"auto: the symbolic trial did not finish in {TRIAL_SECONDS:g} s; the explicit "
                      f"engine did within {seconds:g} s ({{states:,}} markings)")
     why = (f"auto: neither the symbolic trial ({TRIAL_SECONDS:g} s) nor the explicit engine "
@@ -111,9 +120,48 @@ def _explicit_then_resume(net: PetriNet, explorer: SymbolicExplorer, max_states:
     return None, space, why
 
 
+def _cap(deadline: float | None, seconds: float) -> float:
+    left = _left(deadline)
+    return seconds if left is None else min(left, seconds)
+
+
+def _unsafe_reason(space: SymbolicStateSpace) -> str:
+    witness = space.unsafe
+    where = f" (firing {' '.join(witness.path)} puts 2 tokens in {witness.place})" if witness else ""
+    return f"the net is not safe{where}: the symbolic engine takes safe nets only"
+
+
+def _auto_trials(net: PetriNet, explorer: SymbolicExplorer, max_states: int | None, deadline: float | None,
+                 clock: Any) -> tuple[dict | None, SymbolicStateSpace | None, str]:
+    """``auto`` on a net small enough for the explicit engine: (explicit figures, or the symbolic space, reason)."""
+    trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
+    done, depth = _explicit(net, trial, _cap(deadline, TRIAL_EXPLICIT_SECONDS), clock, "explicit trial",
+                            f"auto: the explicit trial ({trial:,} markings at most) finished with {{states:,}}")
+    if done is not None:
+        return done, None, ""
+    if depth >= DEEP_LEVELS:  # a deep, narrow state space: the explicit engine's kind
+        done, _ = _explicit(net, max_states, _cap(deadline, EXPLICIT_SECONDS), clock, "explicit run",
+                            f"auto: the explicit trial reached depth {depth} (a narrow state space); the explicit "
+                            f"engine finished with {{states:,}} markings")
+        if done is not None:
+            return done, None, ""
+        space = explorer.explore(_left(deadline))
+        clock.done("exploration", stopped=space.stop_reason == "max_seconds")
+        return None, space, (f"auto: the explicit trial reached depth {depth}, but the explicit engine did not "
+                             f"finish in {EXPLICIT_SECONDS:g} s")
+    why = f"auto: the explicit trial reached depth {depth} only, with {trial:,} markings: a wide state space"
+    space = explorer.explore(_cap(deadline, TRIAL_SECONDS))
+    clock.done("symbolic trial", stopped=space.stop_reason == "max_seconds")
+    left = _left(deadline)
+    if space.stop_reason == "max_seconds" and (left is None or left > 0):
+        done, resumed, why = _explicit_then_resume(net, explorer, max_states, deadline, clock)
+        return done, resumed, why
+    return None, space, why
+
+
 def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadline: float | None,
                    max_bytes: int | None, clock: Any) -> tuple[dict | None, str]:
-    """``(figures, "")`` when the symbolic engine, or the explicit trial of ``auto``, answered;
+    """``(figures, "")`` when the symbolic engine, or the explicit engine within ``auto``, answered;
     ``(None, why)`` when the explicit engine's full analysis is left to answer."""
     from .symbolic.report import symbolic_figures
     from .symbolic.space import SymbolicExplorer
@@ -121,38 +169,21 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
     refusal = symbolic_refusal(net.initial_marking.tokens, [])
     if refusal is not None:
         return None, refusal
-    small = net.n_places * net.n_transitions <= TRIAL_MAX_CELLS
-    if engine == "auto" and small:
-        trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
-        left = _left(deadline)
-        done = _explicit(net, trial, TRIAL_EXPLICIT_SECONDS if left is None else min(left, TRIAL_EXPLICIT_SECONDS),
-                         clock, "explicit trial",
-                         f"auto: the explicit trial ({trial:,} markings at most) finished with {{states:,}}")
-        if done is not None:
-            return done, ""
     explorer = SymbolicExplorer(net, max_bytes=max_bytes)
     clock.done("symbolic order")
-    budget = _left(deadline)
-    if engine == "auto":
-        budget = TRIAL_SECONDS if budget is None else min(budget, TRIAL_SECONDS)
-    space = explorer.explore(budget)
-    clock.done("symbolic trial" if engine == "auto" else "exploration")
-    why = "asked for (--engine symbolic)" if engine == "symbolic" else (
-        "auto: the net is safe so far and the explicit trial did not finish" if small else
-        f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit trial's "
-        f"{TRIAL_MAX_CELLS:,} cells")
-    if space.stop_reason == "not_safe":
-        witness = space.unsafe
-        where = f" (firing {' '.join(witness.path)} puts 2 tokens in {witness.place})" if witness else ""
-        return None, f"the net is not safe{where}: the symbolic engine takes safe nets only"
-    left = _left(deadline)
-    if engine == "auto" and small and space.stop_reason == "max_seconds" and (left is None or left > 0):
-        done, resumed, why = _explicit_then_resume(net, explorer, max_states, deadline, clock)
-        if done is not None or resumed is None:
+    space: SymbolicStateSpace | None
+    if engine == "auto" and net.n_places * net.n_transitions <= TRIAL_MAX_CELLS:
+        done, space, why = _auto_trials(net, explorer, max_states, deadline, clock)
+        if done is not None or space is None:
             return done, ""
-        space = resumed
-        if space.stop_reason == "not_safe":
-            return None, "the net is not safe: the symbolic engine takes safe nets only"
+    else:
+        space = explorer.explore(_left(deadline))
+        clock.done("exploration", stopped=space.stop_reason == "max_seconds")
+        why = "asked for (--engine symbolic)" if engine == "symbolic" else (
+            f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit "
+            f"engine's {TRIAL_MAX_CELLS:,} cells")
+    if space.stop_reason == "not_safe":
+        return None, _unsafe_reason(space)
     if not space.complete:
         return _incomplete(space, why), ""
     figures = symbolic_figures(space, deadline=deadline)
