@@ -22,6 +22,7 @@ Every report says which engine answered (``engine``) and why (``engine_reason``)
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from ..petrinet.net import PetriNet
@@ -35,7 +36,7 @@ __all__ = ["ENGINES", "TRIAL_STATES", "TRIAL_SECONDS", "EXPLICIT_SECONDS", "symb
 ENGINES = ("auto", "explicit", "symbolic")
 
 #: Markings the explicit trial of ``auto`` explores at most.
-TRIAL_STATES = 100_000
+TRIAL_STATES = 20_000
 
 #: Seconds the explicit trial of ``auto`` takes at most.
 TRIAL_EXPLICIT_SECONDS = 1.0
@@ -131,8 +132,8 @@ def _unsafe_reason(space: SymbolicStateSpace) -> str:
     return f"the net is not safe{where}: the symbolic engine takes safe nets only"
 
 
-def _auto_trials(net: PetriNet, explorer: SymbolicExplorer, max_states: int | None, deadline: float | None,
-                 clock: Any) -> tuple[dict | None, SymbolicStateSpace | None, str]:
+def _auto_trials(net: PetriNet, make: Callable[[], SymbolicExplorer], max_states: int | None,
+                 deadline: float | None, clock: Any) -> tuple[dict | None, SymbolicStateSpace | None, str]:
     """``auto`` on a net small enough for the explicit engine: (explicit figures, or the symbolic space, reason)."""
     trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
     done, depth = _explicit(net, trial, _cap(deadline, TRIAL_EXPLICIT_SECONDS), clock, "explicit trial",
@@ -145,11 +146,13 @@ def _auto_trials(net: PetriNet, explorer: SymbolicExplorer, max_states: int | No
                             f"engine finished with {{states:,}} markings")
         if done is not None:
             return done, None, ""
+        explorer = make()
         space = explorer.explore(_left(deadline))
         clock.done("exploration", stopped=space.stop_reason == "max_seconds")
         return None, space, (f"auto: the explicit trial reached depth {depth}, but the explicit engine did not "
                              f"finish in {EXPLICIT_SECONDS:g} s")
     why = f"auto: the explicit trial reached depth {depth} only, with {trial:,} markings: a wide state space"
+    explorer = make()
     space = explorer.explore(_cap(deadline, TRIAL_SECONDS))
     clock.done("symbolic trial", stopped=space.stop_reason == "max_seconds")
     left = _left(deadline)
@@ -169,15 +172,19 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
     refusal = symbolic_refusal(net.initial_marking.tokens, [])
     if refusal is not None:
         return None, refusal
-    explorer = SymbolicExplorer(net, max_bytes=max_bytes)
-    clock.done("symbolic order")
+
+    def make() -> SymbolicExplorer:
+        explorer = SymbolicExplorer(net, max_bytes=max_bytes)
+        clock.done("symbolic order")
+        return explorer
+
     space: SymbolicStateSpace | None
     if engine == "auto" and net.n_places * net.n_transitions <= TRIAL_MAX_CELLS:
-        done, space, why = _auto_trials(net, explorer, max_states, deadline, clock)
+        done, space, why = _auto_trials(net, make, max_states, deadline, clock)
         if done is not None or space is None:
             return done, ""
     else:
-        space = explorer.explore(_left(deadline))
+        space = make().explore(_left(deadline))
         clock.done("exploration", stopped=space.stop_reason == "max_seconds")
         why = "asked for (--engine symbolic)" if engine == "symbolic" else (
             f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit "
