@@ -19,6 +19,13 @@ from ...petrinet.net import PetriNet
 __all__ = ["Event", "UnsafeFiring", "SafeEncoding"]
 
 
+def _restrict(f: Any, cube: Any) -> Any:
+    """The cofactor of ``f`` by ``cube`` (CUDD's restrict, exact for a cube care set)."""
+    import dd.cudd
+
+    return dd.cudd.restrict(f, cube)
+
+
 class UnsafeFiring(Exception):
     """Firing ``transition`` from a reachable marking that satisfies ``literals`` (``{var: value}``)
     puts two tokens in a place."""
@@ -50,26 +57,33 @@ class Event:
     bottom: int
     after_values: dict[str, bool]
     guard_cube: Any
+    wide_cube: Any
+    unsafe_literals: tuple[Any, ...]
 
     def image(self, bdd: Any, markings: Any, check: bool) -> Any:
-        """Successors of ``markings`` by this transition; UnsafeFiring when one would overflow."""
+        """Successors of ``markings`` by this transition; UnsafeFiring when one would overflow.
+
+        Cofactors are CUDD's restrict by a cube (``dd``'s ``let`` builds an array of every
+        variable per call: 20,000 places made it quadratic); by a cube, restrict is the
+        cofactor, never larger than its argument.
+        """
         if check and (self.unsafe_all or self.unsafe_if_true):
-            enabled = bdd.let(self.wide_guard, markings) if self.wide_guard else markings
+            enabled = _restrict(markings, self.wide_cube)
             if enabled != bdd.false:
                 if self.unsafe_all:
                     raise UnsafeFiring(self.index, dict(self.wide_guard))
-                for var in self.unsafe_if_true:
-                    if bdd.let({var: True}, enabled) != bdd.false:
+                for var, literal in zip(self.unsafe_if_true, self.unsafe_literals, strict=True):
+                    if _restrict(enabled, literal) != bdd.false:
                         raise UnsafeFiring(self.index, {**self.wide_guard, var: True})
         if self.after is None:
             return bdd.false
-        return bdd.let(self.guard, markings) & self.after
+        return _restrict(markings, self.guard_cube) & self.after
 
     def preimage(self, bdd: Any, markings: Any) -> Any:
         """Predecessors of ``markings`` by this transition (safe markings that enable it)."""
         if self.after is None:
             return bdd.false
-        return bdd.let(self.after_values, markings) & self.guard_cube
+        return _restrict(markings, self.after) & self.guard_cube
 
     def preimage_marking(self, values: list[bool], var_index: dict[str, int]) -> list[bool]:
         """The unique marking that this transition maps to ``values`` (a full assignment by place)."""
@@ -104,11 +118,15 @@ class SafeEncoding:
         self.level = [0] * net.n_places
         for level, place in enumerate(order):
             self.level[place] = level
+        self._vars = [bdd.var(name) for name in self.var_names]
+        self._caps = net.capacities
+        self._table = net.firing_table()
+        self._names = net.transition_ids
         self.events = [self._event(t) for t in range(net.n_transitions)]
 
     def _event(self, t: int) -> Event:
-        inputs, changes = self.net.firing_table()[t]
-        caps = self.net.capacities
+        inputs, changes = self._table[t]
+        caps = self._caps
         pre = dict(inputs)
         delta = dict(changes)
         guard: dict[str, bool] = {}
@@ -132,17 +150,26 @@ class SafeEncoding:
                 guard[var] = bool(safe[0])
                 after[var] = bool(safe[0] - a + b)
         levels = [self.level[i] for i in (set(pre) | set(delta))] or [0]
-        cube = None if dead or unsafe_all else self.bdd.cube(after)
-        return Event(t, self.net.transition_ids[t], guard, cube, wide, unsafe_all and not dead,
-                     tuple(unsafe_if_true) if not dead else (), min(levels), max(levels), after,
-                     self.bdd.cube(guard))
+        cube = None if dead or unsafe_all else self.cube(after)
+        unsafe = tuple(unsafe_if_true) if not dead else ()
+        return Event(t, self._names[t], guard, cube, wide, unsafe_all and not dead, unsafe,
+                     min(levels), max(levels), after, self.cube(guard), self.cube(wide),
+                     tuple(self._vars[self.var_index[v]] for v in unsafe))
+
+    def cube(self, literals: dict[str, bool]) -> Any:
+        """The conjunction of ``{var: value}`` literals, built bottom level first (time: the literals)."""
+        out = self.bdd.true
+        for var in sorted(literals, key=lambda v: -self.level[self.var_index[v]]):
+            literal = self._vars[self.var_index[var]]
+            out = out & (literal if literals[var] else ~literal)
+        return out
 
     def marking_cube(self, tokens: tuple[int, ...]) -> Any:
         """The singleton set of a 0/1 marking."""
-        return self.bdd.cube({self.var_names[i]: bool(v) for i, v in enumerate(tokens)})
+        return self.cube({self.var_names[i]: bool(v) for i, v in enumerate(tokens)})
 
     def enabled(self, event: Event) -> Any:
         """The markings (safe ones) that enable ``event``: the cube of its guard, or false."""
         if event.after is None and not event.unsafe_all:
             return self.bdd.false
-        return self.bdd.cube(event.guard) if event.guard else self.bdd.true
+        return event.guard_cube

@@ -225,7 +225,7 @@ def _unsafe_witness(encoding: SafeEncoding, over: UnsafeFiring, limits: _Limits)
     start = encoding.marking_cube(encoding.net.initial_marking.tokens)
     space = SymbolicStateSpace(encoding.net, encoding, start, False, "not_safe", True, 0.0)
     event = encoding.events[over.transition]
-    path = _replay_paths(space, {"over": encoding.bdd.cube(over.literals)}, limits.exceeded).get("over")
+    path = _replay_paths(space, {"over": encoding.cube(over.literals)}, limits.exceeded).get("over")
     if path is None:
         return None
     marking = path_marking(space, path)
