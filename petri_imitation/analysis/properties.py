@@ -816,6 +816,16 @@ SEMIFLOW_MAX_BYTES = 800 * 2**20
 
 
 def _semiflow_counts(net: PetriNet, seconds: float) -> tuple[dict, bool]:
+    """:func:`_dense_semiflow_counts`, or None with a reason past :data:`MAX_DENSE_CELLS` (dense tableaux)."""
+    cells = net.n_places * net.n_transitions
+    if cells > MAX_DENSE_CELLS:
+        why = (f"{net.n_places:,} places x {net.n_transitions:,} transitions is past the {MAX_DENSE_CELLS:,} "
+               "cells of the dense semiflow tableau")
+        return {"p_semiflows": None, "p_semiflows_reason": why, "t_semiflows": None, "t_semiflows_reason": why}, False
+    return _dense_semiflow_counts(net, seconds)
+
+
+def _dense_semiflow_counts(net: PetriNet, seconds: float) -> tuple[dict, bool]:
     """Numbers of minimal P- and T-semiflows within ``seconds`` (half each, then what is left).
 
     A count is None when its computation stopped, with ``<key>_reason`` saying why (time,
