@@ -19,11 +19,16 @@ from ...petrinet.net import PetriNet
 __all__ = ["Event", "UnsafeFiring", "SafeEncoding"]
 
 
-def _restrict(f: Any, cube: Any) -> Any:
-    """The cofactor of ``f`` by ``cube`` (CUDD's restrict, exact for a cube care set)."""
-    import dd.cudd
+def _cofactor(bdd: Any, f: Any, substitutions: tuple[dict[str, Any], ...]) -> Any:
+    """``f`` with each variable of ``substitutions`` (one ``{name: constant}`` each) fixed, one compose at a time.
 
-    return dd.cudd.restrict(f, cube)
+    ``dd``'s ``let`` with several constants and CUDD's restrict both cost time linear in
+    the number of variables of the manager per call (an array of every variable, a
+    support): quadratic on 20,000 places. A single-variable compose does not.
+    """
+    for sub in substitutions:
+        f = bdd._compose(f, sub)
+    return f
 
 
 class UnsafeFiring(Exception):
@@ -57,33 +62,32 @@ class Event:
     bottom: int
     after_values: dict[str, bool]
     guard_cube: Any
-    wide_cube: Any
-    unsafe_literals: tuple[Any, ...]
+    guard_subs: tuple[dict[str, Any], ...]
+    wide_subs: tuple[dict[str, Any], ...]
+    after_subs: tuple[dict[str, Any], ...]
 
     def image(self, bdd: Any, markings: Any, check: bool) -> Any:
         """Successors of ``markings`` by this transition; UnsafeFiring when one would overflow.
 
-        Cofactors are CUDD's restrict by a cube (``dd``'s ``let`` builds an array of every
-        variable per call: 20,000 places made it quadratic); by a cube, restrict is the
-        cofactor, never larger than its argument.
+        Cofactors are single-variable composes (:func:`_cofactor`).
         """
         if check and (self.unsafe_all or self.unsafe_if_true):
-            enabled = _restrict(markings, self.wide_cube)
+            enabled = _cofactor(bdd, markings, self.wide_subs)
             if enabled != bdd.false:
                 if self.unsafe_all:
                     raise UnsafeFiring(self.index, dict(self.wide_guard))
-                for var, literal in zip(self.unsafe_if_true, self.unsafe_literals, strict=True):
-                    if _restrict(enabled, literal) != bdd.false:
+                for var in self.unsafe_if_true:
+                    if bdd._compose(enabled, {var: bdd.true}) != bdd.false:
                         raise UnsafeFiring(self.index, {**self.wide_guard, var: True})
         if self.after is None:
             return bdd.false
-        return _restrict(markings, self.guard_cube) & self.after
+        return _cofactor(bdd, markings, self.guard_subs) & self.after
 
     def preimage(self, bdd: Any, markings: Any) -> Any:
         """Predecessors of ``markings`` by this transition (safe markings that enable it)."""
         if self.after is None:
             return bdd.false
-        return _restrict(markings, self.after) & self.guard_cube
+        return _cofactor(bdd, markings, self.after_subs) & self.guard_cube
 
     def preimage_marking(self, values: list[bool], var_index: dict[str, int]) -> list[bool]:
         """The unique marking that this transition maps to ``values`` (a full assignment by place)."""
@@ -153,8 +157,12 @@ class SafeEncoding:
         cube = None if dead or unsafe_all else self.cube(after)
         unsafe = tuple(unsafe_if_true) if not dead else ()
         return Event(t, self._names[t], guard, cube, wide, unsafe_all and not dead, unsafe,
-                     min(levels), max(levels), after, self.cube(guard), self.cube(wide),
-                     tuple(self._vars[self.var_index[v]] for v in unsafe))
+                     min(levels), max(levels), after, self.cube(guard), self._subs(guard), self._subs(wide),
+                     self._subs(after))
+
+    def _subs(self, literals: dict[str, bool]) -> tuple[dict[str, Any], ...]:
+        b = self.bdd
+        return tuple({var: (b.true if value else b.false)} for var, value in literals.items())
 
     def cube(self, literals: dict[str, bool]) -> Any:
         """The conjunction of ``{var: value}`` literals, built bottom level first (time: the literals)."""
