@@ -26,7 +26,7 @@ WITNESS_SECONDS = 10.0
 #: Seconds the backward fixpoints of liveness and reversibility may take at most.
 LIVENESS_SECONDS = 5.0
 
-#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states.
+#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states or 1,000 places.
 EXACT_EDGE_WORK = 2_000_000
 
 
@@ -34,7 +34,7 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
     """Reachable (marking, transition) pairs, exactly: CUDD's double below 2**53, else Python folds."""
     bdd, n = space.bdd, space.net.n_places
     reach = space.reachable
-    if space.n_states < 2**53:
+    if space.n_states < 2**53 and n <= 1000:  # CUDD's count is a double: exact below 2**53, and 2**n must not overflow
         return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
     if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
         return None
@@ -119,8 +119,8 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         "bdd_nodes": reach.dag_size,
     }
     if edges is None:
-        figures["edges_reason"] = (f"the exact edge count past 2**53 states would visit more than "
-                                   f"{EXACT_EDGE_WORK:,} diagram nodes")
+        figures["edges_reason"] = (f"the exact edge count (past 2**53 states or 1,000 places) would visit "
+                                   f"more than {EXACT_EDGE_WORK:,} diagram nodes")
     if deadlock and figures["deadlock_witness"] is None:
         figures["deadlock_witness_reason"] = (f"the witness search stopped at its time limit "
                                               f"({WITNESS_SECONDS:g} s at most)")
