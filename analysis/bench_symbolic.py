@@ -83,7 +83,8 @@ def main() -> None:
             continue
         results = {e: _run(spec, e, args.timeout) for e in engines}
         states = next((r["states"] for r in results.values() if r and r.get("states") is not None), None)
-        shown = f"{states:.3e}" if isinstance(states, int) and states > 10**9 else str(states)
+        digits = str(states)
+        shown = f"{digits[0]}.{digits[1:4]}e+{len(digits) - 1}" if isinstance(states, int) and states > 10**9 else digits
         chose = (results.get("auto") or {}).get("engine", "-")
         print(f"| {name} | {shown} | " + " | ".join(_cell(results[e]) for e in engines) + f" | {chose} |",
               flush=True)
