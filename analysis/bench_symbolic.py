@@ -84,7 +84,8 @@ def main() -> None:
         results = {e: _run(spec, e, args.timeout) for e in engines}
         states = next((r["states"] for r in results.values() if r and r.get("states") is not None), None)
         digits = str(states)
-        shown = f"{digits[0]}.{digits[1:4]}e+{len(digits) - 1}" if isinstance(states, int) and states > 10**9 else digits
+        big = isinstance(states, int) and states > 10**9
+        shown = f"{digits[0]}.{digits[1:4]}e+{len(digits) - 1}" if big else digits
         chose = (results.get("auto") or {}).get("engine", "-")
         print(f"| {name} | {shown} | " + " | ".join(_cell(results[e]) for e in engines) + f" | {chose} |",
               flush=True)
