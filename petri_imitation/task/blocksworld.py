@@ -28,7 +28,7 @@ from ..states import TABLE, ObjectState
 from .errors import TaskError
 
 __all__ = ["Problem", "Move", "read_problem", "generated_problem", "random_problem", "coloured", "plan", "placements",
-           "SPOTS", "block_specs", "goal_scene"]
+           "SPOTS", "block_specs"]
 
 SPOTS: tuple[str, ...] = ("L", "CL", "CR", "R")
 """Table spots a tower can stand on, left to right."""
@@ -309,11 +309,3 @@ def block_specs(problem: Problem) -> dict[str, Any]:
         r, g, bl = colorsys.hsv_to_rgb(k / max(1, len(problem.blocks)), 0.85, 0.8)
         specs[b] = BlockSpec(b, 40.0, 40.0, (int(r * 255), int(g * 255), int(bl * 255)))
     return specs
-
-
-def goal_scene(problem: Problem, moves: list[Move]) -> dict[str, ObjectState]:
-    """Every block's object state after the plan's placements."""
-    scene = initial_scene(problem)
-    for step in placements(problem, moves):
-        scene[step.block] = step.goal_state()
-    return scene

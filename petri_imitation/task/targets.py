@@ -31,7 +31,7 @@ from .errors import TaskError
 from .motions import rollout
 from .tasknet import TaskNet
 
-__all__ = ["motion_target", "moves_of", "place_target_mm", "plan_actions", "safe_path", "sweeps"]
+__all__ = ["moves_of", "place_target_mm", "plan_actions", "safe_path", "sweeps"]
 
 #: Height above the exact resting height at which a carried block is let go, mm.
 RELEASE_GAP_MM = 1.0
@@ -49,17 +49,6 @@ def moves_of(task: TaskNet, transition: str) -> dict[str, ObjectState]:
             state = task.state_of(pid)
             out[state.block] = state
     return out
-
-
-def motion_target(task: TaskNet, transition: str) -> tuple[str, ObjectState]:
-    """The block a one-block transition moves and the object state it puts that block in."""
-    moves = moves_of(task, transition)
-    block = task.net.transition(transition).meta.get("block")
-    if block is None and len(moves) == 1:
-        block = next(iter(moves))
-    if block not in moves:
-        raise TaskError(f"transition {transition!r} does not put block {block!r} into exactly one state")
-    return str(block), moves[str(block)]
 
 
 def _view_box(percept: Percept, block: str) -> tuple[float, float, float, float]:
