@@ -38,7 +38,7 @@ from ..robot.kinematics import ArmSide
 from ..states import TABLE, ObjectState, Scene
 from ..world.camera import Camera
 from ..world.demonstrator import Demonstrator
-from ..world.episode import Episode
+from ..world.episode import Episode, EpisodeRecorder
 from ..world.hand_motion import reach_trajectory
 from ..world.layout import LOCATION_X_MM, Placement, nearest_location
 from ..world.physics import BlockWorld
@@ -322,10 +322,15 @@ class PhysicalWorld:
             self.corrections.append(record)
             return record
         same_support = [b for b in sorted(truth) if target.get(b, truth[b]).support == truth[b].support]
-        tapped = [b for b in same_support if not truth[b].aligned and self.person.tap(b)]
-        self.arrange(target)
+        with EpisodeRecorder(self.world, self.camera, max_frames=20_000) as film:  # the robot watches
+            tapped = [b for b in same_support if not truth[b].aligned and self.person.tap(b)]
+            self.arrange(target)
+            self.world.settle(self.settle_s)
+            for _ in range(4):  # a few still frames after the correction
+                self.wait(1.0 / self.camera.fps)
         now = self.truth()
         placed = sorted(b for b in target if now[b] == target[b] and truth[b] != target[b] and b not in tapped)
         record = {"kind": "tap", "blocks": tapped} if tapped and not placed else {"kind": "place", "blocks": placed}
-        self.corrections.append(record)
+        self.corrections.append(dict(record))
+        record["frames"] = frames_of(film.episode)  # what the robot's camera saw of it
         return record

@@ -37,7 +37,7 @@ from ..task.targets import plan_actions
 from ..task.tasknet import TaskNet
 from .errors import RecoveryError
 from .extension import Extension, extend_with_correction
-from .help import HelpProvider, HelpRequest
+from .help import Correction, HelpProvider, HelpRequest
 from .known import recover_known
 from .monitor import MonitorReport, compare
 from .verify import VerificationReport, verify_extension
@@ -336,12 +336,27 @@ class _Run:
                 self.stop_reason = "unknown error and no help came: stopped safely"
                 return False
             fixed = self.look() if correction.scene is None else dict(correction.scene)
-            verdict = self.try_extension(error_scene, fixed, before, failed, correction.motion)
+            verdict = self.try_extension(error_scene, fixed, before, failed, self.watched_motion(correction))
             if verdict is None:
                 return True
             refused.append(verdict)
         self.stop_reason = "every correction shown was refused: stopped safely"
         return False
+
+    def watched_motion(self, correction: Correction) -> Any:
+        """The correction's motion as the robot watched it (a DMP of the moved block's perceived path),
+        or the helper's record when the robot did not watch or saw no motion."""
+        if not correction.frames or not hasattr(self.perception, "learn_frames"):
+            return correction.motion
+        from ..task.watch import model_correction
+
+        try:
+            motion = model_correction(correction.frames, self.perception)  # type: ignore[arg-type]
+        except PetriNetError as exc:
+            self.note("correction_not_modelled", reason=str(exc))
+            return correction.motion
+        self.note("correction_watched", block=motion["block"], frames=len(correction.frames))
+        return motion
 
     def try_extension(self, error_scene: dict[str, ObjectState], fixed: dict[str, ObjectState],
                       before: Marking | None, failed: str | None, motion: Any) -> str | None:

@@ -225,9 +225,12 @@ def extend_with_correction(
                         {"kind": FAILURE_OUTCOME, "of": failed, "action": f"{failed} fails"})
     cid = correction_id or next_transition_id(net)
     moves = _moves(err_states, fix_states)
-    _add_transition(sub, cid, err_set - set(fix_states), set(fix_states) - err_set,
-                    {"action": f"correction of {failure or failed}",
-                     "moves": moves, "motion": motion, "kind": "correction", "corrects": failure or failed})
+    meta: dict[str, Any] = {"action": f"correction of {failure or failed}", "moves": moves, "motion": motion,
+                            "kind": "correction", "corrects": failure or failed}
+    watched = motion.get("block") if isinstance(motion, dict) else None
+    if watched in moves or len(moves) == 1:
+        meta["block"] = watched if watched in moves else next(iter(moves))  # the block the correction moves
+    _add_transition(sub, cid, err_set - set(fix_states), set(fix_states) - err_set, meta)
     extended = union(net, sub, tokens="first")
     error = extended.marking(dict.fromkeys(err_set, 1))
     target = extended.marking(dict.fromkeys(fix_states, 1))

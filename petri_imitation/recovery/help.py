@@ -19,6 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol, TextIO, runtime_checkable
 
+from ..embodiment.protocols import Frame
 from ..petrinet.marking import Marking
 from ..states import Scene, describe_scene
 
@@ -52,12 +53,14 @@ class HelpRequest:
 
 @dataclass(frozen=True)
 class Correction:
-    """The person's answer: its motion model (e.g. a DMP or a trajectory), and the scene after the
-    correction when the helper tells it (None: the robot perceives it)."""
+    """The person's answer: its motion model (e.g. a DMP or a trajectory), the scene after the
+    correction when the helper tells it (None: the robot perceives it), and the robot's camera
+    frames of the correction, when it watched (the robot then models the motion itself)."""
 
     scene: Scene | None = None
     motion: Any = None
     actor: str = "person"
+    frames: tuple[Frame, ...] = ()
 
 
 @runtime_checkable
@@ -110,7 +113,11 @@ class ScriptedHelp:
         except LookupError:
             return None
         self.asked += 1
-        return Correction(None, motion, actor="scripted demonstrator")
+        frames: tuple[Frame, ...] = ()
+        if isinstance(motion, dict) and "frames" in motion:  # the robot's camera watched the correction
+            motion = dict(motion)
+            frames = tuple(motion.pop("frames"))
+        return Correction(None, motion, actor="scripted demonstrator", frames=frames)
 
 
 class ConsoleHelp:

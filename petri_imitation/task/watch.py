@@ -23,7 +23,7 @@ from .merging import learn_task
 from .observe import Recording, observe
 from .tasknet import TaskNet
 
-__all__ = ["LearningPerception", "Watched", "perceive_all", "perceive_demonstrations", "watch"]
+__all__ = ["LearningPerception", "Watched", "model_correction", "perceive_all", "perceive_demonstrations", "watch"]
 
 
 class LearningPerception(Protocol):
@@ -100,3 +100,33 @@ def watch(recordings: Sequence[Sequence[Frame]], perception: LearningPerception,
         observations, clusters = recognise_actions(observations, random_state=random_state)
     task = learn_task(observations, name=name, positions_mm=perception.positions_mm)
     return Watched(task, observations, recs, percepts, clusters)
+
+
+def model_correction(frames: Sequence[Frame], perception: LearningPerception) -> dict[str, Any]:
+    """The motion of a person's correction, watched through the camera: the block that moved most
+    over the frames, its perceived path cut at rest (:func:`~.observe.motion_segments`) and modelled
+    by a DMP (:func:`~.motions.dmp_exemplar`); the exemplar dict, with ``block``.
+
+    TaskError when the frames show no block moving.
+    """
+    import numpy as np
+
+    from .motions import dmp_exemplar
+    from .observe import motion_segments
+
+    percepts = perceive_all(perception, frames)
+    recording = Recording.from_percepts(percepts, name="correction")
+    segments = motion_segments(recording)
+    if not segments:
+        raise TaskError("the camera saw no block move in the correction")
+    best: tuple[float, str, int, int] | None = None
+    for first, last in segments:
+        for block in recording.blocks:
+            path = recording.positions_mm(block)[first:last + 1]
+            moved = float(np.linalg.norm(path[-1] - path[0]))
+            if best is None or moved > best[0]:
+                best = (moved, block, first, last)
+    assert best is not None
+    _, block, first, last = best
+    trajectory = recording.positions_mm(block)[first:last + 1]
+    return {**dmp_exemplar(trajectory, recording.dt_s, n_basis=5), "block": block, "watched": True}

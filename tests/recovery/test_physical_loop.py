@@ -33,9 +33,15 @@ def test_the_misaligned_green_block_is_seen_taught_once_then_corrected_alone():
     unknown = [e for e in first.events if e.kind == "unknown_error"]
     assert unknown and any("green" in p and p.endswith("_mis") for p in unknown[0].detail["unknown"])
     assert {"t3fail", "t4"} <= set(first.net.transition_ids)
+    watched = [e for e in first.events if e.kind == "correction_watched"]
+    assert watched and watched[0].detail["block"] == "green"  # the robot filmed the person's fix
+    t4 = first.net.transition("t4").meta
+    assert t4["motion"]["kind"] == "dmp" and t4["block"] == "green"  # ... and modelled it as a DMP
     again = _misaligned(first.task, seen, seed=1)
     second, _ = run_task(first.task, again, seen.perception, helper=person_help(again))
     assert second.asked == 0 and second.fired == ["t1", "t2", "t3", "t4"] and second.world_at_goal
+    replay = [o for o in second.outcomes if o["transition"] == "t4"]
+    assert replay and replay[0]["ok"] and replay[0]["arm"] == "hand"  # carried along the DMP, not a scripted tap
 
 
 def test_without_online_learning_the_new_situation_is_unreadable_not_snapped_to_the_goal():
