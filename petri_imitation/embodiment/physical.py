@@ -39,7 +39,7 @@ from ..states import TABLE, ObjectState, Scene
 from ..world.camera import Camera
 from ..world.demonstrator import Demonstrator
 from ..world.episode import Episode, EpisodeRecorder
-from ..world.hand_motion import reach_trajectory
+from ..world.hand_motion import reach_trajectory, turn_shares
 from ..world.layout import LOCATION_X_MM, Placement, nearest_location
 from ..world.physics import BlockWorld
 from ..world.truth import true_scene
@@ -101,7 +101,7 @@ class ArmBody:
             outcome = owner.push(action)
         else:
             path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
-            outcome = owner.carry_along(action.block, path)
+            outcome = owner.carry_along(action.block, path, turn_deg=action.turn_deg)
         if k in owner.arrangements:
             owner.arrange(owner.arrangements[k])
         owner.world.settle(owner.settle_s)
@@ -191,26 +191,33 @@ class PhysicalWorld:
             return None
         return k
 
-    def carry_along(self, block: str, path: NDArray[np.float64]) -> Outcome:
-        """Reach the path's start, grasp whatever block is there, follow the path, release, withdraw."""
+    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0) -> Outcome:
+        """Reach the path's start, grasp whatever block is there, follow the path (turning the wrist by
+        ``turn_deg`` over it), release, withdraw."""
         if self.robot is None:
-            return self._carry_with_hand(block, path)
-        return self._carry_with_arm(block, path)
+            return self._carry_with_hand(block, path, turn_deg)
+        return self._carry_with_arm(block, path, turn_deg)
 
-    def _carry_with_hand(self, block: str, path: NDArray[np.float64]) -> Outcome:
+    def _carry_with_hand(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0) -> Outcome:
         world = self.world
         reach = reach_trajectory(world.hand.position_mm, path[0], dt_s=world.dt_s, random_state=0)
         world.run_hand(reach.positions_mm)
         if not world.grasp(block):
             return Outcome(False, f"the hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} found no block",
                            {"arm": "hand"})
-        world.run_hand(path)
+        if turn_deg:
+            start, shares = world.hand.angle_rad, turn_shares(path)
+            for (x, y), share in zip(path, shares, strict=True):
+                world.hand.move_to(float(x), float(y), start + np.deg2rad(turn_deg) * float(share))
+                world.step()
+        else:
+            world.run_hand(path)
         world.release()
         end = np.asarray(world.hand.position_mm, dtype=float)
         world.run_hand(np.linspace(end, end + (0.0, 80.0), max(2, int(0.3 / world.dt_s))))
         return Outcome(True, detail={"arm": "hand"})
 
-    def _carry_with_arm(self, block: str, path: NDArray[np.float64]) -> Outcome:
+    def _carry_with_arm(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0) -> Outcome:
         world, robot = self.world, self.robot
         assert robot is not None
         side = self.choose_arm(path[0], path[-1])
@@ -221,9 +228,11 @@ class PhysicalWorld:
         hand = robot.attach(world, side)
         reach = reach_trajectory(hand.position_mm, path[0], dt_s=world.dt_s, random_state=0)
         robot.execute(world, reach.positions_mm, side=side)
-        carried = robot.execute(world, path, side=side, grasp=block, release=True)
+        turns = np.deg2rad(turn_deg) * turn_shares(path) if turn_deg else 0.0
+        carried = robot.execute(world, path, side=side, grasp=block, release=True, turn_rad=turns)
         error = np.asarray(carried.error_mm, dtype=float)
         detail = {"arm": side, "max_error_mm": float(error.max()) if error.size else 0.0,
+                  **({"wrist_turn_deg": round(float(turn_deg), 1)} if turn_deg else {}),
                   "final_error_mm": [float(v) for v in carried.final_error_mm],
                   "grasp_failed": bool(carried.grasp_failed)}
         self.executions.append({"block": block, "side": side, **detail})

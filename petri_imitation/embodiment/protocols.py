@@ -66,8 +66,9 @@ class BlockView:
 
     ``state``: its object state (None: seen, but in no resting state the robot knows, e.g. in
     the air); ``centre_mm``: centre (x, y); ``size_mm``: (width, height) as seen upright;
-    ``top_mm``: highest point; ``visible``: fraction of its usual area seen (1 = fully). The
-    geometry is None in a symbolic world.
+    ``top_mm``: highest point; ``visible``: fraction of its usual area seen (1 = fully);
+    ``tilt_deg``: the angle of its long side from the horizontal, counter-clockwise, degrees
+    (a bar in [-90, 90), a square in [-45, 45)). The geometry is None in a symbolic world.
     """
 
     block: str
@@ -76,6 +77,7 @@ class BlockView:
     size_mm: tuple[float, float] | None = None
     top_mm: float | None = None
     visible: float = 1.0
+    tilt_deg: float | None = None
 
 
 @dataclass(frozen=True)
@@ -119,7 +121,9 @@ class Action:
     ``block``: the block acted on; ``target``: the object state the action should put it in
     (what a symbolic body applies); ``path_mm``: the block's (carry) or hand's (push) path,
     shape (T, 2) mm, one point per world step, planned from *perceived* positions (None in a
-    symbolic world); ``kind``: see :data:`ActionKind`; ``transition``: the net transition.
+    symbolic world); ``kind``: see :data:`ActionKind`; ``transition``: the net transition;
+    ``turn_deg``: how far the hand turns the carried block over the path (counter-clockwise,
+    degrees; a learned correction that sets a tilted block right).
     """
 
     block: str
@@ -127,6 +131,7 @@ class Action:
     path_mm: NDArray[np.float64] | None = None
     kind: ActionKind = "carry"
     transition: str = ""
+    turn_deg: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -183,12 +183,16 @@ class NaoRobot:
         release: bool = False,
         arrive_mm: float = 1.0,
         max_wait_s: float = 1.0,
+        turn_rad: float | ArrayLike = 0.0,
     ) -> TrajectoryFollower:
         """A world controller that executes ``trajectory`` (shape (T, 2) mm, or an object with
         ``positions_mm`` and ``times_s``); ``times_s`` defaults to one sample per world step.
 
         ``side`` defaults to the arm on the side of the trajectory's start. ``grasp`` names a block to
-        grip once the hand is at the start; ``release`` lets go at the end.
+        grip once the hand is at the start; ``release`` lets go at the end. ``turn_rad``: the wrist
+        turns the hand (and a block it holds) counter-clockwise in the world plane: a number, the
+        whole turn, done evenly with the plan's clock; or shape (T,), the turn done at each sample of
+        the trajectory. At most the wrist's yaw range either way.
         """
         missing = [name for name in _WORLD_API if not hasattr(world, name)]
         if missing:
@@ -200,7 +204,13 @@ class NaoRobot:
             raise ExecutionError(f"arm side must be 'left' or 'right', not {chosen!r}")
         if not (arrive_mm > 0 and max_wait_s >= 0):
             raise ExecutionError(f"arrive_mm ({arrive_mm}) must be > 0 and max_wait_s ({max_wait_s}) >= 0")
-        return TrajectoryFollower(self, chosen, planned, times, grasp, release, arrive_mm, max_wait_s)
+        turns = _turn_profile(turn_rad, len(planned))
+        wrist = self.arms[chosen]
+        reach = float(wrist.upper[-1] - wrist.lower[-1])  # the WristYaw joint's whole range
+        if not np.all(np.isfinite(turns)) or float(np.max(np.abs(turns))) > reach:
+            raise ExecutionError(f"a wrist turn of {float(np.max(np.abs(turns))):.3f} rad is beyond the {chosen} "
+                                 f"WristYaw's range ({reach:.3f} rad)")
+        return TrajectoryFollower(self, chosen, planned, times, grasp, release, arrive_mm, max_wait_s, turns)
 
     def execute(self, world: _WorldLike, trajectory: ArrayLike | Any, **options: Any) -> Execution:
         """Run :meth:`follower` as a controller of ``world``, stepping the world until it is done.
@@ -219,6 +229,17 @@ class NaoRobot:
         return follower.result()
 
 
+def _turn_profile(turn_rad: float | ArrayLike, samples: int) -> NDArray[np.float64]:
+    """The wrist turn done at each of ``samples`` plan samples (rad), from a whole turn or a profile."""
+    turns = np.asarray(turn_rad, dtype=float)
+    if turns.ndim == 0:
+        return np.linspace(0.0, float(turns), samples) if samples > 1 else np.full(1, float(turns))
+    if turns.shape != (samples,):
+        raise ExecutionError(f"a wrist turn profile must have one value per plan sample ({samples}), "
+                             f"got shape {turns.shape}")
+    return turns
+
+
 class TrajectoryFollower:
     """A per-step world controller (``world.controllers``) that drives one arm along a plan.
 
@@ -235,8 +256,11 @@ class TrajectoryFollower:
         release: bool,
         arrive_mm: float,
         max_wait_s: float,
+        turns_rad: NDArray[np.float64] | None = None,
     ) -> None:
         self.robot = robot
+        self.turns_rad = turns_rad if turns_rad is not None else np.zeros(len(planned_mm))
+        self._start_angle: float | None = None
         self.side = side
         self.planned_mm = planned_mm
         self.times_s = times_s
@@ -320,7 +344,7 @@ class TrajectoryFollower:
         robot.joints[side] = q_next
         hand_torso = arm.forward(q_next)
         achieved = robot.placement.to_world(hand_torso)
-        hand.move_to(float(achieved[0]), float(achieved[1]))
+        hand.move_to(float(achieved[0]), float(achieved[1]), self._wrist_angle(world, hand))
         record = self._record
         record.times.append(world.time_s + world.dt_s)
         record.phase.append(_PHASES[self._phase])
@@ -331,6 +355,20 @@ class TrajectoryFollower:
         record.velocity.append(bool(clamped.any()))
         record.at_limit.append(bool(np.any((q_next <= arm.lower + 1e-6) | (q_next >= arm.upper - 1e-6))))
         record.off_plane.append(float(robot.placement.off_plane_mm(hand_torso)))
+
+    def _wrist_angle(self, world: _WorldLike, hand: Any) -> float | None:
+        """The hand's angle for this step: turned by ``turn_rad`` in proportion to the plan's clock."""
+        if not np.any(self.turns_rad):
+            return None
+        if self._start_angle is None:
+            self._start_angle = float(hand.angle_rad)
+        if self._phase == 0:
+            return self._start_angle
+        if self._phase == 2:
+            return self._start_angle + float(self.turns_rad[-1])
+        assert self._phase_start_s is not None
+        elapsed = world.time_s + world.dt_s - self._phase_start_s
+        return self._start_angle + float(np.interp(elapsed, self.times_s, self.turns_rad))
 
     def result(self) -> Execution:
         """The record of this execution (available once :attr:`done`)."""

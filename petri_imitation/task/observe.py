@@ -47,10 +47,18 @@ class Recording:
     name: str = "demonstration"
     gaps: list[bool] = field(default_factory=list)
     """Per frame (when recorded from percepts): some block was not seen, its position carried over."""
+    tilts: list[dict[str, float]] = field(default_factory=list)
+    """Per frame (when recorded from percepts): each block's last perceived tilt, degrees."""
 
     def positions_mm(self, block: str) -> np.ndarray:
         """The centre of ``block`` in every frame, shape (T, 2)."""
         return np.array([frame[block] for frame in self.positions], dtype=float)
+
+    def tilt_deg(self, block: str, frame: int) -> float | None:
+        """The tilt of ``block`` as last perceived at ``frame`` (degrees), None when never perceived."""
+        if not self.tilts:
+            return None
+        return self.tilts[frame].get(block)
 
     @property
     def dt_s(self) -> float:
@@ -67,10 +75,13 @@ class Recording:
         rec = cls(blocks, name=name)
         last_xy: dict[str, tuple[float, float]] = {}
         last_state: dict[str, ObjectState] = {}
+        last_tilt: dict[str, float] = {}
         for percept in percepts:
             for block, view in percept.blocks.items():
                 if view.centre_mm is not None:
                     last_xy[block] = (float(view.centre_mm[0]), float(view.centre_mm[1]))
+                if view.tilt_deg is not None:
+                    last_tilt[block] = float(view.tilt_deg)
                 if view.state is not None and view.state.block == block and view.state.location != "?":
                     last_state[block] = view.state
             if len(last_xy) < len(blocks) or len(last_state) < len(blocks):
@@ -78,6 +89,7 @@ class Recording:
             rec.times_s.append(float(percept.time_s))
             rec.positions.append(dict(last_xy))
             rec.scenes.append(dict(last_state))
+            rec.tilts.append(dict(last_tilt))
             rec.gaps.append(any(view.centre_mm is None for view in percept.blocks.values())
                             or len(percept.blocks) < len(blocks))
         if not blocks or len(rec.times_s) < 2:

@@ -31,7 +31,7 @@ from .errors import TaskError
 from .motions import rollout
 from .tasknet import TaskNet
 
-__all__ = ["moves_of", "place_target_mm", "plan_actions", "safe_path", "sweeps"]
+__all__ = ["moves_of", "place_target_mm", "plan_actions", "righting_turn_deg", "safe_path", "sweeps"]
 
 #: Height above the exact resting height at which a carried block is let go, mm.
 RELEASE_GAP_MM = 1.0
@@ -169,5 +169,18 @@ def plan_actions(task: TaskNet, transition: str, percept: Percept, *, dt_s: floa
             actions.append(Action(block, state, None, "push" if push else "carry", transition))
             continue
         goal = place_target_mm(task, percept, state)
-        actions.append(Action(block, state, _carry_path(model, percept, block, goal, dt_s), "carry", transition))
+        actions.append(Action(block, state, _carry_path(model, percept, block, goal, dt_s), "carry", transition,
+                              turn_deg=righting_turn_deg(model, view.tilt_deg)))
     return actions
+
+
+def righting_turn_deg(model: Mapping[str, Any] | None, tilt_deg: float | None) -> float:
+    """The turn (degrees, counter-clockwise) that brings a block seen at ``tilt_deg`` to the tilt the
+    motion ended with (``end_tilt_deg`` of a watched correction); 0 when either is unknown.
+
+    A block looks the same turned half a turn, so the turn is the nearest, in [-90, 90).
+    """
+    if not isinstance(model, Mapping) or model.get("end_tilt_deg") is None or tilt_deg is None:
+        return 0.0
+    turn = float(model["end_tilt_deg"]) - float(tilt_deg)
+    return float((turn + 90.0) % 180.0 - 90.0)

@@ -105,7 +105,9 @@ def watch(recordings: Sequence[Sequence[Frame]], perception: LearningPerception,
 def model_correction(frames: Sequence[Frame], perception: LearningPerception) -> dict[str, Any]:
     """The motion of a person's correction, watched through the camera: the block that moved most
     over the frames, its perceived path cut at rest (:func:`~.observe.motion_segments`) and modelled
-    by a DMP (:func:`~.motions.dmp_exemplar`); the exemplar dict, with ``block``.
+    by a DMP (:func:`~.motions.dmp_exemplar`); the exemplar dict, with ``block`` and, when the
+    camera saw it, the block's tilt before and after (``start_tilt_deg``, ``end_tilt_deg``: a
+    person who sets a tilted block right turns it as they carry it).
 
     TaskError when the frames show no block moving.
     """
@@ -129,4 +131,8 @@ def model_correction(frames: Sequence[Frame], perception: LearningPerception) ->
     assert best is not None
     _, block, first, last = best
     trajectory = recording.positions_mm(block)[first:last + 1]
-    return {**dmp_exemplar(trajectory, recording.dt_s, n_basis=5), "block": block, "watched": True}
+    exemplar = {**dmp_exemplar(trajectory, recording.dt_s, n_basis=5), "block": block, "watched": True}
+    before, after = recording.tilt_deg(block, first), recording.tilt_deg(block, last)
+    if before is not None and after is not None:
+        exemplar.update(start_tilt_deg=round(before, 2), end_tilt_deg=round(after, 2))
+    return exemplar

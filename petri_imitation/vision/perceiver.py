@@ -351,6 +351,7 @@ class CameraPerceiver:
                 self._size(name, block),
                 block.top_mm,
                 visible,
+                float(block.angle_deg),
             )
         return Percept(
             views, tuple(hidden), still, float(getattr(frame, "time_s", 0.0)), int(getattr(frame, "index", 0))

@@ -10,7 +10,9 @@ A placement aims at the centre of the support (the blocks underneath, or the nam
 on the table) with a small seeded human error (``placement_sd_mm``, clipped at
 ``2.5 * placement_sd_mm``) and lets go 1 mm above the support; what happens then is physics.
 Strokes come from :mod:`.hand_motion` (minimum jerk, seeded speed, height and path); a carry
-that would sweep the carried block through another block is regenerated higher.
+that would sweep the carried block through another block is regenerated higher. A block
+picked up tilted (knocked over, or leaning) is turned while carried, so that it is set down
+the way it should rest.
 
 :meth:`Demonstrator.tap` corrects a block that lies off-centre on its support: the hand comes
 down beside it, turns solid and pushes it sideways until it is centred, then withdraws.
@@ -19,6 +21,7 @@ down beside it, turns solid and pushes it sideways until it is centred, then wit
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Iterator, Mapping, Sequence
 
 import numpy as np
@@ -27,9 +30,16 @@ from ..states import ObjectState
 from .camera import Camera
 from .episode import Episode, EpisodeRecorder
 from .errors import WorldError
-from .hand_motion import HandTrajectory, HumanStyle, carry_trajectory, minimum_jerk_profile, reach_trajectory
+from .hand_motion import (
+    HandTrajectory,
+    HumanStyle,
+    carry_trajectory,
+    minimum_jerk_profile,
+    reach_trajectory,
+    turn_shares,
+)
 from .layout import BlockSpec, Placement, TaskDefinition, location_x, task
-from .physics import BlockWorld, Hand
+from .physics import Block, BlockWorld, Hand
 from .truth import true_states
 
 __all__ = ["Demonstrator", "Activity", "REST_MM", "film_demonstration", "film_demonstrations", "film_task",
@@ -151,10 +161,15 @@ class Demonstrator:
 
     # ---- scripts -----------------------------------------------------------------------
 
-    def follow(self, trajectory: HandTrajectory) -> Script:
-        """Move the hand along ``trajectory`` (its first sample is the current position)."""
-        for x, y in trajectory.positions_mm[1:]:
-            self.hand.move_to(float(x), float(y))
+    def follow(self, trajectory: HandTrajectory, *, turn_rad: float = 0.0) -> Script:
+        """Move the hand along ``trajectory`` (its first sample is the current position), turning the
+        wrist by ``turn_rad`` in all as the hand rises (:func:`.hand_motion.turn_shares`; a held block
+        turns with it)."""
+        start = self.hand.angle_rad
+        shares = turn_shares(trajectory.positions_mm) if turn_rad else None
+        for k, (x, y) in enumerate(trajectory.positions_mm[1:], start=1):
+            angle = start + turn_rad * float(shares[k]) if shares is not None else None
+            self.hand.move_to(float(x), float(y), angle)
             yield
 
     def pause_script(self, wait_for_world: bool = True, block: str | None = None) -> Script:
@@ -180,10 +195,19 @@ class Demonstrator:
         if not world.grasp(name, self.hand):
             raise WorldError(f"the demonstrator could not grasp {name!r} (held elsewhere or not where expected)")
         target = self._target(placement, offset_mm)
-        yield from self.follow(self._carry(name, target))
+        yield from self.follow(self._carry(name, target), turn_rad=self._righting_turn(block))
         world.release(self.hand)
         yield from self.follow(self._withdraw())
         yield from self.pause_script(wait_for_world, block=name)
+
+    @staticmethod
+    def _righting_turn(block: Block) -> float:
+        """The turn (rad) that sets a tilted block down the way it should rest, as a person turns it while
+        carrying it: a bar with its long side down, a square on any side; 0 when it is tilted under 1 degree."""
+        quarter = math.pi / 2 if block.spec.width_mm == block.spec.height_mm else math.pi
+        angle = block.pose().angle_rad
+        turn = round(angle / quarter) * quarter - angle
+        return turn if abs(turn) > math.radians(1.0) else 0.0
 
     def tap_script(self, name: str) -> Script | None:
         """A script that pushes block ``name`` centred on its support, or None when it is centred already."""

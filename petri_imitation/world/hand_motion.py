@@ -23,7 +23,8 @@ from scipy.interpolate import BSpline
 
 from .errors import WorldError
 
-__all__ = ["HandTrajectory", "HumanStyle", "minimum_jerk_profile", "carry_trajectory", "reach_trajectory"]
+__all__ = ["HandTrajectory", "HumanStyle", "minimum_jerk_profile", "carry_trajectory", "reach_trajectory",
+           "turn_shares"]
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,23 @@ def minimum_jerk_profile(tau: ArrayLike) -> NDArray[np.float64]:
     """The minimum-jerk progress ``10 t^3 - 15 t^4 + 6 t^5`` for ``tau`` in [0, 1] (clipped)."""
     t = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
     return np.asarray(t**3 * (10.0 - 15.0 * t + 6.0 * t * t), dtype=float)
+
+
+def turn_shares(positions_mm: ArrayLike) -> NDArray[np.float64]:
+    """How much of a wrist turn is done at each sample of a carry, shape (T,), from 0 to 1.
+
+    A held block is turned as it rises: the share follows the height gained towards the path's
+    highest point (never going back), so the turn is done before the block comes down near other
+    blocks. A path that never rises turns evenly along its samples.
+    """
+    path = np.asarray(positions_mm, dtype=float)
+    if path.ndim != 2 or path.shape[1] != 2 or len(path) < 1:
+        raise WorldError(f"a carry path must have shape (T, 2), got {path.shape}")
+    rise = np.maximum.accumulate(path[:, 1]) - path[0, 1]
+    top = float(rise[-1])
+    if top < 1.0:
+        return np.linspace(0.0, 1.0, len(path)) if len(path) > 1 else np.ones(1)
+    return np.asarray(minimum_jerk_profile(np.clip(rise / top, 0.0, 1.0)), dtype=float)
 
 
 def _check_point(name: str, point: ArrayLike) -> NDArray[np.float64]:

@@ -90,3 +90,26 @@ def test_the_symbolic_world_is_named_as_the_fast_mode(tmp_path):
     result = experiments.run("recovery-unknown", out=tmp_path, world="symbolic")
     assert result.data["perception"] == "symbolic" and result.data["learned_once_then_alone"]
     assert "fast mode" in result.data["world"]
+
+
+def test_green_knocked_onto_its_end_is_set_right_by_the_learned_turn_of_the_nao_wrist():
+    """Released 40 mm off, green slips off red and stands on its end: the person turns it flat as they
+    carry it back; the robot watches, learns the path and the turn, and next time does both itself."""
+    seen = learned()
+    task = seen.task
+    run = task.net.fire_sequence(task.net.initial_marking, ["t1", "t2", "t3"])
+
+    def knocked(current, seed):
+        return physical_world_for(FaultSpec("misalign_large", 2, "misalign_large:t3"), current, run, seed=seed,
+                                  executor="nao")
+
+    world = knocked(task, 0)
+    first, _ = run_task(task, world, copy.deepcopy(seen.perception), helper=person_help(world))
+    assert first.taught == 1 and first.world_at_goal, first.reason
+    motion = first.net.transition("t4").meta["motion"]
+    assert motion["kind"] == "dmp" and abs(motion["end_tilt_deg"]) < 5.0  # watched: it ends lying flat
+    again = knocked(first.task, 1)
+    second, _ = run_task(first.task, again, copy.deepcopy(seen.perception), helper=person_help(again))
+    assert second.asked == 0 and second.fired == ["t1", "t2", "t3", "t4"] and second.world_at_goal, second.reason
+    replay = [o for o in second.outcomes if o["transition"] == "t4"]
+    assert replay[0]["ok"] and abs(abs(replay[0]["wrist_turn_deg"]) - 90.0) < 10.0  # the NAO's wrist turned it

@@ -147,3 +147,21 @@ def test_shifted_robot_sets_green_down_misaligned_like_the_thesis_unknown_error(
     assert scene["red"] == goal["red"] and scene["blue"] == goal["blue"]  # both within reach
     assert executions[-1].limit_hits()["unreached"] > 0
     assert scene["green"].support == "blue+red" and not scene["green"].aligned
+
+
+def test_the_wrist_turns_a_held_block_over_the_plan_and_refuses_a_turn_past_its_range() -> None:
+    import math
+
+    world = BlockWorld({"red": 0.0})
+    world.add_block("blue", 100.0)
+    world.settle()
+    world.block("blue").body.angle = math.radians(30.0)  # knocked to a 30 degree tilt just before the grasp
+    plan = carry_trajectory((100.0, 20.0), (0.0, 60.0), dt_s=world.dt_s, random_state=1)
+    robot = NaoRobot(TablePlacement())
+    execution = robot.execute(world, plan, grasp="blue", release=True, turn_rad=math.radians(-30.0))
+    world.settle()
+    assert execution.grasped == "blue"
+    assert abs(math.remainder(world.block("blue").pose().angle_rad, math.pi / 2)) < math.radians(3.0)
+    assert true_scene(world)["blue"] == ObjectState("blue", "C", "red", aligned=True)
+    with pytest.raises(ExecutionError, match="beyond the right WristYaw's range"):
+        robot.follower(world, plan, side="right", turn_rad=4.0)

@@ -97,3 +97,20 @@ def test_unstacking_undoes_the_two_block_task() -> None:
     human.place(Placement("blue", "R"))  # lifts blue off red
     human.place(Placement("red", "L"))
     assert true_scene(world) == task("two_blocks").initial_scene()
+
+
+@pytest.mark.parametrize("angle_deg", [90.0, -90.0])
+def test_a_block_picked_up_tilted_is_set_down_the_way_it_rests(angle_deg: float) -> None:
+    import math
+
+    from petri_imitation.world import BlockWorld
+
+    world = BlockWorld({"red": 100.0, "blue": 165.0})
+    world.add_block("green", 0.0, 60.0, angle_rad=math.radians(angle_deg))  # a bar standing on its end
+    world.settle(3.0)
+    assert not true_states(world)["green"].state.aligned, "the setup must start tilted"
+    Demonstrator(world, random_state=0).place(Placement("green", "L"))
+    world.settle(2.0)
+    green = true_states(world)["green"]
+    assert green.state == ObjectState("green", "L", "table", aligned=True)
+    assert abs(math.remainder(world.block("green").pose().angle_rad, math.pi)) < math.radians(2.0)

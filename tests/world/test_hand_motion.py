@@ -100,3 +100,16 @@ def test_any_carry_ends_where_asked_rests_at_both_ends_and_stays_above_its_lower
     speed = traj.speeds_mm_s()
     assert speed[0] < 2.0 and speed[-1] < 2.0
     assert traj.duration_s >= 0.8 - DT
+
+
+def test_a_wrist_turn_is_done_as_the_carry_rises_and_never_goes_back() -> None:
+    from petri_imitation.world.hand_motion import turn_shares
+
+    path = carry_trajectory((100.0, 20.0), (0.0, 60.0), dt_s=1 / 240, random_state=3).positions_mm
+    shares = turn_shares(path)
+    apex = int(np.argmax(path[:, 1]))
+    assert shares[0] == 0.0 and shares[-1] == 1.0 and np.all(np.diff(shares) >= 0)
+    assert np.all(shares[apex:] == 1.0)  # turned before it comes down
+    assert 0.0 < shares[apex // 2] < 1.0
+    flat = np.column_stack([np.linspace(0, 50, 11), np.zeros(11)])
+    assert np.allclose(turn_shares(flat), np.linspace(0, 1, 11))
