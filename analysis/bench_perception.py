@@ -6,16 +6,17 @@ Usage::
                                         [--figure docs/images/vision_accuracy_by_perturbation.png]
 
 1. Accuracy by perturbation. The same seeded scenes of the perception experiment (settled by
-   physics, the hand moving about) are filmed once per setting: clean, each perturbation alone
-   at half, once and twice its realistic maximum (noise sd 8 grey levels, blur kernel 5 px,
-   gradient +-30 %, colour cast 20 levels, a frame at half brightness), and the full mix at
-   perturb 0.5 / 1 / 2. For each setting the SOM learns (no labels) from the frames its
-   stillness detector calls still, of the full mix and of that setting (as the experiment's
-   default), then the setting is scored as the experiment does (stationary frames without
-   occlusion; a frame is right when every block's state is). The full mix is also scored
-   without illumination normalisation (its own SOM), to show what the normalisation buys.
-2. Frames per second of perception on full-mix frames: features alone, features plus the SOM's
-   states, and the camera's rendering for scale (median over ``--repeat`` passes).
+   physics, the hand held somewhere) are filmed once per setting: clean, each perturbation
+   alone at half, once and twice its realistic maximum (noise sd 8 grey levels, blur kernel
+   5 px, gradient +-30 %, colour cast 20 levels, a frame at half brightness), and the full mix
+   at perturb 0.5 / 1 / 2. The robot's perceiver (:class:`CameraPerceiver`) learns (no labels)
+   from full-mix scenes; a copy of it reads each setting's frames in order, learning online as
+   in the loop, and the setting is scored as the experiment does (stationary frames without
+   occlusion that the perceiver judges still; a frame is right when every block's state is).
+   (The perceiver always flattens the illumination first, so there is no run without it.)
+2. Frames per second of perception on full-mix frames: measuring a frame (features), a whole
+   percept (features, stillness, SOM states), and the camera's rendering for scale (median over
+   ``--repeat`` passes).
 3. Our :class:`SelfOrganizingMap` (batch, PCA initialisation, its default convergence phase
    ``refine=True``) against MiniSom (online, PCA initialisation, the same number of sample
    presentations: epochs x samples) on the same data: the perception experiment's block feature
@@ -35,6 +36,7 @@ Needs ``pip install minisom`` (the ``bench`` extra).
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import platform
 import statistics
@@ -44,13 +46,15 @@ from typing import Any
 
 import numpy as np
 
+from petri_imitation.embodiment.protocols import Frame
 from petri_imitation.experiments import _perception_scenes as scenes
 from petri_imitation.experiments._perception_figures import PERTURBATIONS
+from petri_imitation.experiments.perception import read_frames
 from petri_imitation.files import save_figure_atomic, write_json_atomic, write_text_atomic
 from petri_imitation.vision import SelfOrganizingMap
-from petri_imitation.vision.features import SegmentationParams
-from petri_imitation.vision.pipeline import Perception
-from petri_imitation.world.camera import Camera, CameraCalibration, Perturbations
+from petri_imitation.vision.learned_states import StateScales, is_resting, state_vector
+from petri_imitation.vision.perceiver import CameraPerceiver
+from petri_imitation.world.camera import Camera, Perturbations
 
 ONLY_ZERO = {"noise_sd": 0.0, "blur_kernel_px": 1, "gradient": 0.0, "cast_levels": 0.0, "dark_probability": 0.0}
 REALISTIC = {"noise": 8.0, "blur": 5, "gradient": 0.3, "cast": 20.0, "dark": 0.5}
@@ -87,47 +91,34 @@ def _settings() -> list[tuple[str, str, float, float, Perturbations | None]]:
     return out
 
 
-def _score(perception: Perception, records: list[Any]) -> tuple[float, int]:
-    clean = [r for r in records if r.stable and not r.occluded]
-    right = 0
-    for r in clean:
-        perceived = perception.states(r.features)
-        right += all(perceived.get(b) == s for b, s in r.truth.items())
-    return right / len(clean), len(clean)
+def _score(perceiver: CameraPerceiver, records: list[Any]) -> tuple[float, int]:
+    """Accuracy over the unoccluded stationary frames a copy of ``perceiver`` judges still."""
+    rows = [r for r in read_frames(copy.deepcopy(perceiver), records) if r["still_detected"] and not r["occluded"]]
+    return (sum(r["correct"] for r in rows) / len(rows) if rows else float("nan")), len(rows)
 
 
-def _learned(params: SegmentationParams, frames: int, seed: int) -> tuple[Perception, list[Any]]:
-    perception = Perception(CameraCalibration(), params=params)
-    mix = scenes.record(perception, frames, seed=seed, perturb=1.0, frames_per_scene=4)
-    return perception, mix
+def _learned(frames: int, seed: int) -> CameraPerceiver:
+    """The robot's perceiver, fitted on ``frames`` frames of full-mix scenes."""
+    mix = scenes.record(frames, seed=seed, perturb=1.0, frames_per_scene=5)
+    return CameraPerceiver(random_state=seed).fit([r.image for r in mix])
 
 
-def accuracy_by_perturbation(frames: int, seed: int) -> tuple[list[dict[str, Any]], Perception]:
-    """Per setting, the SOM learns (no labels) from the still frames of the full mix and of the setting."""
-    perception, mix = _learned(SegmentationParams(), frames, seed)
-    mixed = [r.features for r in mix if r.still_detected]
+def accuracy_by_perturbation(frames: int, seed: int) -> tuple[list[dict[str, Any]], CameraPerceiver]:
+    """Per setting, a copy of the perceiver learned on the full mix reads (and learns from) its frames."""
+    perceiver = _learned(frames, seed + 1)
     rows = []
     for name, kind, level, perturb, config in _settings():
-        records = scenes.record(
-            perception, frames, seed=seed, perturb=perturb, frames_per_scene=4, perturbations=config
-        )
-        perception.learn(mixed + [r.features for r in records if r.still_detected])
-        accuracy, n = _score(perception, records)
+        records = scenes.record(frames, seed=seed, perturb=perturb, frames_per_scene=5, perturbations=config)
+        accuracy, n = _score(perceiver, records)
         rows.append({"setting": name, "kind": kind, "level": level, "accuracy": accuracy, "frames": n})
-    raw, raw_mix = _learned(SegmentationParams(normalise=False), frames, seed)
-    raw.learn([r.features for r in raw_mix if r.still_detected])
-    accuracy, n = _score(raw, raw_mix)
-    rows.append(
-        {"setting": "full mix x1, no normalisation", "kind": "mix", "level": 1.0, "accuracy": accuracy, "frames": n}
-    )
-    perception.learn(mixed)
-    return rows, perception
+    return rows, perceiver
 
 
-def frames_per_second(perception: Perception, seed: int, repeat: int) -> dict[str, float]:
+def frames_per_second(perceiver: CameraPerceiver, seed: int, repeat: int) -> dict[str, float]:
     images: list[np.ndarray] = []
-    scenes.record(perception, 100, seed=seed + 7, perturb=1.0, frames_per_scene=4, on_image=images.append)
+    scenes.record(100, seed=seed + 7, perturb=1.0, frames_per_scene=5, on_image=images.append)
     images = images[:100]
+    reader = copy.deepcopy(perceiver)
 
     def per_frame(job: Any) -> float:
         times = []
@@ -138,8 +129,8 @@ def frames_per_second(perception: Perception, seed: int, repeat: int) -> dict[st
             times.append((time.perf_counter() - start) / len(images))
         return statistics.median(times)
 
-    features_s = per_frame(perception.features)
-    states_s = per_frame(lambda image: perception.states(perception.features(image)))
+    features_s = per_frame(reader.observe)
+    states_s = per_frame(lambda image: reader.perceive(Frame(0, 0.0, image=image)))
     from petri_imitation.world.physics import BlockWorld
 
     world = BlockWorld({"red": -22.0, "blue": 22.0})
@@ -148,13 +139,14 @@ def frames_per_second(perception: Perception, seed: int, repeat: int) -> dict[st
     return {"features_fps": 1 / features_s, "states_fps": 1 / states_s, "render_fps": 1 / render_s}
 
 
-def _datasets(perception: Perception, seed: int) -> dict[str, np.ndarray]:
+def _datasets(perceiver: CameraPerceiver, seed: int) -> dict[str, np.ndarray]:
     from sklearn.datasets import load_digits
     from sklearn.preprocessing import StandardScaler
 
-    records = scenes.record(perception, 600, seed=seed + 3, perturb=1.0, frames_per_scene=4)
-    recognizer = perception.recognizer
-    blocks = np.array([recognizer.input_vector(f) for r in records for f in r.features.values()])
+    records = scenes.record(600, seed=seed + 3, perturb=1.0, frames_per_scene=5)
+    scales = perceiver.scales or StateScales()
+    blocks = np.array([state_vector(f, seen, scales) for r in records
+                       for seen in [perceiver.observe(r.image).features] for f in seen.values() if is_resting(f)])
     digits = StandardScaler().fit_transform(load_digits().data)
     return {"perception features": blocks, "digits (standardised)": digits}
 
@@ -234,7 +226,7 @@ def _compare(name: str, X: np.ndarray, side: int, sigma: float, seed: int, repea
     }
 
 
-def som_against_minisom(perception: Perception, seed: int, repeat: int, epochs: int = 20) -> list[dict[str, Any]]:
+def som_against_minisom(perception: CameraPerceiver, seed: int, repeat: int, epochs: int = 20) -> list[dict[str, Any]]:
     return [
         _compare(name, X, side, sigma, seed, repeat, epochs)
         for name, X in _datasets(perception, seed).items()
@@ -302,9 +294,7 @@ def main() -> None:
     if "accuracy" in parts:
         accuracy, perception = accuracy_by_perturbation(args.frames, args.seed)
     else:
-        accuracy, perception = [], Perception(CameraCalibration())
-        learned = scenes.record(perception, 200, seed=args.seed, perturb=1.0, frames_per_scene=4)
-        perception.learn([r.features for r in learned if r.still_detected])
+        accuracy, perception = [], _learned(200, args.seed + 1)
     fps = frames_per_second(perception, args.seed, args.repeat) if "fps" in parts else {}
     soms = som_against_minisom(perception, args.seed, args.repeat) if "som" in parts else []
     result = {"machine": machine, "accuracy": accuracy, "fps": fps, "som": soms}

@@ -10,25 +10,32 @@ import numpy as np
 PERTURBATIONS = ("noise", "blur", "gradient", "cast", "dark")
 
 
-def draw(out: Path, data: dict[str, Any], perception: Any, test: list[Any]) -> list[Path]:
+def draw(out: Path, data: dict[str, Any], test: list[Any]) -> list[Path]:
     """Write ``perception_examples.png`` and ``perception_by_perturbation.png`` into ``out``."""
-    return [_examples(out, perception, test), _by_perturbation(out, data["per_frame"])]
+    return [_examples(out, test), _by_perturbation(out, data["per_frame"])]
 
 
-def _examples(out: Path, perception: Any, test: list[Any]) -> Path:
+def _examples(out: Path, test: list[Any]) -> Path:
+    """The camera's view beside what the robot read: the last stationary frame of the first scenes
+    of each kind, and any frame it got wrong."""
     from matplotlib.figure import Figure
 
     from ..files import save_figure_atomic
 
-    shown = [r for r in test if r.image is not None][:6]
+    scored = [r for r in test if r.perceived]
+    wrong = [r for r in scored if any(r.perceived[b] != s.describe() for b, s in r.truth.items())]
+    last: dict[str, dict[int, Any]] = {}
+    for r in scored:
+        last.setdefault(r.kind, {})[r.scene] = r
+    shown = (wrong[:2] + [next(iter(v.values())) for v in last.values()] + scored)[:6]
     figure = Figure(figsize=(12, 6.4))
     for k, record in enumerate(shown):
         ax = figure.add_subplot(2, 3, k + 1)
         ax.imshow(record.image)
         ax.set_axis_off()
-        perceived = perception.states(record.features)
         lines = [
-            f"{b}: {'ok' if perceived.get(b) == s else 'WRONG'} {s.place_id()}" for b, s in sorted(record.truth.items())
+            f"{b}: {'ok' if record.perceived.get(b) == s.describe() else 'WRONG, read ' + record.perceived.get(b, '?')}"
+            f" {s.place_id()}" for b, s in sorted(record.truth.items())
         ]
         ax.set_title(f"scene {record.scene} ({record.kind})\n" + "\n".join(lines), fontsize=7, loc="left")
     figure.tight_layout()

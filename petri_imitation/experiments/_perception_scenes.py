@@ -4,7 +4,7 @@ Kinds of scene (drawn with the weights of :data:`KINDS`): ``table`` (blocks side
 named positions), ``stack`` (one block on another, on centre or clearly off it), ``bridge``
 (green across red and blue at the centre, on centre or off it) and ``fall`` (a block let go
 so far off-centre that it tips off). The physics, not this script, decides where blocks end;
-the truth is read from the settled world.
+the truth is read from the settled world (for scoring only: the robot gets the frames).
 """
 
 from __future__ import annotations
@@ -15,29 +15,41 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..embodiment.protocols import Frame
+
 if TYPE_CHECKING:
     from ..world.physics import BlockWorld
 
 KINDS: dict[str, float] = {"table": 0.3, "stack": 0.3, "bridge": 0.25, "fall": 0.15}
 _TABLE_X = (-165.0, -100.0, -22.0, 0.0, 22.0, 100.0, 165.0)
-_KEEP_IMAGES = 6
 _OCCLUDE_SHARE = 0.2
+_FPS = 6.0
 
 
 @dataclass
 class Record:
-    """One test frame: its features, the truth, the camera's perturbations and flags."""
+    """One test frame: the camera's image, the truth, the camera's perturbations and flags.
+
+    ``scene``: the scene or episode it belongs to (frames of one follow each other); ``stable``:
+    the world at rest and no block held, by the simulator (for scoring only); ``image``: RGB
+    uint8, shape (H, W, 3).
+    """
 
     scene: int
     kind: str
     index: int
-    features: dict[str, Any]
+    image: NDArray[np.uint8] = field(repr=False)
+    time_s: float
     truth: dict[str, Any]
     perturbations: dict[str, float]
     occluded: bool
     stable: bool
-    still_detected: bool = False
-    image: NDArray[np.uint8] | None = field(default=None, repr=False)
+    perceived: dict[str, str] = field(default_factory=dict)
+    """What the robot read of each block (descriptions), once scored."""
+
+    def frame(self) -> Frame:
+        """The frame as the robot gets it: its index, time and image, nothing else."""
+        return Frame(self.index, self.time_s, image=self.image)
 
 
 def _free_x(rng: np.random.Generator, widths: dict[str, float], blocks: list[str]) -> dict[str, float] | None:
@@ -92,6 +104,7 @@ def _build(kind: str, rng: np.random.Generator) -> Any:
 
 
 def _place_hand(world: BlockWorld, rng: np.random.Generator) -> None:
+    """The hand over a block (a fifth of the scenes) or somewhere above the table, where it stays."""
     if rng.random() < _OCCLUDE_SHARE:
         target = world.blocks[str(rng.choice(sorted(world.blocks)))].pose()
         x, y = target.x_mm + rng.uniform(-8, 8), target.y_mm + rng.uniform(-5, 10)
@@ -102,7 +115,6 @@ def _place_hand(world: BlockWorld, rng: np.random.Generator) -> None:
 
 
 def record(
-    perception: Any,
     n_frames: int,
     *,
     seed: int,
@@ -111,12 +123,13 @@ def record(
     perturbations: Any = None,
     on_image: Any = None,
 ) -> list[Record]:
-    """At least ``n_frames`` frames of settled scenes (``frames_per_scene`` each), with truth and features.
+    """At least ``n_frames`` frames of settled scenes, ``frames_per_scene`` each, at the camera's 6 fps.
 
+    In each scene the hand comes to one place (over a block a fifth of the time) and stays, so
+    that the scene's later frames are still for a robot that looks for stillness.
     ``perturbations``: the camera's :class:`~petri_imitation.world.camera.Perturbations` (default
     the full mix); ``on_image``: called with each rendered image (e.g. to time perception).
     """
-    from ..vision.stillness import still_frames
     from ..world.camera import Camera
     from ..world.truth import true_scene
 
@@ -132,30 +145,16 @@ def record(
             continue
         stable = world.settle(max_seconds=4.0)
         camera = Camera(perturb=perturb, random_state=int(rng.integers(2**31)), perturbations=perturbations)
-        batch = []
+        _place_hand(world, rng)
+        steps = max(1, int(round(1.0 / (_FPS * world.dt_s))))
         for index in range(frames_per_scene):
-            _place_hand(world, rng)
+            world.step(steps)
             frame = camera.render(world, index)
             if on_image is not None:
                 on_image(frame.image)
-            kept = sum(r.image is not None for r in records)
-            keep = frame.image if kept < _KEEP_IMAGES and index == 0 else None
-            batch.append(
-                Record(
-                    scene,
-                    kind,
-                    index,
-                    perception.features(frame.image),
-                    dict(true_scene(world)),
-                    dict(frame.perturbations),
-                    bool(frame.occluded),
-                    bool(stable and world.is_stable()),
-                    image=keep,
-                )
-            )
-        for rec, still in zip(batch, still_frames([r.features for r in batch], window=2), strict=True):
-            rec.still_detected = bool(still)
-        records.extend(batch)
+            records.append(Record(scene, kind, index, frame.image, float(world.time_s), dict(true_scene(world)),
+                                  dict(frame.perturbations), bool(frame.occluded),
+                                  bool(stable and world.is_stable())))
     return records
 
 
@@ -178,12 +177,11 @@ def _demonstrate(world: BlockWorld, rng: np.random.Generator, name: str) -> None
     demonstrator.run(demonstrator.pause_script())
 
 
-def record_demonstrations(perception: Any, n_frames: int, *, seed: int, perturb: float) -> list[Record]:
+def record_demonstrations(n_frames: int, *, seed: int, perturb: float) -> list[Record]:
     """Frames of demonstrator episodes (the 2- and 3-block tasks), at least ``n_frames`` stationary ones.
 
     A frame is stationary when the world is at rest and no block is held or in the air.
     """
-    from ..vision.stillness import still_frames
     from ..world.camera import Camera
     from ..world.demonstrator import task_world
     from ..world.episode import EpisodeRecorder
@@ -203,21 +201,9 @@ def record_demonstrations(perception: Any, n_frames: int, *, seed: int, perturb:
         except WorldError:
             continue  # the demonstrator found no way to do it (physics left blocks in the way)
         episode = recorder.episode
-        features = [perception.features(frame.image) for frame in episode.frames]
-        detected = still_frames(features, window=2)
         for i, frame in enumerate(episode.frames):
             resting = episode.still[i] and not any(t.held or t.airborne for t in episode.truth[i].values())
-            records.append(
-                Record(
-                    -episode_index,
-                    f"demo:{name}",
-                    i,
-                    features[i],
-                    {b: t.state for b, t in episode.truth[i].items()},
-                    dict(frame.perturbations),
-                    bool(frame.occluded),
-                    bool(resting),
-                    bool(detected[i]),
-                )
-            )
+            records.append(Record(-episode_index, f"demo:{name}", i, frame.image, float(frame.time_s),
+                                  {b: t.state for b, t in episode.truth[i].items()}, dict(frame.perturbations),
+                                  bool(frame.occluded), bool(resting)))
     return records

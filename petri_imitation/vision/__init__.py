@@ -18,10 +18,8 @@ from .errors import VisionError
 from .features import BlockFeatures, ColourModel, SegmentationParams, colour_model, extract_features
 from .learned_states import StateMap
 from .perceiver import CameraPerceiver, StillnessSettings
-from .pipeline import Perception
 from .positions import learn_positions
 from .som import SelfOrganizingMap
-from .states import ObjectStateRecognizer
 from .stillness import still_frames, still_segments
 from .tracking import Track, track_block, track_moving_block
 
@@ -33,8 +31,6 @@ __all__ = [
     "discover_colours",
     "learn_positions",
     "SelfOrganizingMap",
-    "ObjectStateRecognizer",
-    "Perception",
     "BlockFeatures",
     "ColourModel",
     "SegmentationParams",

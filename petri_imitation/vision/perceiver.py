@@ -338,6 +338,7 @@ class CameraPerceiver:
         still = len(window) == self._still_settings.window and self._quiet(window)
         views: dict[str, BlockView] = {}
         hidden = []
+        self._units: dict[str, int] = {}
         for name in self.blocks_:
             block = observation.features.get(name)
             visible = self._visible(name, block) if block is not None else 0.0
@@ -346,7 +347,7 @@ class CameraPerceiver:
                 continue
             views[name] = BlockView(
                 name,
-                self._state(block, observation.features, visible, still),
+                self._state(name, block, observation.features, visible, still),
                 (block.x_mm, block.y_mm),
                 self._size(name, block),
                 block.top_mm,
@@ -357,8 +358,14 @@ class CameraPerceiver:
             views, tuple(hidden), still, float(getattr(frame, "time_s", 0.0)), int(getattr(frame, "index", 0))
         )
 
+    @property
+    def last_units(self) -> dict[str, int]:
+        """The SOM unit (index into ``states_.som_``) each block of the last percept was read as
+        (blocks hidden or unreadable are left out)."""
+        return dict(getattr(self, "_units", {}))
+
     def _state(
-        self, block: BlockFeatures, frame: Mapping[str, BlockFeatures], visible: float, still: bool
+        self, name: str, block: BlockFeatures, frame: Mapping[str, BlockFeatures], visible: float, still: bool
     ) -> ObjectState | None:
         if not is_resting(block) or visible < self.readable_above:
             return None
@@ -372,7 +379,10 @@ class CameraPerceiver:
             unit: int | None = self.states_.learn(vector, seen, self.hues_, self.positions_)
         else:
             unit = self.states_.read(vector, seen, self.hues_, self.positions_)
-        return None if unit is None else self.states_.state_of(unit, self.hues_, self.positions_, settings)
+        if unit is None:
+            return None
+        self._units[name] = int(unit)
+        return self.states_.state_of(unit, self.hues_, self.positions_, settings)
 
     def _size(self, name: str, block: BlockFeatures) -> tuple[float, float]:
         """(width, height) in mm as if upright: the bounding box turned back by the tilt."""

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from petri_imitation.vision.pipeline import Perception
+from petri_imitation.vision.calibration import as_calibration
+from petri_imitation.vision.features import SegmentationParams, colour_model, extract_features
 from petri_imitation.vision.stillness import still_frames
 from petri_imitation.vision.tracking import track_moving_block
 from petri_imitation.world.camera import Camera
 from petri_imitation.world.demonstrator import Demonstrator, task_world
 from petri_imitation.world.episode import EpisodeRecorder
-from petri_imitation.world.layout import task
+from petri_imitation.world.layout import BLOCKS, task
 
 
 @pytest.fixture(scope="module")
@@ -23,8 +24,10 @@ def episode() -> tuple:
         demonstrator.run(demonstrator.pause_script())
         demonstrator.place(task("two_blocks").steps[0][0])
         demonstrator.run(demonstrator.pause_script())
-    perception = Perception(camera.calibration)
-    return recorder.episode, [perception.features(frame.image) for frame in recorder.episode.frames]
+    colours = [colour_model(name, spec.rgb) for name, spec in BLOCKS.items()]  # the test knows the colours
+    return recorder.episode, [extract_features(frame.image, as_calibration(camera.calibration), colours,
+                                               SegmentationParams())
+                              for frame in recorder.episode.frames]
 
 
 def test_the_carried_block_is_tracked_in_mm(episode: tuple) -> None:
