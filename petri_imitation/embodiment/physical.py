@@ -277,17 +277,41 @@ class PhysicalWorld:
         return Outcome(True, detail=detail)
 
     def push(self, action: Action) -> Outcome:
-        """A learned tap: the robot's hand (the arm on the block's side, or the plain hand) taps the
-        block into line with the person's tap stroke (a scripted stroke, not yet a learned motion)."""
-        block = action.block
+        """A learned tap: the hand (the arm that reaches the push's line, or the plain hand) comes down
+        beside the block, turns solid and follows ``action.path_mm``, the line its contact side must
+        follow (planned from the percept, :func:`~petri_imitation.task.targets.push_path`), backs
+        off, and withdraws."""
+        world = self.world
+        if action.path_mm is None or len(action.path_mm) < 2:
+            return Outcome(False, f"a push of {action.block!r} needs a planned path", {"arm": "push"})
+        line = np.asarray(action.path_mm, dtype=float)
+        side = 1.0 if line[0, 0] > line[-1, 0] else -1.0
+        centre_line = line + (side * world.hand.radius_mm, 0.0)  # the hand's centre, its side on the line
+        back = np.linspace(centre_line[-1], centre_line[-1] + (side * 12.0, 0.0), max(2, int(0.1 / world.dt_s)))
+        above = centre_line[0] + (0.0, 40.0)
         if self.robot is None:
-            tapper = Demonstrator(self.world, random_state=0, placement_sd_mm=0.0)
-        else:
-            side = self.robot.placement.side_for(float(self.world.block(block).pose().x_mm))
-            tapper = Demonstrator(self.world, hand=self.robot.attach(self.world, side), random_state=0,
-                                  placement_sd_mm=0.0)
-        tapper.tap(block)
-        return Outcome(True, detail={"arm": "tap"})
+            hand = world.hand
+            world.run_hand(reach_trajectory(hand.position_mm, above, dt_s=world.dt_s, random_state=0).positions_mm)
+            world.run_hand(np.linspace(above, centre_line[0], max(2, int(0.3 / world.dt_s))))
+            hand.solid = True
+            world.run_hand(centre_line)
+            world.run_hand(back)
+            hand.solid = False
+            world.run_hand(np.linspace(back[-1], back[-1] + (0.0, 80.0), max(2, int(0.3 / world.dt_s))))
+            return Outcome(True, detail={"arm": "hand", "kind": "push"})
+        arm = self.choose_arm(centre_line[0], centre_line[-1])
+        hand = self.robot.attach(world, arm)
+        self.robot.execute(world, reach_trajectory(hand.position_mm, above, dt_s=world.dt_s,
+                                                   random_state=0).positions_mm, side=arm)
+        self.robot.execute(world, np.linspace(above, centre_line[0], max(2, int(0.3 / world.dt_s))), side=arm)
+        hand.solid = True
+        pushed = self.robot.execute(world, np.vstack([centre_line, back[1:]]), side=arm)
+        hand.solid = False
+        end = np.asarray(hand.position_mm, dtype=float)
+        self.robot.execute(world, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / world.dt_s))), side=arm)
+        error = np.asarray(pushed.error_mm, dtype=float)
+        return Outcome(True, detail={"arm": arm, "kind": "push",
+                                     "max_error_mm": float(error.max()) if error.size else 0.0})
 
     # ------------------------------------------------------------------ the person
     def in_world_terms(self, scene: Mapping[str, ObjectState]) -> dict[str, ObjectState]:

@@ -13,6 +13,11 @@ it *perceives* only:
   block (a low motion replayed past a tall tower), the block is lifted straight up clear of the
   blocks in between, the exemplar replayed at that height, and the block set straight down.
 
+A learned tap (a correction whose motion is a push) becomes a ``push`` action whose path is
+the line the hand's contact side must follow (:func:`push_path`): from beside the perceived
+block, on the side away from its supports' perceived centre, to where that side of the block is
+when centred on them.
+
 So a perception error shows up as an execution error, which the monitor then catches. In a
 symbolic world (no geometry) an action carries its target state and no path.
 """
@@ -31,7 +36,7 @@ from .errors import TaskError
 from .motions import rollout
 from .tasknet import TaskNet
 
-__all__ = ["moves_of", "place_target_mm", "plan_actions", "righting_turn_deg", "safe_path", "sweeps"]
+__all__ = ["moves_of", "place_target_mm", "plan_actions", "push_path", "righting_turn_deg", "safe_path", "sweeps"]
 
 #: Height above the exact resting height at which a carried block is let go, mm.
 RELEASE_GAP_MM = 1.0
@@ -78,6 +83,31 @@ def place_target_mm(task: TaskNet, percept: Percept, state: ObjectState, *,
     boxes = [_view_box(percept, s) for s in supports]
     x = float(np.mean([(left + right) / 2 for left, right, _, _ in boxes]))
     return np.array([x, max(top for *_, top in boxes) + half + release_gap_mm])
+
+
+def push_path(percept: Percept, block: str, support: str, *, dt_s: float, clearance_mm: float = 12.0,
+              lift_mm: float = 12.0) -> NDArray[np.float64]:
+    """The contact line of a push that centres ``block`` on the perceived blocks of ``support``
+    (``"red+blue"``), shape (T, 2) mm, one point per world step: from ``clearance_mm`` beside the
+    block's far side, ``lift_mm`` above its bottom, to where that side is once centred.
+
+    TaskError when the block or its supports have no perceived geometry, or it is centred already.
+    """
+    if support == TABLE:
+        raise TaskError(f"a block on the table has no support to centre {block!r} on")
+    left, right, bottom, _ = _view_box(percept, block)
+    boxes = []
+    for name in support.split("+"):
+        if name not in percept.blocks:
+            raise TaskError(f"cannot centre {block!r} on {support}: {name!r} not seen")
+        boxes.append(_view_box(percept, name))
+    centre = float(np.mean([(a + b) / 2 for a, b, _, _ in boxes]))
+    x, half = (left + right) / 2, (right - left) / 2
+    if abs(x - centre) < 0.5:
+        raise TaskError(f"{block!r} is centred on {support} already")
+    side = 1.0 if x > centre else -1.0
+    y = bottom + lift_mm
+    return _stroke(np.array([x + side * (half + clearance_mm), y]), np.array([centre + side * half, y]), dt_s)
 
 
 def _others(percept: Percept, block: str) -> list[tuple[float, float, float]]:
@@ -165,8 +195,12 @@ def plan_actions(task: TaskNet, transition: str, percept: Percept, *, dt_s: floa
         view = percept.blocks.get(block)
         if view is not None and view.state == state:
             continue
-        if view is None or view.centre_mm is None or push:
+        if view is None or view.centre_mm is None:
             actions.append(Action(block, state, None, "push" if push else "carry", transition))
+            continue
+        if push:
+            actions.append(Action(block, state, push_path(percept, block, state.support, dt_s=dt_s), "push",
+                                  transition))
             continue
         goal = place_target_mm(task, percept, state)
         actions.append(Action(block, state, _carry_path(model, percept, block, goal, dt_s), "carry", transition,

@@ -113,3 +113,33 @@ def test_green_knocked_onto_its_end_is_set_right_by_the_learned_turn_of_the_nao_
     assert second.asked == 0 and second.fired == ["t1", "t2", "t3", "t4"] and second.world_at_goal, second.reason
     replay = [o for o in second.outcomes if o["transition"] == "t4"]
     assert replay[0]["ok"] and abs(abs(replay[0]["wrist_turn_deg"]) - 90.0) < 10.0  # the NAO's wrist turned it
+
+
+@pytest.mark.parametrize("executor", ["hand", "nao"])
+def test_a_learned_tap_is_pushed_along_the_line_planned_from_what_the_camera_sees(executor):
+    """A push action's path comes from the percept (the body reads no truth): green, 9 mm off the
+    centre of red and blue, is pushed back into line by the plain hand or the NAO arm."""
+    from petri_imitation.embodiment.protocols import Action
+    from petri_imitation.experiments.session import physical_world
+    from petri_imitation.states import ObjectState
+    from petri_imitation.task.targets import push_path
+    from petri_imitation.world.layout import TASKS
+
+    seen = learned()
+    goal = TASKS["three_blocks"].goal_scene()
+    world = physical_world(goal, {}, seed=0, executor=executor)
+    green = world.world.block("green").body
+    green.position = (green.position.x + 9.0, green.position.y)
+    world.world.settle(2.0)
+    assert not world.truth()["green"].aligned, "the setup must start misaligned"
+    perceiver = copy.deepcopy(seen.perception).reset()
+    for _ in range(6):
+        percept = perceiver.perceive(world.sensor.frame())
+        world.wait(1 / 6)
+    assert percept.still and "green" in percept.blocks
+    path = push_path(percept, "green", "blue+red", dt_s=world.world.dt_s)
+    assert path[0, 0] > path[-1, 0]  # it comes from the right, where green sticks out
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path, "push"))
+    world.world.settle(2.0)
+    assert outcome.ok and outcome.detail["kind"] == "push"
+    assert world.truth() == {**goal, "green": ObjectState("green", "C", "blue+red", aligned=True)}
