@@ -16,13 +16,13 @@ def draw(out: Path, data: dict[str, Any], test: list[Any]) -> list[Path]:
 
 
 def _examples(out: Path, test: list[Any]) -> Path:
-    """The camera's view beside what the robot read: the last stationary frame of the first scenes
-    of each kind, and any frame it got wrong."""
+    """The camera's view beside what the robot read, in frames it judged still: the first frames it
+    got wrong, then one frame of each kind of scene."""
     from matplotlib.figure import Figure
 
     from ..files import save_figure_atomic
 
-    scored = [r for r in test if r.perceived]
+    scored = [r for r in test if r.perceived and r.judged_still]  # what the robot reads and acts on
     wrong = [r for r in scored if any(r.perceived[b] != s.describe() for b, s in r.truth.items())]
     last: dict[str, dict[int, Any]] = {}
     for r in scored:
@@ -72,16 +72,18 @@ def _by_perturbation(out: Path, rows: list[dict[str, Any]]) -> Path:
 
     from ..files import save_figure_atomic
 
-    clean = [r for r in rows if not r["occluded"]]
+    clean = [r for r in rows if not r["occluded"] and r.get("still_detected", True)]  # what the robot acts on
+    groups_by_name = {name: strength_bins(clean, name) for name in PERTURBATIONS}
+    low = min([0.9] + [g[2] for groups in groups_by_name.values() for g in groups])
     figure = Figure(figsize=(13, 3.4))
     for k, name in enumerate(PERTURBATIONS):
         ax = figure.add_subplot(1, len(PERTURBATIONS), k + 1)
-        groups = strength_bins(clean, name)
+        groups = groups_by_name[name]
         ax.bar(range(len(groups)), [g[2] for g in groups], color="tab:blue")
         ax.set_xticks(range(len(groups)), [f"{g[0]}\n(n={g[1]})" for g in groups], fontsize=7)
-        ax.set_ylim(0.9, 1.0)
+        ax.set_ylim(max(0.0, low - 0.02), 1.0)
         ax.set_title(name, fontsize=9)
         if k == 0:
-            ax.set_ylabel("stationary frames right (no occlusion)")
+            ax.set_ylabel("still frames right (no occlusion)")
     figure.tight_layout()
     return save_figure_atomic(figure, out / "perception_by_perturbation.png", dpi=110)

@@ -46,6 +46,8 @@ class Record:
     stable: bool
     perceived: dict[str, str] = field(default_factory=dict)
     """What the robot read of each block (descriptions), once scored."""
+    judged_still: bool = False
+    """Whether the robot judged the scene still at this frame (it reads and acts only then), once scored."""
 
     def frame(self) -> Frame:
         """The frame as the robot gets it: its index, time and image, nothing else."""

@@ -107,7 +107,7 @@ def read_frames(perceiver: Any, test: list[Any]) -> list[dict[str, Any]]:
         true = {b: s.describe() for b, s in sorted(record.truth.items())}
         seen = {b: perceived[b].describe() if b in perceived else UNKNOWN if b in percept.blocks else "not seen"
                 for b in sorted(record.truth)}
-        record.perceived = seen
+        record.perceived, record.judged_still = seen, bool(percept.still)
         rows.append({
             "scene": record.scene,
             "kind": record.kind,
