@@ -239,7 +239,7 @@ def _markdown(accuracy: list[dict[str, Any]], fps: dict[str, float], soms: list[
     lines = [
         f"Machine: {machine}",
         "",
-        "| setting | stationary frames (no occlusion) | state accuracy |",
+        "| setting | frames judged still (no occlusion) | state accuracy |",
         "| --- | --- | --- |",
     ]
     lines += [f"| {r['setting']} | {r['frames']} | {r['accuracy']:.4f} |" for r in accuracy]

@@ -23,11 +23,14 @@ def _examples(out: Path, test: list[Any]) -> Path:
     from ..files import save_figure_atomic
 
     scored = [r for r in test if r.perceived and r.judged_still]  # what the robot reads and acts on
-    wrong = [r for r in scored if any(r.perceived[b] != s.describe() for b, s in r.truth.items())]
-    last: dict[str, dict[int, Any]] = {}
+    wrong = [r for r in scored if not r.occluded and any(r.perceived[b] != s.describe() for b, s in r.truth.items())]
+    first_of_kind: dict[str, Any] = {}
     for r in scored:
-        last.setdefault(r.kind, {})[r.scene] = r
-    shown = (wrong[:2] + [next(iter(v.values())) for v in last.values()] + scored)[:6]
+        first_of_kind.setdefault(r.kind if not r.occluded else "hand over a block", r)
+    shown: list[Any] = []
+    for r in wrong[:2] + list(first_of_kind.values()) + scored:
+        if len(shown) < 6 and all(r.scene != other.scene for other in shown):
+            shown.append(r)
     figure = Figure(figsize=(12, 6.4))
     for k, record in enumerate(shown):
         ax = figure.add_subplot(2, 3, k + 1)
@@ -37,7 +40,8 @@ def _examples(out: Path, test: list[Any]) -> Path:
             f"{b}: {'ok' if record.perceived.get(b) == s.describe() else 'WRONG, read ' + record.perceived.get(b, '?')}"
             f" {s.place_id()}" for b, s in sorted(record.truth.items())
         ]
-        ax.set_title(f"scene {record.scene} ({record.kind})\n" + "\n".join(lines), fontsize=7, loc="left")
+        where = f"{record.kind}, hand over a block" if record.occluded else record.kind
+        ax.set_title(f"scene {record.scene} ({where})\n" + "\n".join(lines), fontsize=7, loc="left")
     figure.tight_layout()
     return save_figure_atomic(figure, out / "perception_examples.png", dpi=110)
 

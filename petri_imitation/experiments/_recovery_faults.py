@@ -11,7 +11,8 @@ Kinds (``FAULT_KINDS``), each striking one action of the nominal run ``t1 t2 t3`
 - ``misalign_medium`` (unknown): it lands misaligned and stays (the thesis's error; the tilted
   block hides the one to its right from the camera);
 - ``misalign_large``: symbolic world: it falls off its supports back to the table at ``R``, its
-  start (known); physical world: it slips off red and rests on blue alone (unknown);
+  start (known); physical world: it slips off red and stands on its end beside blue (unknown: the
+  person turns it flat as they put it back, and the robot learns the path and the turn);
 - ``fall``: the moved block falls off the table: physically unrecoverable, the robot stops safely;
 - ``noise``: symbolic world: one look after the action is wrong (a block seen at ``?``), the next
   look is right; physical world: the camera's first frame after the action is blank (a glitch);
@@ -49,7 +50,7 @@ PHYSICAL_OFFSETS_MM = {"slide": 20.0, "misalign_small": 3.0, "misalign_medium": 
 
 Measured outcomes (plain hand, seed 0): red released 20 mm right of CL ends at C (a slide to an
 unknown state); green 3 mm off-centre on blue+red is within the 6 mm tolerance; 14 mm off it
-stays misaligned; 40 mm off it slips off red and rests on blue alone (misaligned); 400 mm off the
+stays misaligned; 40 mm off it slips off red and stands on its end beside blue (NAO arms); 400 mm off the
 table it falls to the floor (out of sight: unrecoverable). (At 50 mm green tips onto its side
 beside blue, which the scripted person cannot turn back: not used.) ``slide`` shifts red on
 towards the centre."""
