@@ -1,0 +1,109 @@
+"""The person in the 3D scene: the 2D demonstrator's seeded human motion, with a hand in MuJoCo.
+
+The person's hand is the grip body ``grip_person`` (:mod:`.hand`), moved along the strokes of
+:mod:`petri_imitation.world.hand_motion` (minimum-jerk reach and lift-carry-place strokes with seeded
+speed, heights and via point), in the blocks' plane. :meth:`Person.place` reaches the block's centre,
+closes the hand, carries the block above the others to its target (a named position's x on the table,
+or centred on its supports, let go 1 mm above them, with a seeded aiming error of ``placement_sd_mm``),
+opens, withdraws to rest and waits for the scene to come to rest. It reads the scene itself (the
+person sees the world; the robot does not).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ...world.errors import WorldError
+from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory
+from ...world.layout import LOCATION_X_MM, Placement, TaskDefinition
+from .physics import MujocoSim
+
+__all__ = ["Person", "REST_MM"]
+
+REST_MM = (60.0, 260.0)
+"""Where the person's hand waits, (x, y) mm."""
+_DROP_GAP_MM = 1.0
+_CLEAR_MM = 4.0
+
+
+class Person:
+    """A person acting in ``sim`` (see the module docstring); ``random_state`` seeds motion and aiming."""
+
+    def __init__(self, sim: MujocoSim, *, random_state: int | None = 0, style: HumanStyle | None = None,
+                 placement_sd_mm: float = 1.0, pause_s: float = 0.8,
+                 location_x_mm: Mapping[str, float] = LOCATION_X_MM) -> None:
+        self.sim = sim
+        self.hand = sim.hands["person"]
+        self.rng = np.random.default_rng(random_state)
+        self.style = style or HumanStyle()
+        self.placement_sd_mm = float(placement_sd_mm)
+        self.pause_s = float(pause_s)
+        self.location_x_mm = dict(location_x_mm)
+        self.hand.move_to(*REST_MM)
+
+    def follow(self, trajectory: HandTrajectory) -> None:
+        self.sim.run_hand(trajectory.positions_mm[1:])
+
+    def pause(self) -> None:
+        """Keep still for ``pause_s`` and until the scene rests (at most 3 s more)."""
+        self.sim.step(int(round(self.pause_s / self.sim.dt_s)))
+        self.sim.settle(3.0)
+
+    def _noise_mm(self) -> float:
+        sd = self.placement_sd_mm
+        return float(np.clip(self.rng.normal(0.0, sd), -2.5 * sd, 2.5 * sd)) if sd > 0 else 0.0
+
+    def target_mm(self, placement: Placement, offset_mm: float = 0.0) -> tuple[float, float]:
+        """Where the block's centre goes: (x, y) mm."""
+        sim, spec = self.sim, self.sim.block(placement.block)
+        if placement.onto:
+            x = float(np.mean([sim.pose_mm(b)[0] for b in placement.onto]))
+            top = max(sim.top_mm(b) for b in placement.onto)
+        else:
+            if placement.location not in self.location_x_mm:
+                raise WorldError(f"unknown location {placement.location!r}; known: {', '.join(self.location_x_mm)}")
+            x, top = self.location_x_mm[placement.location], 0.0
+        return x + offset_mm + self._noise_mm(), top + spec.height_mm / 2 + _DROP_GAP_MM
+
+    def _clearance(self, block: str, start: tuple[float, float], goal: tuple[float, float]) -> float:
+        """The height above the higher end the carry must pass at, to clear the blocks between."""
+        half = self.sim.block(block).height_mm / 2
+        lo, hi = sorted((start[0], goal[0]))
+        width = self.sim.block(block).width_mm / 2
+        tops = [self.sim.top_mm(b) for b in self.sim.block_names if b != block
+                and hi + width > self.sim.pose_mm(b)[0] > lo - width]
+        highest = max(tops, default=0.0) + half + _CLEAR_MM
+        return max(0.0, highest - max(start[1], goal[1]))
+
+    def place(self, placement: Placement, *, offset_mm: float = 0.0) -> None:
+        """Carry ``placement.block`` to its target (see the module docstring)."""
+        sim, name = self.sim, placement.block
+        x, y, _ = sim.pose_mm(name)
+        self.follow(reach_trajectory(self.hand.position_mm, (x, y), dt_s=sim.dt_s, random_state=self.rng,
+                                     style=self.style))
+        if not self.hand.grasp(name):
+            raise WorldError(f"the person could not grasp {name!r} at ({x:.1f}, {y:.1f}) mm")
+        target = self.target_mm(placement, offset_mm)
+        start = self.hand.position_mm
+        style = dataclasses.replace(self.style)
+        stroke = carry_trajectory(start, target, dt_s=sim.dt_s, random_state=self.rng, style=style,
+                                  clearance_mm=self._clearance(name, start, target))
+        self.follow(stroke)
+        sim.step(2)
+        self.hand.release()
+        self.follow(carry_trajectory(self.hand.position_mm, REST_MM, dt_s=sim.dt_s, random_state=self.rng,
+                                     style=self.style))
+        self.pause()
+
+    def perform(self, definition: TaskDefinition, order: Sequence[Placement] | None = None) -> list[Placement]:
+        """Do the task (``order``: its placements; default a seeded choice among its orders), pausing at rest
+        before and after."""
+        orders = definition.orders()
+        sequence = list(order) if order is not None else orders[int(self.rng.integers(len(orders)))]
+        self.pause()
+        for placement in sequence:
+            self.place(placement)
+        return sequence
