@@ -53,7 +53,7 @@ class MujocoSim:
         self.arms: dict[ArmSide, ArmDrive] = {}
         if spec.urdf is not None:
             for side in ARM_SIDES:
-                self.arms[side] = ArmDrive(self, side, random_state=random_state)  # type: ignore[arg-type]
+                self.arms[side] = ArmDrive(self, side, random_state=random_state)
                 self.hands[f"nao_{side}"] = Grip(self, f"nao_{side}", "robot")
         self.controllers: list[Callable[[MujocoSim], bool]] = []
         self.observers: list[Callable[[MujocoSim], None]] = []

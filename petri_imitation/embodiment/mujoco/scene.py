@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...robot.kinematics import ArmSide
 from ...robot.urdf import UrdfChain, load_chain
 from ...world.camera import ROBOT_RGB, RULER_RGB, SKIN_RGB, TABLE_RGB, WALL_RGB, RulerMarks
 from ...world.layout import BLOCK_DEPTH_MM, BLOCK_RESTITUTION, TABLE_HALF_WIDTH_MM, WOOD_FRICTION, BlockSpec
@@ -46,7 +47,7 @@ TABLE_FRONT_MM = BLOCK_FRONT_MM + 5.0
 TABLE_BACK_MM = 90.0
 FLOOR_Z_MM = -293.0
 """The floor under the table (the NAO's feet; a block falling off the table lands here)."""
-ARM_SIDES = ("left", "right")
+ARM_SIDES: tuple[ArmSide, ...] = ("left", "right")
 """The NAO's own arm names (its left arm works on the camera's right)."""
 HANDS = ("person", "nao_left", "nao_right")
 """The hands that can grip: the person's and the NAO's two."""

@@ -1,0 +1,208 @@
+"""The 3D world as an embodiment: the MuJoCo scene, the NAO's arms, the fixed camera.
+
+:class:`MujocoWorld` implements :class:`~petri_imitation.embodiment.protocols.Embodiment` as
+:class:`~petri_imitation.embodiment.physical.PhysicalWorld` does for the 2D world:
+
+- its **sensor** (:class:`MujocoSensor`) renders the fixed camera (320 x 240, seeded perturbations) at
+  the world's time;
+- its **body** (:class:`NaoBody`) carries a block along the action's path, planned from what the robot
+  *perceived*: the arm that reaches both the path's ends (the NAO's right arm works on the camera's
+  left) brings its fingertips to the path's start along a reach stroke, waits to arrive (1 mm, at most
+  1 s), closes the hand (a grasp that finds no block's centre within 8 mm misses and the action fails),
+  follows the path point by point, arrives, opens, and lifts the hand 60 mm; the world then settles.
+  Every point goes through the package's IK and the joints' velocity limits (:mod:`.arm`), so the block
+  goes where the simulated arm really puts it;
+- its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
+
+``offsets_mm`` shifts an action's release point along x (a fault for experiments, as in 2D).
+:meth:`MujocoWorld.truth` is the true scene (:mod:`.truth`), for scoring only. :func:`mujoco_world` stages
+a world in a scene the way the 2D staging does (same positions, same seeded jitter).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...robot.kinematics import ArmSide
+from ...states import ObjectState
+from ...world.hand_motion import reach_trajectory
+from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec
+from ...world.staging import staged_world
+from ..protocols import Action, Frame, Outcome
+from .camera import MujocoCamera
+from .film import Recorder
+from .physics import MujocoSim
+from .scene import SceneSpec, default_urdf
+from .truth import true_scene_3d
+
+__all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world"]
+
+#: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
+REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
+
+
+class MujocoSensor:
+    """Frames of the world's camera at the world's time."""
+
+    def __init__(self, camera: MujocoCamera) -> None:
+        self.camera = camera
+
+    def frame(self) -> Frame:
+        shot = self.camera.render()
+        return Frame(shot.index, shot.time_s, image=shot.image)
+
+
+def _shifted(path: NDArray[np.float64], offset_mm: float) -> NDArray[np.float64]:
+    """``path`` bent so that it ends ``offset_mm`` further along x."""
+    if not offset_mm:
+        return path
+    out = np.array(path, dtype=float)
+    out[:, 0] += offset_mm * np.linspace(0.0, 1.0, len(path)) ** 2
+    return out
+
+
+class NaoBody:
+    """Carries blocks in a :class:`MujocoWorld` with the NAO's arms (see the module docstring)."""
+
+    #: An arm "reaches" a point when the IK puts its fingertips within this distance of it, mm.
+    REACH_MM = 1.0
+    ARRIVE_MM = 1.0
+
+    def __init__(self, owner: MujocoWorld) -> None:
+        self.owner = owner
+
+    def carry(self, action: Action) -> Outcome:
+        owner = self.owner
+        k, owner.actions = owner.actions, owner.actions + 1
+        if action.path_mm is None or action.kind == "push":
+            outcome = Outcome(False, "the 3D body cannot push yet (only carry)", {"arm": "none"})
+        else:
+            path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
+            outcome = self.carry_along(action.block, path)
+        owner.sim.settle(owner.settle_s)
+        return outcome
+
+    def choose_arm(self, start: NDArray[np.float64], end: NDArray[np.float64]) -> tuple[ArmSide, float]:
+        """The arm whose worse IK error over the path's two ends is smallest, and that error (mm)."""
+        arms = self.owner.sim.arms
+        scores = {side: max(d.reach_error_mm(*start), d.reach_error_mm(*end)) for side, d in arms.items()}
+        side = min(scores, key=lambda s: scores[s])
+        return side, scores[side]
+
+    def _track(self, side: ArmSide, points: NDArray[np.float64]) -> list[float]:
+        sim, drive = self.owner.sim, self.owner.sim.arms[side]
+        errors = []
+        for x, y in points:
+            drive.aim(float(x), float(y))
+            sim.step()
+            errors.append(float(np.hypot(*(drive.fingertip_mm() - (x, y)))))
+        return errors
+
+    def _arrive(self, side: ArmSide, point: NDArray[np.float64], max_s: float = 1.0) -> float:
+        sim, drive = self.owner.sim, self.owner.sim.arms[side]
+        drive.aim(float(point[0]), float(point[1]))
+        for _ in range(int(max_s / sim.dt_s)):
+            if np.hypot(*(drive.fingertip_mm() - point)) <= self.ARRIVE_MM:
+                break
+            sim.step()
+        return float(np.hypot(*(drive.fingertip_mm() - point)))
+
+    def carry_along(self, block: str, path: NDArray[np.float64]) -> Outcome:
+        """Reach the path's start, grasp whatever block is there, follow the path, release, withdraw."""
+        sim = self.owner.sim
+        side, reach_error = self.choose_arm(path[0], path[-1])
+        detail: dict[str, Any] = {"arm": side, "reach_error_mm": round(reach_error, 2)}
+        if reach_error > self.REACH_MM:
+            return Outcome(False, f"neither NAO arm reaches both ends of the carry of {block!r} "
+                           f"({np.round(path[0], 1).tolist()} -> {np.round(path[-1], 1).tolist()})", detail)
+        drive, grip = sim.arms[side], sim.hands[f"nao_{side}"]
+        reach = reach_trajectory(drive.fingertip_mm(), path[0], dt_s=sim.dt_s, random_state=0)
+        self._track(side, reach.positions_mm[1:])
+        self._arrive(side, path[0])
+        if not grip.grasp(block):
+            self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
+            return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
+                           "found no block", {**detail, "grasp_failed": True})
+        errors = self._track(side, path)
+        final = self._arrive(side, path[-1])
+        grip.release()
+        end = drive.fingertip_mm()
+        self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
+        detail.update({"max_error_mm": float(max(errors, default=0.0)), "final_error_mm": final,
+                       "grasp_failed": False})
+        self.owner.executions.append({"block": block, "side": side, **detail})
+        return Outcome(True, detail=detail)
+
+
+class MujocoWorld:
+    """The MuJoCo scene seen by its fixed camera and acted on by the NAO's arms (see the module docstring).
+
+    ``sim``: the simulation; ``camera``: the robot's camera (default: perturbations at 0.5 seeded by
+    ``random_state``); ``offsets_mm``: action index -> release offset along x (mm); ``settle_s``: the
+    longest wait after each action; ``location_x_mm``: the named positions' x (the truth's names).
+    """
+
+    kind = "mujoco"
+
+    def __init__(self, sim: MujocoSim, *, camera: MujocoCamera | None = None,
+                 offsets_mm: Mapping[int, float] | None = None, random_state: int = 0, settle_s: float = 3.0,
+                 location_x_mm: Mapping[str, float] | None = None) -> None:
+        self.sim = sim
+        self.camera = camera or MujocoCamera(sim, random_state=random_state)
+        self.sensor = MujocoSensor(self.camera)
+        self.body = NaoBody(self)
+        self.offsets_mm = dict(offsets_mm or {})
+        self.settle_s = float(settle_s)
+        self.location_x_mm = dict(location_x_mm or LOCATION_X_MM)
+        self.actions = 0
+        self.executions: list[dict[str, Any]] = []
+        for side, drive in sim.arms.items():
+            q, _ = drive.solve(*REST_MM[side], restarts=None)
+            drive.hold(q)
+            sim.hands[f"nao_{side}"].place_m(drive.fingertip_m())
+        sim.mj.mj_forward(sim.model, sim.data)
+
+    @property
+    def time_s(self) -> float:
+        return self.sim.time_s
+
+    def wait(self, seconds: float) -> None:
+        self.sim.step(max(1, int(round(seconds / self.sim.dt_s))))
+
+    def truth(self) -> dict[str, ObjectState]:
+        """The world's true scene: for scoring code only."""
+        return true_scene_3d(self.sim, self.location_x_mm)
+
+    def film(self, *, perturb: float = 0.0, random_state: int = 1, max_frames: int = 20_000) -> Recorder:
+        """A second camera filming the world from now on (use as a context manager or ``__enter__``)."""
+        return Recorder(self.sim, MujocoCamera(self.sim, perturb=perturb, random_state=random_state),
+                        max_frames=max_frames)
+
+
+def mujoco_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
+                 jitter_mm: float = 3.0, perturb: float = 0.5, specs: Mapping[str, BlockSpec] | None = None,
+                 camera_fault: str | None = None, positions_mm: Mapping[str, float] | None = None,
+                 urdf: Path | None = None, with_nao: bool = True, **options: Any) -> MujocoWorld:
+    """A fresh 3D world standing in ``scene``, set out as the 2D staging sets it (same positions, same seeded
+    jitter), with the NAO (from ``urdf``, default :func:`.scene.default_urdf`) and a camera; ``options`` go to
+    :class:`MujocoWorld`. ``positions_mm``: x of the scene's position names when not the built-in layout's."""
+    own_names = any(s.location not in LOCATION_X_MM for s in scene.values())
+    where = dict(positions_mm) if positions_mm and own_names else dict(LOCATION_X_MM)
+    flat = staged_world(dict(scene), where, dict(home_x_mm), jitter_mm=jitter_mm, random_state=seed,
+                        specs=dict(specs) if specs is not None else None)
+    poses = {b: flat.block(b).pose() for b in scene}
+    spec_map = dict(specs) if specs is not None else dict(BLOCKS)
+    nao_urdf = (urdf or default_urdf()) if with_nao else None
+    sim = MujocoSim(SceneSpec({b: spec_map[b] for b in scene}, {b: p.x_mm for b, p in poses.items()}, urdf=nao_urdf),
+                    random_state=seed)
+    for b, p in sorted(poses.items(), key=lambda item: item[1].y_mm):
+        sim.set_block(b, p.x_mm, p.y_mm + 0.2, p.angle_rad)
+    sim.settle(2.0)
+    camera = MujocoCamera(sim, perturb=perturb, random_state=seed, fault=camera_fault)
+    names = {**LOCATION_X_MM, **dict(positions_mm or {})}
+    return MujocoWorld(sim, camera=camera, random_state=seed, location_x_mm=names, **options)
