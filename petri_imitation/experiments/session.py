@@ -17,6 +17,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from ..embodiment.mujoco.film import Film
 from ..embodiment.physical import PhysicalWorld, frames_of
 from ..embodiment.protocols import Embodiment, Perception
 from ..recovery.executor import RecoveringExecutor, RunResult
@@ -32,13 +33,15 @@ from ..world.episode import Episode, EpisodeRecorder
 from ..world.layout import LOCATION_X_MM, BlockSpec, TaskDefinition
 from ..world.staging import staged_world
 from .base import ExperimentError
-from .scoring import score_percepts, score_run
+from .scoring import in_world_terms, score_percepts, score_run
 
-__all__ = ["EXECUTORS", "Learned", "Scenario", "failure_causes", "failure_source", "intermediate_scenes",
+__all__ = ["EXECUTORS", "WORLDS", "Learned", "Scenario", "failure_causes", "failure_source", "intermediate_scenes",
            "learn_by_watching", "make_robot", "new_perception", "physical_world", "run_task"]
 
 #: Who carries the blocks: the NAO arms through IK, or the world's own exact hand.
 EXECUTORS = ("nao", "hand")
+#: The physical worlds: the 2D pymunk world (default) and the 3D MuJoCo world (the ``[mujoco]`` extra).
+WORLDS = ("physics", "mujoco")
 #: Strength of the camera's perturbations (0 clean, 1 the full mix) in the demo and the experiments.
 PERTURB = 0.5
 
@@ -79,7 +82,7 @@ class Learned:
 
     watched: Watched
     perception: CameraPerceiver
-    episodes: list[Episode]
+    episodes: Sequence[Episode | Film]
     perception_scores: list[dict[str, Any]]
 
     @property
@@ -89,10 +92,16 @@ class Learned:
 
 def learn_by_watching(task: TaskDefinition | Scenario, *, demos: int, seed: int, fps: float = 6.0,
                       jitter_mm: float = 3.0, perturb: float = PERTURB, recognise: bool = True,
-                      camera_fault: str | None = None) -> Learned:
+                      camera_fault: str | None = None, world: str = "physics") -> Learned:
     """A person demonstrates ``task`` ``demos`` times (cycling through its orders), filmed; the robot
-    learns the task net from the frames alone. Scored against the truth afterwards."""
+    learns the task net from the frames alone. Scored against the truth afterwards. ``world``: where the
+    person demonstrates, ``"physics"`` (2D) or ``"mujoco"`` (3D, filmed by its camera)."""
     scenario = task if isinstance(task, Scenario) else Scenario.of(task)
+    if world == "mujoco":
+        return _learn_in_3d(scenario, demos=demos, seed=seed, fps=fps, jitter_mm=jitter_mm, perturb=perturb,
+                            recognise=recognise, camera_fault=camera_fault)
+    if world not in WORLDS:
+        raise ExperimentError(f"world must be one of {', '.join(WORLDS)}, not {world!r}")
     episodes = film_demonstrations(scenario.start, scenario.orders, home_x_mm=scenario.home_x_mm, demos=demos,
                                    seed=seed, jitter_mm=jitter_mm, perturb=perturb, fps=fps,
                                    camera_fault=camera_fault, specs=scenario.specs)
@@ -102,6 +111,32 @@ def learn_by_watching(task: TaskDefinition | Scenario, *, demos: int, seed: int,
                     names=names, name=scenario.name)
     scores = [score_percepts(p, e, perception.positions_mm) for p, e in zip(watched.percepts, episodes, strict=True)]
     return Learned(watched, perception, episodes, scores)
+
+
+def _learn_in_3d(scenario: Scenario, *, demos: int, seed: int, fps: float, jitter_mm: float, perturb: float,
+                 recognise: bool, camera_fault: str | None) -> Learned:
+    """:func:`learn_by_watching` in the 3D world: the same watch and learn path on the 3D camera's frames."""
+    from ..embodiment.mujoco.person import film_demonstrations_3d
+
+    films = film_demonstrations_3d(scenario.start, scenario.orders, home_x_mm=scenario.home_x_mm, demos=demos,
+                                   seed=seed, jitter_mm=jitter_mm, perturb=perturb, fps=fps,
+                                   camera_fault=camera_fault, specs=scenario.specs)
+    perception = new_perception(seed)
+    names = [f"{scenario.name}-demo{k + 1}" for k in range(demos)]
+    watched = watch([f.frames for f in films], perception, recognise=recognise, random_state=seed, names=names,
+                    name=scenario.name)
+    scores = [score_film(p, f, perception.positions_mm) for p, f in zip(watched.percepts, films, strict=True)]
+    return Learned(watched, perception, films, scores)
+
+
+def score_film(percepts: Sequence[Any], film: Film, positions_mm: Mapping[str, float]) -> dict[str, Any]:
+    """:func:`~.scoring.score_percepts` for a 3D film: the still frames' perceived states against its truth."""
+    still = [k for k, p in enumerate(percepts) if p.still]
+    correct = sum(in_world_terms(percepts[k].scene, dict(positions_mm)) == film.truth[k] for k in still)
+    return {"frames": len(percepts), "still_frames": len(still), "correct": int(correct),
+            "accuracy": round(correct / len(still), 4) if still else None,
+            "blocks_seen": sorted({b for p in percepts for b in p.blocks}),
+            "blocks_true": sorted(film.truth[0]) if film.truth else []}
 
 
 def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
@@ -125,7 +160,7 @@ def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, flo
 
 
 def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper: HelpProvider | None = None,
-             film: bool = False, max_actions: int | None = None) -> tuple[RunResult, Episode | None]:
+             film: bool = False, max_actions: int | None = None) -> tuple[RunResult, Episode | Film | None]:
     """Carry ``task`` out in ``world`` through a copy of ``perception`` (each run starts from what was
     learned); the result scored; the run filmed by a second camera when ``film`` (physical worlds)."""
     seen = copy.deepcopy(perception)
@@ -135,11 +170,25 @@ def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper
     recorder = None
     if film and isinstance(world, PhysicalWorld):
         recorder = EpisodeRecorder(world.world, Camera(perturb=0.0, random_state=1), max_frames=20_000).start()
+    if film and world.kind == "mujoco":
+        return _run_filmed_3d(task, world, seen, helper=helper, max_actions=max_actions)
     try:
         result = RecoveringExecutor(task, helper=helper, max_actions=max_actions).run(world, seen)
     finally:
         episode = recorder.stop() if recorder is not None else None
     return score_run(result, world), episode
+
+
+def _run_filmed_3d(task: TaskNet, world: Embodiment, perception: Perception, *, helper: HelpProvider | None,
+                   max_actions: int | None) -> tuple[RunResult, Film]:
+    """:func:`run_task` in the 3D world, filmed by a second, clean camera (its film instead of an episode)."""
+    from ..embodiment.mujoco.world import MujocoWorld
+
+    assert isinstance(world, MujocoWorld)
+    with world.film() as recorder:
+        result = RecoveringExecutor(task, helper=helper, max_actions=max_actions).run(world, perception)
+    recorder.camera.close()
+    return score_run(result, world), recorder.film
 
 
 def intermediate_scenes(task: TaskNet) -> list[dict[str, ObjectState]]:

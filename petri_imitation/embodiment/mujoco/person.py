@@ -16,12 +16,14 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from ...states import ObjectState
 from ...world.errors import WorldError
 from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory
-from ...world.layout import LOCATION_X_MM, Placement, TaskDefinition
+from ...world.layout import LOCATION_X_MM, BlockSpec, Placement, TaskDefinition
+from .film import Film
 from .physics import MujocoSim
 
-__all__ = ["Person", "REST_MM"]
+__all__ = ["Person", "REST_MM", "film_demonstrations_3d"]
 
 REST_MM = (60.0, 260.0)
 """Where the person's hand waits, (x, y) mm."""
@@ -102,8 +104,40 @@ class Person:
         """Do the task (``order``: its placements; default a seeded choice among its orders), pausing at rest
         before and after."""
         orders = definition.orders()
-        sequence = list(order) if order is not None else orders[int(self.rng.integers(len(orders)))]
+        return self.perform_placements(list(order) if order is not None
+                                       else orders[int(self.rng.integers(len(orders)))])
+
+    def perform_placements(self, placements: Sequence[Placement]) -> list[Placement]:
+        """Do ``placements`` in order, pausing at rest before and after each."""
         self.pause()
-        for placement in sequence:
+        for placement in placements:
             self.place(placement)
-        return sequence
+        return list(placements)
+
+
+def film_demonstrations_3d(start: Mapping[str, ObjectState], orders: Sequence[Sequence[Placement]], *,
+                           home_x_mm: Mapping[str, float], demos: int, seed: int, jitter_mm: float = 3.0,
+                           perturb: float = 0.5, fps: float = 6.0, camera_fault: str | None = None,
+                           specs: Mapping[str, BlockSpec] | None = None) -> list[Film]:
+    """``demos`` demonstrations in the 3D scene, filmed by its fixed camera, as
+    :func:`petri_imitation.world.demonstrator.film_demonstrations` does in 2D: for demonstration ``k`` the
+    blocks are set out as the 2D staging sets them (seed ``seed * 1000 + k``), the person (seed
+    ``seed * 1000 + k + 500``) does ``orders[k % len(orders)]``, the camera (perturbations at ``perturb``,
+    seeded by ``seed * 1000 + k``) films at ``fps``."""
+    from .film import Recorder
+    from .world import mujoco_world
+
+    if demos < 1:
+        raise WorldError(f"demos must be at least 1, not {demos}")
+    if not orders:
+        raise WorldError("no order of placements to demonstrate")
+    films = []
+    for k in range(demos):
+        base = seed * 1000 + k
+        world = mujoco_world(start, home_x_mm, seed=base, jitter_mm=jitter_mm, perturb=perturb, specs=specs,
+                             camera_fault=camera_fault, fps=fps)
+        with Recorder(world.sim, world.camera) as recorder:
+            Person(world.sim, random_state=base + 500).perform_placements(orders[k % len(orders)])
+        world.close()
+        films.append(recorder.film)
+    return films

@@ -175,8 +175,12 @@ class MujocoWorld:
         self.sim.step(max(1, int(round(seconds / self.sim.dt_s))))
 
     def truth(self) -> dict[str, ObjectState]:
-        """The world's true scene: for scoring code only."""
-        return true_scene_3d(self.sim, self.location_x_mm)
+        """The world's true scene, positions named by the built-in layout: for scoring code only."""
+        return true_scene_3d(self.sim)
+
+    def close(self) -> None:
+        """Free the camera's GL context (the world can still step, but no longer see)."""
+        self.camera.close()
 
     def film(self, *, perturb: float = 0.0, random_state: int = 1, max_frames: int = 20_000) -> Recorder:
         """A second camera filming the world from now on (use as a context manager or ``__enter__``)."""
@@ -187,7 +191,7 @@ class MujocoWorld:
 def mujoco_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
                  jitter_mm: float = 3.0, perturb: float = 0.5, specs: Mapping[str, BlockSpec] | None = None,
                  camera_fault: str | None = None, positions_mm: Mapping[str, float] | None = None,
-                 urdf: Path | None = None, with_nao: bool = True, **options: Any) -> MujocoWorld:
+                 urdf: Path | None = None, with_nao: bool = True, fps: float = 6.0, **options: Any) -> MujocoWorld:
     """A fresh 3D world standing in ``scene``, set out as the 2D staging sets it (same positions, same seeded
     jitter), with the NAO (from ``urdf``, default :func:`.scene.default_urdf`) and a camera; ``options`` go to
     :class:`MujocoWorld`. ``positions_mm``: x of the scene's position names when not the built-in layout's."""
@@ -203,6 +207,6 @@ def mujoco_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float
     for b, p in sorted(poses.items(), key=lambda item: item[1].y_mm):
         sim.set_block(b, p.x_mm, p.y_mm + 0.2, p.angle_rad)
     sim.settle(2.0)
-    camera = MujocoCamera(sim, perturb=perturb, random_state=seed, fault=camera_fault)
+    camera = MujocoCamera(sim, fps=fps, perturb=perturb, random_state=seed, fault=camera_fault)
     names = {**LOCATION_X_MM, **dict(positions_mm or {})}
     return MujocoWorld(sim, camera=camera, random_state=seed, location_x_mm=names, **options)
