@@ -49,8 +49,8 @@ def main() -> None:  # noqa: C901 - one measurement after another
     from petri_imitation.embodiment.mujoco.camera import MujocoCamera
     from petri_imitation.embodiment.mujoco.gl import gl_backend
     from petri_imitation.embodiment.mujoco.person import Person
-    from petri_imitation.embodiment.protocols import Action
     from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.embodiment.protocols import Action
     from petri_imitation.world import Camera, Demonstrator, task_world
     from petri_imitation.world.hand_motion import carry_trajectory
     from petri_imitation.world.layout import TASKS
