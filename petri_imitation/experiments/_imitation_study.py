@@ -29,6 +29,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..embodiment.mujoco.world import MujocoWorld
+from ..embodiment.physical import PhysicalWorld
 from ..files import write_json_atomic, write_text_atomic
 from ..task.errors import TaskError
 from ..task.tasknet import TaskNet
@@ -62,13 +64,24 @@ def markdown_table(rows: list[dict[str, Any]], columns: list[str], headers: list
 
 
 def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, Any], *, seed: int,
-             jitter_mm: float, executor: str) -> dict[str, Any]:
-    world = physical_world(scene, scenario.home_x_mm, seed=seed, executor=executor, jitter_mm=jitter_mm,
-                           specs=scenario.specs, positions_mm=learned.task.positions_mm)
-    start_xy = {b: round(world.world.block(b).pose().x_mm, 2) for b in sorted(world.world.blocks)}
+             jitter_mm: float, executor: str, world_kind: str = "physics") -> dict[str, Any]:
+    world: PhysicalWorld | MujocoWorld
+    if world_kind == "mujoco":  # the 3D world (issue 24): the NAO in MuJoCo, seen by its fixed camera
+        from ..embodiment.mujoco.world import mujoco_world
+
+        world = mujoco_world(scene, scenario.home_x_mm, seed=seed, jitter_mm=jitter_mm, specs=scenario.specs,
+                             positions_mm=learned.task.positions_mm)
+        start_xy = {b: round(world.sim.pose_mm(b)[0], 2) for b in sorted(world.sim.block_names)}
+    else:
+        world = physical_world(scene, scenario.home_x_mm, seed=seed, executor=executor, jitter_mm=jitter_mm,
+                               specs=scenario.specs, positions_mm=learned.task.positions_mm)
+        start_xy = {b: round(world.world.block(b).pose().x_mm, 2) for b in sorted(world.world.blocks)}
     result, _ = run_task(learned.task, world, learned.perception)
     arm = [{"block": e["block"], "side": e["side"], "max_error_mm": round(e["max_error_mm"], 2),
-            "final_error_mm": [round(v, 2) for v in e["final_error_mm"]]} for e in world.executions]
+            "final_error_mm": [round(v, 2) for v in e["final_error_mm"]],
+            **{k: e[k] for k in ("placed_error_mm", "placed_angle_deg") if k in e}} for e in world.executions]
+    if isinstance(world, MujocoWorld):
+        world.close()
     row = result.to_dict()
     row.pop("events")
     return {"kind": kind, **row, "goal_reached": bool(result.world_at_goal), "seed": seed, "start_x_mm": start_xy,
@@ -76,8 +89,8 @@ def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, A
 
 
 def _imitation(learned: Learned, scenario: Scenario, *, runs: int, seed: int, jitter_mm: float,
-               other_jitter_mm: float, executor: str, progress: Callable[[int, int], None] | None
-               ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+               other_jitter_mm: float, executor: str, progress: Callable[[int, int], None] | None,
+               world: str = "physics") -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     task = learned.task
     intermediates = intermediate_scenes(task)
     initial = task.scene(task.net.initial_marking)
@@ -86,7 +99,7 @@ def _imitation(learned: Learned, scenario: Scenario, *, runs: int, seed: int, ji
     done = 0
     for r in range(runs):
         base = seed * 100_000 + r * 100
-        how = {"executor": executor}
+        how = {"executor": executor, "world_kind": world}
         episodes.append(_episode("exact", learned, scenario, initial, seed=base, jitter_mm=jitter_mm, **how))
         for k, scene in enumerate(intermediates):
             episodes.append(_episode("subset", learned, scenario, scene, seed=base + 1 + k, jitter_mm=jitter_mm,
@@ -159,7 +172,7 @@ def _perception_data(learned: Learned) -> dict[str, Any]:
 def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: int, fps: float = 6.0,
                    jitter_mm: float = 3.0, other_jitter_mm: float = 8.0, executor: str = "nao",
                    perception: str = "vision", progress: Callable[[int, int], None] | None = None,
-                   scenario: Scenario | None = None) -> tuple[dict[str, Any], list[Path]]:
+                   scenario: Scenario | None = None, world: str = "physics") -> tuple[dict[str, Any], list[Path]]:
     """Run the study (see the module docstring); returns the JSON data and the files written.
 
     ``scenario`` runs a task that is not in the catalogue (e.g. a random one) under ``task_name``.
@@ -177,14 +190,15 @@ def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: in
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    learned = learn_by_watching(scenario, demos=demos, seed=seed, fps=fps, jitter_mm=jitter_mm)
+    learned = learn_by_watching(scenario, demos=demos, seed=seed, fps=fps, jitter_mm=jitter_mm, world=world)
     task = learned.task
     first = train(learned.watched.observations[:1], name=f"{task_name}_one_demo")
     learn_s = time.perf_counter() - t0
     files = write_net_files(task, out, task_name) + write_net_files(first, out, f"{task_name}_one_demo")
     t1 = time.perf_counter()
     episodes, others = _imitation(learned, scenario, runs=runs, seed=seed, jitter_mm=jitter_mm,
-                                  other_jitter_mm=other_jitter_mm, executor=executor, progress=progress)
+                                  other_jitter_mm=other_jitter_mm, executor=executor, progress=progress,
+                                  world=world)
     imitate_s = time.perf_counter() - t1
     subset_rows = _subset_table(episodes + others)
     files.append(write_text_atomic(out / f"{task_name}_imitation.md", markdown_table(
@@ -194,7 +208,8 @@ def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: in
     clusters = learned.watched.clusters
     data = {
         "task": task_name, "seed": seed, "runs": runs, "demonstrations": demos, "fps": fps, "executor": executor,
-        "world": "physical: pymunk block world seen through the camera",
+        "world": ("mujoco: the NAO at a table in MuJoCo, seen through the fixed 3D camera" if world == "mujoco"
+                  else "physical: pymunk block world seen through the camera"),
         "perception": _perception_data(learned),
         "places": task.place_rows(), "transitions": task.structure_rows(),
         "n_places": task.net.n_places, "n_transitions": task.net.n_transitions,

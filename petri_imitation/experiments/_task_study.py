@@ -18,11 +18,11 @@ __all__ = ["task_study_experiment"]
 
 def _runner(name: str, task: str) -> Callable[..., ExperimentResult]:
     def run(*, seed: int, out: Path, runs: int, demos: int, fps: float, executor: str, perception: str,
-            **_: Any) -> ExperimentResult:
+            world: str = "physics", **_: Any) -> ExperimentResult:
         from ._imitation_study import run_task_study, summary_line
 
         data, files = run_task_study(task, seed=seed, out=out, runs=runs, demos=demos, fps=fps,
-                                     executor=executor, perception=perception)
+                                     executor=executor, perception=perception, world=world)
         return ExperimentResult(name, data, summary_line(data), files)
 
     run.__doc__ = f"Learn the {task} task net in the world and imitate it (see ``run_task_study``)."
@@ -42,6 +42,8 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
             Option("fps", float, 6.0, "camera frames a second when recording the demonstrations", above=0),
             Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand",
                    ("nao", "hand")),
+            Option("world", str, "physics", "where: the 2D pymunk world, or the 3D MuJoCo world (the [mujoco] "
+                   "extra)", ("physics", "mujoco")),
             Option("perception", str, "vision", "how the robot sees: through the camera (the only way it knows "
                    "the world)", ("vision",)),
         ),

@@ -129,13 +129,18 @@ class NaoBody:
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
         errors = self._track(side, path)
-        final = self._arrive(side, path[-1])
+        self._arrive(side, path[-1])
+        final = drive.fingertip_mm() - path[-1]
         grip.release()
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
-        detail.update({"max_error_mm": float(max(errors, default=0.0)), "final_error_mm": final,
-                       "grasp_failed": False})
-        self.owner.executions.append({"block": block, "side": side, **detail})
+        detail.update({"max_error_mm": float(max(errors, default=0.0)),
+                       "final_error_mm": [float(v) for v in final], "grasp_failed": False})
+        sim.settle(self.owner.settle_s)
+        x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
+        self.owner.executions.append({"block": block, "side": side, **detail,
+                                      "placed_error_mm": [round(x - path[-1, 0], 2), round(y - path[-1, 1], 2)],
+                                      "placed_angle_deg": round(float(np.degrees(angle)), 2)})
         return Outcome(True, detail=detail)
 
 
