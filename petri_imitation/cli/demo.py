@@ -34,7 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="drawing engine: Graphviz when present (auto), Graphviz only, or built-in")
     parser.add_argument("--world", choices=WORLDS, default="physics",
                         help="where the recovery stages run: the pymunk block world seen through the camera "
-                             "(default) or the fast symbolic world of true object states, faults set directly")
+                             "(default) or the fast symbolic world of true object states, faults set directly; "
+                             "mujoco: every world stage in the 3D MuJoCo world, through its 3D camera "
+                             "(pip install -e \".[mujoco]\")")
     parser.add_argument("--camera", choices=CAMERAS, default="normal",
                         help="the robot's camera (default), or one broken on purpose: frozen on its first frame, "
                              "or blank; the demo then stops at the first stage that needs what it sees")

@@ -20,8 +20,9 @@ __all__ = ["CAMERAS", "DemoContext", "TASKS", "DEFAULT_TASK", "WORLDS"]
 #: Tasks the demo knows, by the name ``--task`` takes: the catalogue's (``world.layout.TASKS``), hyphenated.
 TASKS = tuple(name.replace("_", "-") for name in CATALOGUE)
 DEFAULT_TASK = "three-blocks"
-#: Worlds the recovery stages can run in.
-WORLDS = ("physics", "symbolic")
+#: Worlds the stages can run in: the 2D pymunk world (default), the symbolic world (the recovery stages
+#: only), the 3D MuJoCo world (every world stage, through its 3D camera; the ``[mujoco]`` extra).
+WORLDS = ("physics", "symbolic", "mujoco")
 #: Ways to break the camera on purpose (``--camera``), to see the robot notice.
 CAMERAS = ("normal", *CAMERA_FAULTS)
 
@@ -44,9 +45,10 @@ class DemoContext:
         Write the episode's GIF/video (``--no-video`` turns it off).
     engine : {"auto", "dot", "builtin"}
         Drawing engine for nets and graphs.
-    world : {"physics", "symbolic"}
+    world : {"physics", "symbolic", "mujoco"}
         Where the recovery stages run: the pymunk block world seen through the camera, or the
-        fast symbolic world of true object states.
+        fast symbolic world of true object states; ``"mujoco"``: every world stage runs in the 3D
+        MuJoCo world, seen through its 3D camera.
     camera : {"normal", "frozen", "blank"}
         The robot's camera, or one broken on purpose (the demo then fails at the first stage
         that needs what it sees).
@@ -74,6 +76,13 @@ class DemoContext:
             raise DemoError(f"unknown drawing engine {self.engine!r}; use 'auto', 'dot' or 'builtin'")
         if self.world not in WORLDS:
             raise DemoError(f"unknown world {self.world!r}; use {' or '.join(repr(w) for w in WORLDS)}")
+        if self.world == "mujoco":
+            from ..embodiment.mujoco.gl import GLUnavailable, gl_backend
+
+            try:
+                gl_backend()
+            except GLUnavailable as exc:
+                raise DemoError(f"--world mujoco: {exc}") from None
         if self.camera not in CAMERAS:
             raise DemoError(f"unknown camera {self.camera!r}; use one of {', '.join(CAMERAS)}")
         self.rng = np.random.default_rng(int(self.seed))

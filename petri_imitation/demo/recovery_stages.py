@@ -52,6 +52,15 @@ def _run(context: DemoContext, task: Any, faults: dict[str, Any], attempt: int) 
     from ..recovery import person_help
 
     definition = context.definition
+    if context.world == "mujoco":  # the 3D world, its faults the physical ones
+        from ..embodiment.mujoco.world import mujoco_world
+
+        world3d = mujoco_world(definition.initial_scene(), definition.initial_x_mm,
+                               seed=int(context.seed) * 100 + 50 + attempt, jitter_mm=STAGING_JITTER_MM,
+                               camera_fault=context.camera_fault, positions_mm=task.positions_mm,
+                               **faults.get("physics", {}))
+        return run_task(task, world3d, context.require("perception", "recover"), helper=person_help(world3d),
+                        film=True)
     if context.world == "physics":
         world: PhysicalWorld | SymbolicWorld = physical_world(definition.initial_scene(), definition.initial_x_mm,
                                     seed=int(context.seed) * 100 + 50 + attempt, executor="nao",
@@ -65,6 +74,8 @@ def _run(context: DemoContext, task: Any, faults: dict[str, Any], attempt: int) 
 
 
 def _where(context: DemoContext) -> str:
+    if context.world == "mujoco":
+        return "in the 3D MuJoCo world, perceived through its 3D camera (physics decides where the blocks end)"
     if context.world == "physics":
         return "in the pymunk block world, perceived through the camera (physics decides where the blocks end)"
     return "in the fast symbolic world of true object states, with the faults set directly"
@@ -155,7 +166,7 @@ def run_teach(context: DemoContext) -> StageResult:
                                                           engine=context.engine))
     extension = first.extensions[-1][0]
     fault = (f"the robot lets the last block go {RELEASE_OFFSET_MM:g} mm off-centre"
-             if context.world == "physics" else "the last action leaves its block misaligned")
+             if context.world in ("physics", "mujoco") else "the last action leaves its block misaligned")
     result.blocks += [
         Paragraph(f"Run {_where(context)}: {fault}, a state the net has no place for. First run: fired "
                   f"{' '.join(first.fired)}, asked {first.asked} time(s), {first.taught} extension(s) accepted "

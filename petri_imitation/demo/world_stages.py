@@ -64,8 +64,16 @@ def run_watch(context: DemoContext) -> StageResult:
     definition = context.definition
     orders = definition.orders()
     context.advance(0, len(orders), "filming")
-    episodes = film_task(definition, demos=len(orders), seed=int(context.seed), jitter_mm=STAGING_JITTER_MM,
-                         camera_fault=context.camera_fault)
+    episodes: Any  # Episodes (2D) or Films (3D): both have frames, times_s and a length
+    if context.world == "mujoco":  # the 3D world: the person at the NAO's table, filmed by the fixed 3D camera
+        from ..embodiment.mujoco.person import film_demonstrations_3d
+
+        episodes = film_demonstrations_3d(definition.initial_scene(), orders, home_x_mm=definition.initial_x_mm,
+                                          demos=len(orders), seed=int(context.seed), jitter_mm=STAGING_JITTER_MM,
+                                          camera_fault=context.camera_fault)
+    else:
+        episodes = film_task(definition, demos=len(orders), seed=int(context.seed), jitter_mm=STAGING_JITTER_MM,
+                             camera_fault=context.camera_fault)
     context.advance(len(orders), len(orders))
     context.values["episodes"] = episodes
     result = StageResult(blocks=[Paragraph(f"Task {definition.name}: {definition.description}. "
@@ -101,19 +109,21 @@ def _score_rows(scores: list[dict[str, Any]]) -> list[list[Cell]]:
 
 def run_perceive(context: DemoContext) -> StageResult:
     """The perception learns from the frames (no labels) and perceives every frame; demonstrations cut."""
+    from ..embodiment.mujoco.film import Film
     from ..embodiment.physical import frames_of
     from ..experiments.scoring import score_percepts
-    from ..experiments.session import new_perception
+    from ..experiments.session import new_perception, score_film
     from ..task.observe import motion_segments
     from ..task.watch import perceive_demonstrations
 
     episodes = context.require("episodes", "perceive")
     perception = new_perception(int(context.seed))
     names = [f"demonstration {k + 1}" for k in range(len(episodes))]
-    percepts, recordings, observations = perceive_demonstrations([frames_of(e) for e in episodes], perception,
-                                                                 names=names)
+    films = [e.frames if isinstance(e, Film) else frames_of(e) for e in episodes]  # Film: the 3D world's
+    percepts, recordings, observations = perceive_demonstrations(films, perception, names=names)
     context.values.update({"perception": perception, "observations": observations})
-    scores = [score_percepts(p, e, perception.positions_mm) for p, e in zip(percepts, episodes, strict=True)]
+    scores = [score_film(p, e, perception.positions_mm) if isinstance(e, Film) else
+              score_percepts(p, e, perception.positions_mm) for p, e in zip(percepts, episodes, strict=True)]
     still = sum(s["still_frames"] for s in scores)
     correct = sum(s["correct"] for s in scores)
     result = StageResult(blocks=[Paragraph(
@@ -199,9 +209,17 @@ def run_imitate(context: DemoContext) -> StageResult:
     task = context.require("task", "imitate")
     perception = context.require("perception", "imitate")
     definition = context.definition
-    world = physical_world(definition.initial_scene(), definition.initial_x_mm, seed=int(context.seed) * 100 + 99,
-                           executor="nao", jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault,
-                           positions_mm=task.positions_mm)
+    world: Any
+    if context.world == "mujoco":  # the NAO in MuJoCo, seen by the fixed 3D camera
+        from ..embodiment.mujoco.world import mujoco_world
+
+        world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=int(context.seed) * 100 + 99,
+                             jitter_mm=STAGING_JITTER_MM, camera_fault=context.camera_fault,
+                             positions_mm=task.positions_mm)
+    else:
+        world = physical_world(definition.initial_scene(), definition.initial_x_mm,
+                               seed=int(context.seed) * 100 + 99, executor="nao", jitter_mm=STAGING_JITTER_MM,
+                               camera_fault=context.camera_fault, positions_mm=task.positions_mm)
     run, film = run_task(task, world, perception, film=True)
     if not run.world_at_goal:
         raise RuntimeError(f"the robot did not reach the goal: {run.reason}")

@@ -14,7 +14,9 @@
   goes where the simulated arm really puts it;
 - its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
 
-``offsets_mm`` shifts an action's release point along x (a fault for experiments, as in 2D).
+``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
+during an action (faults for experiments, as in 2D); :meth:`MujocoWorld.correct` is the person correcting
+an error while the robot's camera films it (the 3D person puts blocks right by hand; it does not tap).
 :meth:`MujocoWorld.truth` is the true scene (:mod:`.truth`), for scoring only. :func:`mujoco_world` stages
 a world in a scene the way the 2D staging does (same positions, same seeded jitter).
 """
@@ -22,6 +24,7 @@ a world in a scene the way the 2D staging does (same positions, same seeded jitt
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -29,13 +32,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...robot.kinematics import ArmSide
-from ...states import ObjectState
+from ...states import TABLE, ObjectState, Scene
 from ...world.hand_motion import reach_trajectory
-from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec
+from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement
 from ...world.staging import staged_world
 from ..protocols import Action, Frame, Outcome
 from .camera import MujocoCamera
 from .film import Recorder
+from .person import Person
 from .physics import MujocoSim
 from .scene import SceneSpec, default_urdf
 from .truth import true_scene_3d
@@ -84,6 +88,8 @@ class NaoBody:
         else:
             path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
             outcome = self.carry_along(action.block, path)
+        if k in owner.arrangements:
+            owner.arrange(owner.arrangements[k])
         owner.sim.settle(owner.settle_s)
         return outcome
 
@@ -155,9 +161,13 @@ class MujocoWorld:
     kind = "mujoco"
 
     def __init__(self, sim: MujocoSim, *, camera: MujocoCamera | None = None,
-                 offsets_mm: Mapping[int, float] | None = None, random_state: int = 0, settle_s: float = 3.0,
+                 offsets_mm: Mapping[int, float] | None = None, arrange: Mapping[int, Scene] | None = None,
+                 random_state: int = 0, settle_s: float = 3.0, helps: bool = True,
                  location_x_mm: Mapping[str, float] | None = None) -> None:
         self.sim = sim
+        self.arrangements = dict(arrange or {})
+        self.helps = helps
+        self.corrections: list[dict[str, Any]] = []
         self.camera = camera or MujocoCamera(sim, random_state=random_state)
         self.sensor = MujocoSensor(self.camera)
         self.body = NaoBody(self)
@@ -171,6 +181,47 @@ class MujocoWorld:
             drive.hold(q)
             sim.hands[f"nao_{side}"].place_m(drive.fingertip_m())
         sim.mj.mj_forward(sim.model, sim.data)
+        self.person = Person(sim, random_state=random_state, placement_sd_mm=0.5, location_x_mm=self.location_x_mm)
+        self.home = self.truth()
+        self.home_x_mm = {b: sim.pose_mm(b)[0] for b in sim.block_names}
+
+    # ------------------------------------------------------------------ the person
+    def _world_location(self, location: str) -> str:
+        x = self.location_x_mm.get(location)
+        return location if x is None else min(LOCATION_X_MM, key=lambda n: abs(LOCATION_X_MM[n] - x))
+
+    def arrange(self, target: Scene) -> None:
+        """A person puts the blocks into ``target``: blocks on top first to the table, then the stacked ones."""
+        truth = self.truth()
+        wanted = {b: replace(s, location=self._world_location(s.location)) for b, s in target.items()}
+        wrong = [b for b in target if truth.get(b) != wanted[b]]
+        for block in sorted(wrong, key=lambda b: (target[b].support != TABLE, truth[b].support == TABLE, b)):
+            state = target[block]
+            onto = () if state.support == TABLE else tuple(state.support.split("+"))
+            offset = 0.0
+            if wanted[block] == self.home.get(block):  # back where it started
+                offset = self.home_x_mm[block] - self.location_x_mm.get(state.location, LOCATION_X_MM[
+                    wanted[block].location])
+            self.person.place(Placement(block, state.location, onto), offset_mm=offset)
+
+    def correct(self, target: Mapping[str, ObjectState]) -> dict[str, Any]:
+        """The person corrects the error towards ``target``, filmed by the robot's camera: each block not in its
+        target state is put there by hand (a misaligned block is picked up and set down centred: the 3D person
+        does not tap). LookupError when the person does not help or a block has left the table."""
+        truth = self.truth()
+        if not self.helps or set(truth) != set(target) or any(self.sim.fell(b) for b in truth):
+            raise LookupError("no correction: the person cannot help with this")
+        wanted = {b: replace(s, location=self._world_location(s.location)) for b, s in target.items()}
+        with Recorder(self.sim, self.camera, max_frames=20_000) as film:  # the robot watches
+            self.arrange(dict(target))
+            self.sim.settle(self.settle_s)
+            self.wait(4.0 / self.camera.fps)
+        now = self.truth()
+        placed = sorted(b for b in target if now[b] == wanted[b] and truth[b] != wanted[b])
+        record: dict[str, Any] = {"kind": "place", "blocks": placed}
+        self.corrections.append(dict(record))
+        record["frames"] = list(film.film.frames)
+        return record
 
     @property
     def time_s(self) -> float:
