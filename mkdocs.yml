@@ -66,6 +66,7 @@ nav:
       - Drawing: drawing.md
       - Motion learning: motion.md
       - The block world: world.md
+      - The 3D world (MuJoCo): world3d.md
       - The robot arm: robot.md
       - Perception: vision.md
       - Task learning: task-learning.md
