@@ -98,3 +98,21 @@ def test_the_perceiver_calibrates_and_finds_the_blocks_on_3d_frames(gl: str, nao
     red = still[-1][0].centre_mm("red")
     x, y, _ = world.sim.pose_mm("red")
     assert np.hypot(red[0] - x, red[1] - y) < 3.0  # perceived within 3 mm of the truth
+
+
+def test_a_release_off_centre_misaligns_the_block_and_the_person_corrects_it(gl: str, nao_urdf: Path) -> None:
+    """The 2D world's unknown error by physics in 3D: let go 14 mm off-centre, green rests misaligned on red and
+    blue; the person, filmed by the robot's camera, sets it right."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+
+    definition = TASKS["three_blocks"]
+    scene = {**definition.goal_scene(), "green": ObjectState("green", "R", "table")}
+    world = mujoco_world(scene, definition.initial_x_mm, seed=5, urdf=nao_urdf, offsets_mm={0: 14.0})
+    x, y, _ = world.sim.pose_mm("green")
+    goal = (float(np.mean([world.sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
+    path = carry_trajectory((x, y), goal, dt_s=world.sim.dt_s, random_state=0, clearance_mm=50.0).positions_mm
+    assert world.body.carry(Action("green", definition.goal_scene()["green"], path)).ok
+    assert world.truth()["green"] == ObjectState("green", "CR", "blue+red", aligned=False)
+    record = world.correct(definition.goal_scene())
+    assert record["kind"] == "place" and record["blocks"] == ["green"] and len(record["frames"]) > 10
+    assert world.truth() == definition.goal_scene()
