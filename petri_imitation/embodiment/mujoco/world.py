@@ -121,6 +121,9 @@ class NaoBody:
     def carry_along(self, block: str, path: NDArray[np.float64]) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path, release, withdraw."""
         sim = self.owner.sim
+        if block not in sim.block_names:
+            return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
+                           {"arm": "none"})
         side, reach_error = self.choose_arm(path[0], path[-1])
         detail: dict[str, Any] = {"arm": side, "reach_error_mm": round(reach_error, 2)}
         if reach_error > self.REACH_MM:
