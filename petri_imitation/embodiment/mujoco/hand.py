@@ -17,6 +17,7 @@ fingers are not simulated, so a grip cannot slip.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -71,9 +72,23 @@ class Grip:
         p = self.point_m
         return float(p[0] * 1000), float(p[2] * 1000)
 
-    def place_m(self, point_m: NDArray[np.float64]) -> None:
-        """Put the grip body at ``point_m`` (metres, shape (3,)) for the next physics step."""
+    def place_m(self, point_m: NDArray[np.float64], angle_rad: float | None = None) -> None:
+        """Put the grip body at ``point_m`` (metres, shape (3,)), turned to ``angle_rad`` in the camera's plane
+        (None: as it is) for the next physics step."""
         self.sim.data.mocap_pos[self.mocap_id] = point_m
+        if angle_rad is not None:
+            self.turn_to(angle_rad)
+
+    @property
+    def angle_rad(self) -> float:
+        """The grip body's angle in the camera's plane, rad, counter-clockwise."""
+        w, _, y, _ = (float(v) for v in self.sim.data.mocap_quat[self.mocap_id])
+        return -2.0 * math.atan2(y, w)
+
+    def turn_to(self, angle_rad: float) -> None:
+        """Turn the grip body to ``angle_rad`` in the camera's plane (counter-clockwise; the person's wrist)."""
+        half = -angle_rad / 2  # a turn about -Y is counter-clockwise as the camera sees it
+        self.sim.data.mocap_quat[self.mocap_id] = [np.cos(half), 0.0, np.sin(half), 0.0]
 
     def move_to(self, x_mm: float, y_mm: float, depth_mm: float = 0.0) -> None:
         """Put the grip point at (x, y) in the plane ``depth_mm`` behind the blocks' plane (the person's hand)."""

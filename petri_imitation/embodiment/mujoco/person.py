@@ -5,20 +5,22 @@ The person's hand is the grip body ``grip_person`` (:mod:`.hand`), moved along t
 speed, heights and via point), in the blocks' plane. :meth:`Person.place` reaches the block's centre,
 closes the hand, carries the block above the others to its target (a named position's x on the table,
 or centred on its supports, let go 1 mm above them, with a seeded aiming error of ``placement_sd_mm``),
-opens, withdraws to rest and waits for the scene to come to rest. It reads the scene itself (the
-person sees the world; the robot does not).
+opens, withdraws to rest and waits for the scene to come to rest. A block taken tilted is turned as it
+rises (:func:`~petri_imitation.world.hand_motion.turn_shares`) so that it is set down the way it should rest,
+as the 2D person does. It reads the scene itself (the person sees the world; the robot does not).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from ...states import ObjectState
 from ...world.errors import WorldError
-from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory
+from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory, turn_shares
 from ...world.layout import LOCATION_X_MM, BlockSpec, Placement, TaskDefinition
 from .film import Film
 from .physics import MujocoSim
@@ -46,8 +48,26 @@ class Person:
         self.location_x_mm = dict(location_x_mm)
         self.hand.move_to(*REST_MM)
 
-    def follow(self, trajectory: HandTrajectory) -> None:
-        self.sim.run_hand(trajectory.positions_mm[1:])
+    def follow(self, trajectory: HandTrajectory, turn_rad: float = 0.0) -> None:
+        """Move the hand along ``trajectory``, turning the wrist by ``turn_rad`` in all as it rises."""
+        if not turn_rad:
+            self.sim.run_hand(trajectory.positions_mm[1:])
+            return
+        start = self.hand.angle_rad
+        shares = turn_shares(trajectory.positions_mm)
+        for (x, y), share in zip(trajectory.positions_mm[1:], shares[1:], strict=True):
+            self.hand.move_to(float(x), float(y))
+            self.hand.turn_to(start + turn_rad * float(share))
+            self.sim.step()
+
+    def righting_turn_rad(self, block: str) -> float:
+        """The turn (rad) that sets ``block`` down the way it should rest (a bar on its long side, a square on
+        any side); 0 when it is tilted under 1 degree."""
+        spec = self.sim.block(block)
+        quarter = math.pi / 2 if spec.width_mm == spec.height_mm else math.pi
+        angle = self.sim.pose_mm(block)[2]
+        turn = round(angle / quarter) * quarter - angle
+        return turn if abs(turn) > math.radians(1.0) else 0.0
 
     def pause(self) -> None:
         """Keep still for ``pause_s`` and until the scene rests (at most 3 s more)."""
@@ -93,9 +113,10 @@ class Person:
         style = dataclasses.replace(self.style)
         stroke = carry_trajectory(start, target, dt_s=sim.dt_s, random_state=self.rng, style=style,
                                   clearance_mm=self._clearance(name, start, target))
-        self.follow(stroke)
+        self.follow(stroke, self.righting_turn_rad(name))
         sim.step(2)
         self.hand.release()
+        self.hand.turn_to(0.0)
         self.follow(carry_trajectory(self.hand.position_mm, REST_MM, dt_s=sim.dt_s, random_state=self.rng,
                                      style=self.style))
         self.pause()

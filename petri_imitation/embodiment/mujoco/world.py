@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from ...robot.kinematics import ArmSide
 from ...states import TABLE, ObjectState, Scene
-from ...world.hand_motion import reach_trajectory
+from ...world.hand_motion import reach_trajectory, turn_shares
 from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement
 from ...world.staging import staged_world
 from ..protocols import Action, Frame, Outcome
@@ -87,7 +87,7 @@ class NaoBody:
             outcome = Outcome(False, "the 3D body cannot push yet (only carry)", {"arm": "none"})
         else:
             path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
-            outcome = self.carry_along(action.block, path)
+            outcome = self.carry_along(action.block, path, turn_deg=action.turn_deg)
         if k in owner.arrangements:
             owner.arrange(owner.arrangements[k])
         owner.sim.settle(owner.settle_s)
@@ -100,10 +100,12 @@ class NaoBody:
         side = min(scores, key=lambda s: scores[s])
         return side, scores[side]
 
-    def _track(self, side: ArmSide, points: NDArray[np.float64]) -> list[float]:
+    def _track(self, side: ArmSide, points: NDArray[np.float64], keep: list[float] | None = None) -> list[float]:
         sim, drive = self.owner.sim, self.owner.sim.arms[side]
         errors = []
-        for x, y in points:
+        for k, (x, y) in enumerate(points):
+            if keep is not None:
+                drive.keep = keep[k]
             drive.aim(float(x), float(y))
             sim.step()
             errors.append(float(np.hypot(*(drive.fingertip_mm() - (x, y)))))
@@ -118,8 +120,10 @@ class NaoBody:
             sim.step()
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
-    def carry_along(self, block: str, path: NDArray[np.float64]) -> Outcome:
-        """Reach the path's start, grasp whatever block is there, follow the path, release, withdraw."""
+    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0) -> Outcome:
+        """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
+        orientation (turned by ``turn_deg`` in the camera's plane as the block rises,
+        :func:`~petri_imitation.world.hand_motion.turn_shares`) as far as the wrist allows, release, withdraw."""
         sim = self.owner.sim
         if block not in sim.block_names:
             return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
@@ -137,14 +141,21 @@ class NaoBody:
             self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
-        errors = self._track(side, path)
+        held = drive.hand_angle()  # the robot's own wrist, as its joints say
+        shares = turn_shares(path) if turn_deg else np.zeros(len(path))
+        keep = [held + np.radians(turn_deg) * float(share) for share in shares]
+        errors = self._track(side, path, keep)
         self._arrive(side, path[-1])
         final = drive.fingertip_mm() - path[-1]
+        turned = float(np.degrees(drive.hand_angle() - held))  # how far the wrist really turned
         grip.release()
+        drive.keep = None
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
-                       "final_error_mm": [float(v) for v in final], "grasp_failed": False})
+                       "final_error_mm": [float(v) for v in final], "grasp_failed": False,
+                       "wrist_turn_deg": round(turned, 2), "wrist_turn_asked_deg": round(float(turn_deg), 2),
+                       "wrist_missed_deg": round(turned - float(turn_deg), 2)})
         sim.settle(self.owner.settle_s)
         x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
         self.owner.executions.append({"block": block, "side": side, **detail,
@@ -182,7 +193,7 @@ class MujocoWorld:
         for side, drive in sim.arms.items():
             q, _ = drive.solve(*REST_MM[side], restarts=None)
             drive.hold(q)
-            sim.hands[f"nao_{side}"].place_m(drive.fingertip_m())
+            sim.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_angle())
         sim.mj.mj_forward(sim.model, sim.data)
         self.person = Person(sim, random_state=random_state, placement_sd_mm=0.5, location_x_mm=self.location_x_mm)
         self.home = self.truth()
