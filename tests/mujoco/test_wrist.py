@@ -51,34 +51,45 @@ def test_an_action_turn_turns_the_held_block_with_the_wrist(world: MujocoWorld) 
     assert world.truth()["red"].location == "CL"
 
 
-def test_the_wrist_keeps_the_grasp_angle_near_but_not_where_the_arm_reaches_far(world: MujocoWorld) -> None:
+def _carry_green(world: MujocoWorld) -> tuple[float, list[float], float]:
+    """Green, taken at x = 165 mm by the NAO's left hand, carried to the centre: (the wrist's turn in degrees, the
+    block's angles while held, its angle at rest after)."""
     sim = world.sim
-    x, y, _ = sim.pose_mm("red")
-    short = carry_trajectory((x, y), (-22.0, 21.0), dt_s=sim.dt_s, random_state=0).positions_mm
-    near = world.body.carry(Action("red", ObjectState("red", "CL", "table"), short))
-    assert near.ok and abs(float(near.detail["wrist_missed_deg"])) < 1.0  # type: ignore[arg-type]
-    assert abs(math.degrees(sim.pose_mm("red")[2])) < 1.0
-    # green, taken at x = 165 mm by the NAO's left hand, carried over to the centre
     x, y, _ = sim.pose_mm("green")
-    far = carry_trajectory((x, y), (0.0, 101.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    path = carry_trajectory((x, y), (0.0, 101.0), dt_s=sim.dt_s, random_state=0).positions_mm
     angles, observe = _held_angles(sim, "green")
     sim.observers.append(observe)
-    outcome = world.body.carry(Action("green", ObjectState("green", "C", "table"), far))
-    assert outcome.ok, outcome.cause
-    missed = float(outcome.detail["wrist_missed_deg"])  # type: ignore[arg-type]
-    assert abs(missed) > 10.0
-    assert abs(angles[-1]) > 10.0  # the block is held tilted as it is let go
-    # the cause is the arm's kinematics within its joint ranges: from many starts, no pose at the centre gives
-    # the hand its grasp angle, while one nearer the grasp does
-    drive = sim.arms["left"]
-    grasp_q, _ = drive.solve(165.0, 21.0, restarts=None)
-    grasp_angle = drive.kinematics(grasp_q)[1]
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "table"), path))
+    sim.observers.remove(observe)
+    assert outcome.ok and outcome.detail["arm"] == "left", outcome.cause
+    return float(outcome.detail["wrist_turn_deg"]), angles, math.degrees(sim.pose_mm("green")[2])  # type: ignore[arg-type]
+
+
+def test_a_held_wrist_keeps_the_block_level_where_its_joints_allow(world: MujocoWorld, nao_urdf: Path) -> None:
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    turned, angles, _ = _carry_green(world)
+    assert abs(turned) < 1.0 and abs(angles[-1]) < 2.0  # level where it is let go
+    assert max(abs(a) for a in angles) > 10.0  # but tilted on the way, high and far from the shoulder
+    # the cause is the arm's kinematics within its joint ranges: from many starts, no pose there keeps the turn
+    drive = world.sim.arms["left"]
+    grasp_q, _ = drive.solve(166.0, 20.0, restarts=None)
+    drive.grasped = drive.pose_rotation(grasp_q)
     rng = np.random.default_rng(0)
-    seeds = [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(40)]
-    centre = [drive.solve_pose(0.0, 101.0, grasp_angle, s, iterations=200) for s in seeds]
-    assert min(abs(err) for _, pos, err in centre if pos < 1.0) > math.radians(10.0)
-    nearer = drive.solve_pose(120.0, 41.0, grasp_angle, grasp_q, iterations=200)
-    assert nearer[1] < 1.0 and abs(nearer[2]) < math.radians(1.0)
+    starts = [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(20)]
+    high = [drive.solve_pose(111.0, 109.0, 0.0, q, iterations=300) for q in starts]
+    assert min(abs(err) for _, pos, err in high if pos < 1.0) > math.radians(10.0)
+    centre = drive.solve_pose(0.0, 101.0, 0.0, grasp_q, iterations=300)
+    assert centre[1] < 1.0 and abs(centre[2]) < math.radians(1.0)
+    drive.grasped = None
+    # the same carry with the fingertips aimed alone: the arm's own pose turns the hand, and the block with it
+    definition = TASKS["three_blocks"]
+    free = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                        wrist="free")
+    turned, angles, _ = _carry_green(free)
+    assert abs(turned) > 20.0 and abs(angles[-1]) > 20.0
+    free.close()
 
 
 def test_the_person_turns_a_tilted_block_right_while_carrying_it(world: MujocoWorld) -> None:

@@ -6,18 +6,21 @@ the package's IK (:class:`petri_imitation.robot.ik.IKSolver` on :class:`~petri_i
 warm-started from the last solution), and every control step the commanded angles move toward the
 solution no faster than the joints' velocity limits (:meth:`NaoArm.limit_step`); MuJoCo's position
 servos (``kp`` 400 N m/rad, critically damped) then drive the simulated joints, whose ranges are the
-URDF's. The arm's grip body (:mod:`.hand`) is moved to the simulated fingertip point *and takes the
-simulated hand's orientation* every step, so a held block goes where the arm really is and turns as
-the wrist really turns, lag and all.
+URDF's. The arm's grip body (:mod:`.hand`) is moved to the simulated fingertip point every step and
+turned by the simulated hand's turn in the camera's plane since it closed (:meth:`ArmDrive.hand_turn`,
+from the wrist's real orientation at the simulated joint angles), so a held block goes where the arm really is and turns
+as the wrist really turns, lag and all. Only the in-plane part of the hand's orientation is passed to
+the block (its turns towards the camera and about the vertical are not): the one simplification of
+the wrist, documented in ``docs/world3d.md``.
 
-While a block is held, :meth:`ArmDrive.aim` also asks for an orientation of the hand (:attr:`ArmDrive.keep`,
-a rotation matrix in the world): the one it had when it closed, turned in the camera's plane by the
-action's wrist turn. The fingertip point comes first; the hand's orientation is sought in what freedom
-is left (a task-priority damped least-squares step on the arm's own kinematics, the MJCF arm built
-from the URDF, :meth:`ArmDrive.solve_pose`), within the joint ranges. Five joints cannot hold a point
-and a full orientation everywhere: where the arm must reach far, the joint limits leave the hand
-turned, and the block with it; that is the tilt of the thesis's section 6.2.2, by the arm's
-kinematics and physics, not scripted.
+While a block is held, :meth:`ArmDrive.aim` also asks for a hand turn (:attr:`ArmDrive.keep`, rad): none
+(the orientation the hand had when it closed), or the action's wrist turn. The fingertip point comes first;
+the angle is sought in the freedom the five joints have left (a task-priority damped least-squares
+step on the arm's own kinematics, the MJCF arm built from the URDF: :meth:`ArmDrive.solve_pose`),
+within the joint ranges. Near where it closed, the hand keeps its angle (within 0.1 degrees on the
+3-block task's short carries); where the arm must reach far (the NAO's left hand taking green at
+x = 165 mm to the centre), the joint ranges leave no pose with that angle, and the hand, with the block,
+comes down turned by 30-45 degrees. That is the thesis's wrist limit (section 6.2.2), by kinematics.
 """
 
 from __future__ import annotations
@@ -35,12 +38,14 @@ if TYPE_CHECKING:
 
 __all__ = ["ArmDrive", "in_plane_rad"]
 
-#: Task-priority IK: iterations per control step, damping (mm and rad), the orientation's gain.
+#: The held-pose IK: iterations per control step, damping (mm), the hand angle's weight (mm a radian).
 _POSE_ITERATIONS = 6
-_DAMPING = 0.05
-_ORIENT_GAIN = 1.0
-
-
+_POINT_DAMPING_MM = 0.5
+_ANGLE_WEIGHT_MM = 10.0
+#: A held pose's solution is used only when it reaches the point this well (mm) and moves no joint further
+#: than this from the last goal (rad); else the point alone is solved for (the hand's angle goes where it may).
+_POSE_TOLERANCE_MM = 1.0
+_POSE_MAX_JUMP_RAD = 0.25
 #: The largest joint step of one IK iteration, rad.
 _MAX_STEP_RAD = 0.08
 
@@ -72,7 +77,8 @@ class ArmDrive:
         self.limit_hits = 0
         self.dofs = np.array([model.jnt_dofadr[mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, n)] for n in names])
         self.lower, self.upper = self.arm.lower, self.arm.upper
-        self.keep: float | None = None  # the hand's in-plane angle to hold (rad), None: position only
+        self.keep: float | None = None  # the held block's turn to hold (rad, from :attr:`grasped`), None: point only
+        self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -97,6 +103,8 @@ class ArmDrive:
         joints allow); the IK's position error there, mm."""
         if self.keep is not None:
             q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal)
+            if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
+                q, error = self.solve(x_mm, y_mm)
         else:
             q, error = self.solve(x_mm, y_mm)
         self.goal = q
@@ -105,8 +113,9 @@ class ArmDrive:
     # ---- the arm's own kinematics (the MJCF arm from the URDF)
     def kinematics(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float,
                                                           NDArray[np.float64], NDArray[np.float64]]:
-        """At joint angles ``q``: the fingertip point (world, mm, (3,)), the hand's in-plane angle (rad,
-        :func:`in_plane_rad`), and their Jacobians over the arm's joints (mm/rad (3, 5), rad/rad (5,))."""
+        """At joint angles ``q``: the fingertip point (world, mm, (3,)), the hand's turn since it closed in the
+        camera's plane (rad, :meth:`turn_of`), and their Jacobians over the arm's joints (mm/rad (3, 5),
+        rad/rad (5,))."""
         mj, model, plan = self.sim.mj, self.sim.model, self._plan
         plan.qpos[self.qpos_addr] = q
         mj.mj_kinematics(model, plan)
@@ -114,37 +123,54 @@ class ArmDrive:
         mj.mj_jacSite(model, plan, self._jacp, self._jacr, self.site)
         point = np.array(plan.site_xpos[self.site], dtype=float) * 1000
         rotation = np.array(plan.site_xmat[self.site], dtype=float).reshape(3, 3)
-        # a turn about world -Y is counter-clockwise in the camera's plane
-        return point, in_plane_rad(rotation), self._jacp[:, self.dofs] * 1000, -self._jacr[1, self.dofs]
+        turn = self._turn(rotation)
+        # d(turn)/dt from the hand's angular velocity w (world): dM/dt = [w]x M for M = R R0^T, and the turn is
+        # atan2(M[2,0], M[0,0]) (where the block's x axis, along the row when taken, now points)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        a, b = m[2, 0], m[0, 0]
+        jr = self._jacr[:, self.dofs]
+        da = jr[0] * m[1, 0] - jr[1] * m[0, 0]
+        db = jr[1] * m[2, 0] - jr[2] * m[1, 0]
+        ja = (b * da - a * db) / max(a * a + b * b, 1e-9)
+        return point, turn, self._jacp[:, self.dofs] * 1000, ja
+
+    def pose_rotation(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The hand's orientation (3, 3, world) at joint angles ``q``, by the arm's own kinematics."""
+        self.kinematics(q)
+        return np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+
+    def _turn(self, rotation: NDArray[np.float64]) -> float:
+        return in_plane_rad(rotation @ self.grasped.T) if self.grasped is not None else in_plane_rad(rotation)
 
     def hand_rotation(self) -> NDArray[np.float64]:
         """The simulated hand's orientation in the world, shape (3, 3)."""
         return np.array(self.sim.data.site_xmat[self.site], dtype=float).reshape(3, 3)
 
-    def hand_angle(self) -> float:
-        """The simulated hand's angle in the camera's plane, rad (:func:`in_plane_rad`)."""
-        return in_plane_rad(self.hand_rotation())
+    def hand_turn(self) -> float:
+        """How far the simulated hand has turned in the camera's plane since it closed, rad (0 while open):
+        the in-plane angle of its rotation since then, where a block taken upright now points."""
+        return self._turn(self.hand_rotation()) if self.grasped is not None else 0.0
 
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
                    iterations: int = _POSE_ITERATIONS) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
-        ``angle_rad`` in the camera's plane as near as the remaining freedom and the joint ranges allow;
-        (q, position error mm, angle error rad). Task priority: the point's step first, the angle's in the
-        point's null space; each iteration's step is at most 0.08 rad a joint."""
+        ``angle_rad`` in the camera's plane as near as the joint ranges allow; (q, position error mm, angle
+        error rad). Damped least squares on the point and the angle together (the angle weighted
+        ``_ANGLE_WEIGHT_MM`` mm a radian, so that where both cannot be had the point wins), then two steps on
+        the point alone; each iteration moves a joint at most 0.08 rad."""
         target = np.array([x_mm, 0.0, y_mm])
         q = np.clip(np.asarray(seed, dtype=float), self.lower, self.upper)
-        eye = np.eye(len(q))
-        for _ in range(iterations):
+        for k in range(iterations + 2):
             point, angle, jp, ja = self.kinematics(q)
             e_p, e_a = target - point, _wrap(angle_rad - angle)
-            push = jp.T @ e_p + ja * e_a
+            if k < iterations:
+                jac, err = np.vstack([jp, _ANGLE_WEIGHT_MM * ja]), np.append(e_p, _ANGLE_WEIGHT_MM * e_a)
+            else:
+                jac, err = jp, e_p
+            push = jac.T @ err
             free = ~(((q <= self.lower + 1e-6) & (push < 0)) | ((q >= self.upper - 1e-6) & (push > 0)))
-            jp, ja = jp * free, ja * free
-            jp_pinv = jp.T @ np.linalg.inv(jp @ jp.T + (_DAMPING * 10) ** 2 * np.eye(3))
-            dq1 = jp_pinv @ e_p
-            jan = ja @ (eye - jp_pinv @ jp)
-            dq2 = jan * (_ORIENT_GAIN * e_a - float(ja @ dq1)) / (float(jan @ jan) + _DAMPING ** 2)
-            dq = dq1 + dq2
+            jac = jac * free
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + _POINT_DAMPING_MM ** 2 * np.eye(len(err)), err)
             dq *= min(1.0, _MAX_STEP_RAD / max(float(np.abs(dq).max()), 1e-12))
             q = np.clip(q + dq, self.lower, self.upper)
         point, angle, _, _ = self.kinematics(q)

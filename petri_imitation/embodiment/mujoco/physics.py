@@ -71,7 +71,7 @@ class MujocoSim:
             self.controllers[:] = [c for c in list(self.controllers) if c(self)]
             for side, drive in self.arms.items():
                 drive.control(self.dt_s)
-                self.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_angle())
+                self.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_turn())
             self.mj.mj_step(self.model, self.data, nstep=self.substeps)
             self.steps += 1
             for observer in self.observers:

@@ -137,19 +137,20 @@ class NaoBody:
         reach = reach_trajectory(drive.fingertip_mm(), path[0], dt_s=sim.dt_s, random_state=0)
         self._track(side, reach.positions_mm[1:])
         self._arrive(side, path[0])
+        drive.grasped = drive.hand_rotation()  # the robot's own wrist, as its joints say
         if not grip.grasp(block):
+            drive.grasped = None
             self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
-        held = drive.hand_angle()  # the robot's own wrist, as its joints say
         shares = turn_shares(path) if turn_deg else np.zeros(len(path))
-        keep = [held + np.radians(turn_deg) * float(share) for share in shares]
-        errors = self._track(side, path, keep)
+        keep = [float(np.radians(turn_deg) * share) for share in shares]
+        errors = self._track(side, path, keep if self.owner.wrist == "hold" else None)
         self._arrive(side, path[-1])
         final = drive.fingertip_mm() - path[-1]
-        turned = float(np.degrees(drive.hand_angle() - held))  # how far the wrist really turned
+        turned = float(np.degrees(drive.hand_turn()))  # how far the wrist really turned
         grip.release()
-        drive.keep = None
+        drive.keep = drive.grasped = None
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
@@ -169,7 +170,9 @@ class MujocoWorld:
 
     ``sim``: the simulation; ``camera``: the robot's camera (default: perturbations at 0.5 seeded by
     ``random_state``); ``offsets_mm``: action index -> release offset along x (mm); ``settle_s``: the
-    longest wait after each action; ``location_x_mm``: the named positions' x (the truth's names).
+    longest wait after each action; ``location_x_mm``: the named positions' x (the truth's names); ``wrist``:
+    ``"hold"`` (a held block's turn is controlled: kept, or turned by the action's ``turn_deg``) or ``"free"``
+    (the IK aims the fingertips only, and the hand, with the block, turns however the arm's pose turns it).
     """
 
     kind = "mujoco"
@@ -177,7 +180,10 @@ class MujocoWorld:
     def __init__(self, sim: MujocoSim, *, camera: MujocoCamera | None = None,
                  offsets_mm: Mapping[int, float] | None = None, arrange: Mapping[int, Scene] | None = None,
                  random_state: int = 0, settle_s: float = 3.0, helps: bool = True,
-                 location_x_mm: Mapping[str, float] | None = None) -> None:
+                 location_x_mm: Mapping[str, float] | None = None, wrist: str = "hold") -> None:
+        if wrist not in ("hold", "free"):
+            raise ValueError(f"wrist must be 'hold' or 'free', not {wrist!r}")
+        self.wrist = wrist
         self.sim = sim
         self.arrangements = dict(arrange or {})
         self.helps = helps
@@ -193,7 +199,7 @@ class MujocoWorld:
         for side, drive in sim.arms.items():
             q, _ = drive.solve(*REST_MM[side], restarts=None)
             drive.hold(q)
-            sim.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_angle())
+            sim.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_turn())
         sim.mj.mj_forward(sim.model, sim.data)
         self.person = Person(sim, random_state=random_state, placement_sd_mm=0.5, location_x_mm=self.location_x_mm)
         self.home = self.truth()
