@@ -1,8 +1,9 @@
 """A hand that grips: a weld between the hand's grip body and the block while the hand is closed.
 
 Each hand has a grip body (a MuJoCo mocap body: the person's hand itself, or the point a NAO arm's
-simulated fingertips are at, moved there every control step by :mod:`.arm`). :meth:`Grip.grasp`
-closes the hand on a block whose centre lies within ``tolerance_mm`` of the grip point: the weld
+simulated fingertips are at, moved there and turned as the simulated hand turns every control step,
+:mod:`.arm`); :meth:`Grip.turn_to` turns it in the camera's plane (a wrist), and a held block with it.
+:meth:`Grip.grasp` closes the hand on a block whose centre lies within ``tolerance_mm`` of the grip point: the weld
 ``grip_<hand>_<block>`` is switched on with the block's *current* pose relative to the grip body
 (no snap), so the block keeps the pose it had when taken. The weld is soft (``solref`` 10 ms,
 damping ratio 1): a held block still collides with the table and the other blocks, pushes them,

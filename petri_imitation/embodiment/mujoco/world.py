@@ -10,8 +10,10 @@
   left) brings its fingertips to the path's start along a reach stroke, waits to arrive (1 mm, at most
   1 s), closes the hand (a grasp that finds no block's centre within 8 mm misses and the action fails),
   follows the path point by point, arrives, opens, and lifts the hand 60 mm; the world then settles.
-  Every point goes through the package's IK and the joints' velocity limits (:mod:`.arm`), so the block
-  goes where the simulated arm really puts it;
+  Every point goes through the IK and the joints' velocity limits (:mod:`.arm`), so the block goes where
+  the simulated arm really puts it, turned as the simulated wrist turns it; with ``wrist="hold"`` the IK
+  also keeps the held block's turn, or turns it by the action's ``turn_deg`` (a learned correction that
+  sets a tilted block right), as far as the joint ranges allow;
 - its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
 
 ``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
@@ -172,7 +174,8 @@ class MujocoWorld:
     ``random_state``); ``offsets_mm``: action index -> release offset along x (mm); ``settle_s``: the
     longest wait after each action; ``location_x_mm``: the named positions' x (the truth's names); ``wrist``:
     ``"hold"`` (a held block's turn is controlled: kept, or turned by the action's ``turn_deg``) or ``"free"``
-    (the IK aims the fingertips only, and the hand, with the block, turns however the arm's pose turns it).
+    (the IK aims the fingertips only, and the hand, with the block, turns however the arm's pose turns it;
+    ``turn_deg`` is not honoured).
     """
 
     kind = "mujoco"
