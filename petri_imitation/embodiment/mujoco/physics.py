@@ -6,8 +6,8 @@ and the NAO's arm drives (:mod:`.arm`), and advances time in control steps of ``
 the ``controllers`` (a person's script, say; one returning False is removed), then the arms' control,
 moves each NAO grip body to its arm's simulated fingertips (turned as its hand has turned since it
 closed), steps the physics, and calls the ``observers`` (a camera recorder). Blocks are read as the
-protocols want them: centre (x, y) mm, the tilt in the camera's plane (rad, counter-clockwise as the camera sees it), and the outline's corners
-projected onto the plane.
+protocols want them: centre (x, y) mm, the tilt in the camera's plane (rad, counter-clockwise as the
+camera sees it), and the outline's corners projected onto the plane.
 """
 
 from __future__ import annotations
