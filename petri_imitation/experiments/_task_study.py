@@ -18,11 +18,11 @@ __all__ = ["task_study_experiment"]
 
 def _runner(name: str, task: str) -> Callable[..., ExperimentResult]:
     def run(*, seed: int, out: Path, runs: int, demos: int, fps: float, executor: str, perception: str,
-            world: str = "physics", **_: Any) -> ExperimentResult:
+            world: str = "physics", wrist: str = "hold", **_: Any) -> ExperimentResult:
         from ._imitation_study import run_task_study, summary_line
 
         data, files = run_task_study(task, seed=seed, out=out, runs=runs, demos=demos, fps=fps,
-                                     executor=executor, perception=perception, world=world)
+                                     executor=executor, perception=perception, world=world, wrist=wrist)
         return ExperimentResult(name, data, summary_line(data), files)
 
     run.__doc__ = f"Learn the {task} task net in the world and imitate it (see ``run_task_study``)."
@@ -44,6 +44,8 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
                    ("nao", "hand")),
             Option("world", str, "physics", "where: the 2D pymunk world, or the 3D MuJoCo world (the [mujoco] "
                    "extra)", ("physics", "mujoco")),
+            Option("wrist", str, "hold", "3D world only: the NAO's wrist keeps a held block's turn, or is left "
+                   "free (the fingertips aimed alone, the block turned by the arm's pose)", ("hold", "free")),
             Option("perception", str, "vision", "how the robot sees: through the camera (the only way it knows "
                    "the world)", ("vision",)),
         ),
