@@ -1,0 +1,199 @@
+"""A NAO arm in the MuJoCo scene, driven through the package's IK within its joint and speed limits.
+
+:class:`ArmDrive` aims the arm's fingertip point (the URDF's ``{l,r}_gripper``) at a point of the
+table's plane: the point in the NAO's torso frame (:meth:`.scene.NaoStance.torso_point_mm`) goes to
+the package's IK (:class:`petri_imitation.robot.ik.IKSolver` on :class:`~petri_imitation.robot.kinematics.NaoArm`,
+warm-started from the last solution), and every control step the commanded angles move toward the
+solution no faster than the joints' velocity limits (:meth:`NaoArm.limit_step`); MuJoCo's position
+servos (``kp`` 400 N m/rad, critically damped) then drive the simulated joints, whose ranges are the
+URDF's. The arm's grip body (:mod:`.hand`) is moved to the simulated fingertip point every step and
+turned by the simulated hand's turn in the camera's plane since it closed (:meth:`ArmDrive.hand_turn`,
+from the wrist's real orientation at the simulated joint angles), so a held block goes where the arm really is and turns
+as the wrist really turns, lag and all. Only the in-plane part of the hand's orientation is passed to
+the block (its turns towards the camera and about the vertical are not): the one simplification of
+the wrist, documented in ``docs/world3d.md``.
+
+While a block is held, :meth:`ArmDrive.aim` also asks for a hand turn (:attr:`ArmDrive.keep`, rad): none
+(the orientation the hand had when it closed), or the action's wrist turn. The fingertip point comes first;
+the angle is sought in the freedom the five joints have left (a task-priority damped least-squares
+step on the arm's own kinematics, the MJCF arm built from the URDF: :meth:`ArmDrive.solve_pose`),
+within the joint ranges. Near where it closed, the hand keeps its angle (within 0.1 degrees on the
+3-block task's short carries); where the arm must reach far (the NAO's left hand taking green at
+x = 165 mm to the centre), the joint ranges leave no pose with that angle, and the hand, with the block,
+comes down turned by 30-45 degrees. That is the thesis's wrist limit (section 6.2.2), by kinematics.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...robot.ik import IKSolver
+from ...robot.kinematics import ArmSide, NaoArm
+
+if TYPE_CHECKING:
+    from .physics import MujocoSim
+
+__all__ = ["ArmDrive", "in_plane_rad"]
+
+#: The held-pose IK: iterations per control step, damping (mm), the hand angle's weight (mm a radian).
+_POSE_ITERATIONS = 6
+_POINT_DAMPING_MM = 0.5
+_ANGLE_WEIGHT_MM = 10.0
+#: A held pose's solution is used only when it reaches the point this well (mm) and moves no joint further
+#: than this from the last goal (rad); else the point alone is solved for (the hand's angle goes where it may).
+_POSE_TOLERANCE_MM = 1.0
+_POSE_MAX_JUMP_RAD = 0.25
+#: The largest joint step of one IK iteration, rad.
+_MAX_STEP_RAD = 0.08
+
+
+def in_plane_rad(rotation: NDArray[np.float64]) -> float:
+    """The angle of ``rotation`` (3, 3) in the camera's plane, rad, counter-clockwise as the camera sees it:
+    the turn of the rotated x axis (along the row) towards up."""
+    return float(np.arctan2(rotation[2, 0], rotation[0, 0]))
+
+
+def _wrap(angle_rad: float) -> float:
+    return float((angle_rad + np.pi) % (2 * np.pi) - np.pi)
+
+
+class ArmDrive:
+    """One NAO arm (``side``: the NAO's own left or right) of ``sim`` (see the module docstring)."""
+
+    def __init__(self, sim: MujocoSim, side: ArmSide, *, random_state: int = 0) -> None:
+        self.sim, self.side = sim, side
+        self.arm = NaoArm(side)
+        self.solver = IKSolver(self.arm, random_state=random_state)
+        mj, model = sim.mj, sim.model
+        names = list(self.arm.joint_names)  # the URDF's names (LShoulderPitch, ...)
+        self.qpos_addr = np.array([model.jnt_qposadr[mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, n)] for n in names])
+        self.actuators = np.array([mj.mj_name2id(model, mj.mjtObj.mjOBJ_ACTUATOR, n) for n in names])
+        self.site = int(mj.mj_name2id(model, mj.mjtObj.mjOBJ_SITE, f"gripper_{side}"))
+        self.goal = self.arm.middle.copy()
+        self.command = self.goal.copy()
+        self.limit_hits = 0
+        self.dofs = np.array([model.jnt_dofadr[mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, n)] for n in names])
+        self.lower, self.upper = self.arm.lower, self.arm.upper
+        self.keep: float | None = None  # the held block's turn to hold (rad, from :attr:`grasped`), None: point only
+        self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
+        self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
+        self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+
+    def torso_point(self, x_mm: float, y_mm: float) -> NDArray[np.float64]:
+        return self.sim.stance.torso_point_mm(x_mm, y_mm)
+
+    def solve(self, x_mm: float, y_mm: float, *, restarts: int | None = 0) -> tuple[NDArray[np.float64], float]:
+        """Joint angles for the fingertip at (x, y) of the plane, warm-started from the goal, and the IK's error (mm).
+        With ``restarts=0`` only the warm start is tried; when it misses, a full round of restarts follows."""
+        target = self.torso_point(x_mm, y_mm)
+        result = self.solver.solve(target, self.goal, restarts=restarts)
+        if result.error_mm > self.solver.tolerance_mm * 4 and restarts == 0:
+            result = self.solver.solve(target, self.goal)
+        return np.asarray(result.q, dtype=float), float(result.error_mm)
+
+    def reach_error_mm(self, x_mm: float, y_mm: float) -> float:
+        """How close the IK gets the fingertip to (x, y) at best, mm (0 when reachable)."""
+        return float(self.solver.solve(self.torso_point(x_mm, y_mm), self.goal).error_mm)
+
+    def aim(self, x_mm: float, y_mm: float) -> float:
+        """Make (x, y) the arm's goal (and, while :attr:`keep` is set, that hand orientation as near as the
+        joints allow); the IK's position error there, mm."""
+        if self.keep is not None:
+            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal)
+            if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
+                q, error = self.solve(x_mm, y_mm)
+        else:
+            q, error = self.solve(x_mm, y_mm)
+        self.goal = q
+        return error
+
+    # ---- the arm's own kinematics (the MJCF arm from the URDF)
+    def kinematics(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float,
+                                                          NDArray[np.float64], NDArray[np.float64]]:
+        """At joint angles ``q``: the fingertip point (world, mm, (3,)), the hand's turn since it closed in the
+        camera's plane (rad, :meth:`turn_of`), and their Jacobians over the arm's joints (mm/rad (3, 5),
+        rad/rad (5,))."""
+        mj, model, plan = self.sim.mj, self.sim.model, self._plan
+        plan.qpos[self.qpos_addr] = q
+        mj.mj_kinematics(model, plan)
+        mj.mj_comPos(model, plan)
+        mj.mj_jacSite(model, plan, self._jacp, self._jacr, self.site)
+        point = np.array(plan.site_xpos[self.site], dtype=float) * 1000
+        rotation = np.array(plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+        turn = self._turn(rotation)
+        # d(turn)/dt from the hand's angular velocity w (world): dM/dt = [w]x M for M = R R0^T, and the turn is
+        # atan2(M[2,0], M[0,0]) (where the block's x axis, along the row when taken, now points)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        a, b = m[2, 0], m[0, 0]
+        jr = self._jacr[:, self.dofs]
+        da = jr[0] * m[1, 0] - jr[1] * m[0, 0]
+        db = jr[1] * m[2, 0] - jr[2] * m[1, 0]
+        ja = (b * da - a * db) / max(a * a + b * b, 1e-9)
+        return point, turn, self._jacp[:, self.dofs] * 1000, ja
+
+    def pose_rotation(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The hand's orientation (3, 3, world) at joint angles ``q``, by the arm's own kinematics."""
+        self.kinematics(q)
+        return np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+
+    def _turn(self, rotation: NDArray[np.float64]) -> float:
+        return in_plane_rad(rotation @ self.grasped.T) if self.grasped is not None else in_plane_rad(rotation)
+
+    def hand_rotation(self) -> NDArray[np.float64]:
+        """The simulated hand's orientation in the world, shape (3, 3)."""
+        return np.array(self.sim.data.site_xmat[self.site], dtype=float).reshape(3, 3)
+
+    def hand_turn(self) -> float:
+        """How far the simulated hand has turned in the camera's plane since it closed, rad (0 while open):
+        the in-plane angle of its rotation since then, where a block taken upright now points."""
+        return self._turn(self.hand_rotation()) if self.grasped is not None else 0.0
+
+    def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
+                   iterations: int = _POSE_ITERATIONS) -> tuple[NDArray[np.float64], float, float]:
+        """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
+        ``angle_rad`` in the camera's plane as near as the joint ranges allow; (q, position error mm, angle
+        error rad). Damped least squares on the point and the angle together (the angle weighted
+        ``_ANGLE_WEIGHT_MM`` mm a radian, so that where both cannot be had the point wins), then two steps on
+        the point alone; each iteration moves a joint at most 0.08 rad."""
+        target = np.array([x_mm, 0.0, y_mm])
+        q = np.clip(np.asarray(seed, dtype=float), self.lower, self.upper)
+        for k in range(iterations + 2):
+            point, angle, jp, ja = self.kinematics(q)
+            e_p, e_a = target - point, _wrap(angle_rad - angle)
+            if k < iterations:
+                jac, err = np.vstack([jp, _ANGLE_WEIGHT_MM * ja]), np.append(e_p, _ANGLE_WEIGHT_MM * e_a)
+            else:
+                jac, err = jp, e_p
+            push = jac.T @ err
+            free = ~(((q <= self.lower + 1e-6) & (push < 0)) | ((q >= self.upper - 1e-6) & (push > 0)))
+            jac = jac * free
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + _POINT_DAMPING_MM ** 2 * np.eye(len(err)), err)
+            dq *= min(1.0, _MAX_STEP_RAD / max(float(np.abs(dq).max()), 1e-12))
+            q = np.clip(q + dq, self.lower, self.upper)
+        point, angle, _, _ = self.kinematics(q)
+        return q, float(np.linalg.norm(target - point)), _wrap(angle_rad - angle)
+
+    def hold(self, q: NDArray[np.float64]) -> None:
+        """Put the arm at angles ``q`` at once (the start of a scene), commanded and simulated."""
+        self.goal = self.arm.clip(q)
+        self.command = self.goal.copy()
+        self.sim.data.qpos[self.qpos_addr] = self.command
+        self.sim.data.ctrl[self.actuators] = self.command
+
+    def control(self, dt_s: float) -> None:
+        """One control step: command toward the goal within the velocity limits."""
+        self.command, hit = self.arm.limit_step(self.command, self.goal, dt_s)
+        self.limit_hits += int(hit.any())
+        self.sim.data.ctrl[self.actuators] = self.command
+
+    def fingertip_m(self) -> NDArray[np.float64]:
+        """The simulated fingertip point in the world, metres, shape (3,)."""
+        return np.array(self.sim.data.site_xpos[self.site], dtype=float)
+
+    def fingertip_mm(self) -> NDArray[np.float64]:
+        """The simulated fingertip point in the table's plane (x, y), mm, shape (2,)."""
+        p = self.fingertip_m()
+        return np.array([p[0] * 1000, p[2] * 1000])

@@ -1,0 +1,106 @@
+"""The NAO's wrist in 3D: a held block turns as the simulated wrist turns, the arm keeps the grasp angle where
+its joints allow and not where it must reach far, an action's ``turn_deg`` turns the block, and the person
+rights a tilted block while carrying it."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from petri_imitation.embodiment.mujoco.physics import MujocoSim
+from petri_imitation.embodiment.mujoco.world import MujocoWorld
+from petri_imitation.embodiment.protocols import Action
+from petri_imitation.states import ObjectState
+from petri_imitation.world.hand_motion import carry_trajectory
+
+
+@pytest.fixture()
+def world(gl: str, nao_urdf: Path) -> MujocoWorld:
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    return mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf)
+
+
+def _held_angles(sim: MujocoSim, block: str) -> tuple[list[float], Callable[[MujocoSim], None]]:
+    """An observer recording the block's in-plane angle (degrees) on every step a hand holds it."""
+    angles: list[float] = []
+
+    def observe(s: MujocoSim) -> None:
+        if s.holder(block) is not None:
+            angles.append(math.degrees(s.pose_mm(block)[2]))
+
+    return angles, observe
+
+
+def test_an_action_turn_turns_the_held_block_with_the_wrist(world: MujocoWorld) -> None:
+    sim = world.sim
+    x, y, _ = sim.pose_mm("red")
+    path = carry_trajectory((x, y), (-22.0, 21.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    angles, observe = _held_angles(sim, "red")
+    sim.observers.append(observe)
+    outcome = world.body.carry(Action("red", ObjectState("red", "CL", "table"), path, turn_deg=12.0))
+    assert outcome.ok, outcome.cause
+    assert outcome.detail["wrist_turn_deg"] == pytest.approx(12.0, abs=1.0)  # the wrist really turned
+    assert max(angles) == pytest.approx(12.0, abs=2.0)  # and the block with it
+    assert world.truth()["red"].location == "CL"
+
+
+def _carry_green(world: MujocoWorld) -> tuple[float, list[float], float]:
+    """Green, taken at x = 165 mm by the NAO's left hand, carried to the centre: (the wrist's turn in degrees, the
+    block's angles while held, its angle at rest after)."""
+    sim = world.sim
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (0.0, 101.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    angles, observe = _held_angles(sim, "green")
+    sim.observers.append(observe)
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "table"), path))
+    sim.observers.remove(observe)
+    assert outcome.ok and outcome.detail["arm"] == "left", outcome.cause
+    return float(outcome.detail["wrist_turn_deg"]), angles, math.degrees(sim.pose_mm("green")[2])  # type: ignore[arg-type]
+
+
+def test_a_held_wrist_keeps_the_block_level_where_its_joints_allow(world: MujocoWorld, nao_urdf: Path) -> None:
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    turned, angles, _ = _carry_green(world)
+    assert abs(turned) < 1.0 and abs(angles[-1]) < 2.0  # level where it is let go
+    assert max(abs(a) for a in angles) > 10.0  # but tilted on the way, high and far from the shoulder
+    # the cause is the arm's kinematics within its joint ranges: from many starts, no pose there keeps the turn
+    drive = world.sim.arms["left"]
+    grasp_q, _ = drive.solve(166.0, 20.0, restarts=None)
+    drive.grasped = drive.pose_rotation(grasp_q)
+    rng = np.random.default_rng(0)
+    starts = [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(20)]
+    high = [drive.solve_pose(111.0, 109.0, 0.0, q, iterations=300) for q in starts]
+    assert min(abs(err) for _, pos, err in high if pos < 1.0) > math.radians(10.0)
+    centre = drive.solve_pose(0.0, 101.0, 0.0, grasp_q, iterations=300)
+    assert centre[1] < 1.0 and abs(centre[2]) < math.radians(1.0)
+    drive.grasped = None
+    # the same carry with the fingertips aimed alone: the arm's own pose turns the hand, and the block with it
+    definition = TASKS["three_blocks"]
+    free = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                        wrist="free")
+    turned, angles, _ = _carry_green(free)
+    assert abs(turned) > 20.0 and abs(angles[-1]) > 20.0
+    free.close()
+
+
+def test_the_person_turns_a_tilted_block_right_while_carrying_it(world: MujocoWorld) -> None:
+    sim, person = world.sim, world.person
+    for turn in (False, True):
+        sim.set_block("green", 165.0, 100.0, math.radians(20.0))
+        person.hand.move_to(165.0, 100.0)
+        person.hand.turn_to(0.0)
+        assert person.hand.grasp("green")
+        stroke = carry_trajectory((165.0, 100.0), (165.0, 140.0), dt_s=sim.dt_s, random_state=0)
+        person.follow(stroke, person.righting_turn_rad("green") if turn else 0.0)
+        angle = math.degrees(sim.pose_mm("green")[2])
+        assert abs(angle) < 2.0 if turn else abs(angle - 20.0) < 2.0
+        person.hand.release()
