@@ -22,6 +22,7 @@ from ..embodiment.protocols import Embodiment, Perception
 from ..recovery.executor import RecoveringExecutor, RunResult
 from ..recovery.help import HelpProvider
 from ..robot.executor import NaoRobot
+from ..rules.runtime import Interrupt
 from ..states import ObjectState
 from ..task.tasknet import TaskNet
 from ..task.watch import Watched, watch
@@ -125,9 +126,11 @@ def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, flo
 
 
 def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper: HelpProvider | None = None,
-             film: bool = False, max_actions: int | None = None) -> tuple[RunResult, Episode | None]:
+             film: bool = False, max_actions: int | None = None, interrupts: Sequence[Interrupt] = (),
+             failed_actions: str = "stop") -> tuple[RunResult, Episode | None]:
     """Carry ``task`` out in ``world`` through a copy of ``perception`` (each run starts from what was
-    learned); the result scored; the run filmed by a second camera when ``film`` (physical worlds)."""
+    learned); the result scored; the run filmed by a second camera when ``film`` (physical worlds).
+    ``interrupts`` and ``failed_actions`` go to the executor (execution rules; a failed action's recovery)."""
     seen = copy.deepcopy(perception)
     reset = getattr(seen, "reset", None)
     if callable(reset):
@@ -136,7 +139,8 @@ def run_task(task: TaskNet, world: Embodiment, perception: Perception, *, helper
     if film and isinstance(world, PhysicalWorld):
         recorder = EpisodeRecorder(world.world, Camera(perturb=0.0, random_state=1), max_frames=20_000).start()
     try:
-        result = RecoveringExecutor(task, helper=helper, max_actions=max_actions).run(world, seen)
+        result = RecoveringExecutor(task, helper=helper, max_actions=max_actions, interrupts=interrupts,
+                                    failed_actions=failed_actions).run(world, seen)
     finally:
         episode = recorder.stop() if recorder is not None else None
     return score_run(result, world), episode

@@ -11,7 +11,8 @@ replaying the plan on the grounded facts, so ``unstack(c, e); put-down(c)`` is o
 are the object states the blocks go through (ids like ``c_CL_table``, with the world's table
 spots from :func:`petri_imitation.task.blocksworld.placements`), one transition per distinct
 move (``t1``, ``t2``, ...; input the block's old state, output its new one, a self-loop on the
-state of the block it is put on), one token per block, the goal the plan's final scene.
+state of the block it is put on; ``meta["pnp"]`` the PNP names of the plan steps it stands for,
+which execution rules name), one token per block, the goal the plan's final scene.
 """
 
 from __future__ import annotations
@@ -133,7 +134,7 @@ def plan_task_net(problem: GroundedProblem, plan: Sequence[GroundAction],
         specs[key] = {"action": " ".join(s.label() for s in steps), "block": move.block, "instances": 1,
                       "effect": f"{new.describe()} (was {old.describe()})",
                       "move": {"block": move.block, "source": move.source, "target": move.target},
-                      "pddl": [s.pddl() for s in steps]}
+                      "pddl": [s.pddl() for s in steps], "pnp": [s.pnp_name() for s in steps]}
     for k, ((source, target, support), meta) in enumerate(specs.items()):
         tid = f"t{k + 1}"
         net.add_transition(tid, meta=meta)

@@ -19,12 +19,24 @@ takes frames from the world's sensor until the perception reports the scene stil
   safely. The next time the same error happens the net knows it: the robot recovers alone
   with the learned correction (thesis figure 6.7).
 
+Execution rules (:mod:`petri_imitation.rules.runtime`) act as interrupts (``interrupts``): after
+each action the executor shows each interrupt the moment (the perceived and the expected marking,
+the body's outcome); a rule that fires ends the plan safely (``fail_plan``) or brings the blocks
+to the marking before the action (``restart_action``), the one the action should have made
+(``skip_action``) or the run's start (``restart_plan``): by a new plan when every block is in a
+state the net knows, else by a recovery subnet (the interrupt as the failing outcome, the robot's
+own correction to the ending's marking) that replaces the net only when
+:func:`~.verify.verify_extension` accepts it. With ``failed_actions="recover"`` an action the
+body could not carry out (a missed grasp, a goal the controller aborted) is the failing outcome
+of its transition: the robot looks, and recovery takes over as for any other error.
+
 The executor never reads the world's true state: scoring code does, after the run
 (:func:`petri_imitation.experiments.scoring.score_run` sets :attr:`RunResult.world_at_goal`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,7 +44,9 @@ from ..embodiment.protocols import Embodiment, Frame, Outcome, Percept, Percepti
 from ..petrinet.errors import PetriNetError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
+from ..rules.runtime import Firing, Interrupt, Moment
 from ..states import ObjectState
+from ..task.planning import plan_to_goal
 from ..task.targets import plan_actions
 from ..task.tasknet import TaskNet
 from .errors import RecoveryError
@@ -42,7 +56,10 @@ from .known import recover_known
 from .monitor import MonitorReport, compare
 from .verify import VerificationReport, verify_extension
 
-__all__ = ["Event", "RunResult", "RecoveringExecutor", "learn_correction"]
+__all__ = ["Event", "RunResult", "RecoveringExecutor", "learn_correction", "FAILED_ACTIONS"]
+
+#: What an action the body could not carry out does: stop the run, or start recovery.
+FAILED_ACTIONS = ("stop", "recover")
 
 
 @dataclass(frozen=True)
@@ -141,11 +158,17 @@ class RecoveringExecutor:
         Time step of the planned paths, s (the physical world's step).
     max_states : int
         State limit of each exploration.
+    interrupts : sequence of Interrupt
+        Execution rules checked after each action (:mod:`petri_imitation.rules.runtime`).
+    failed_actions : str
+        ``"stop"``: an action the body could not carry out stops the run; ``"recover"``: it is the
+        failing outcome of its transition and recovery takes over.
     """
 
     def __init__(self, task: TaskNet, *, helper: HelpProvider | None = None, max_actions: int | None = None,
                  max_asks: int = 3, reperceive: int = 2, settle_s: float = 3.0, look_every_s: float = 1 / 6,
-                 dt_s: float = 1 / 120, max_states: int = 100_000) -> None:
+                 dt_s: float = 1 / 120, max_states: int = 100_000, interrupts: Sequence[Interrupt] = (),
+                 failed_actions: str = "stop") -> None:
         self.task = task
         self.helper = helper
         self.max_actions = 2 * task.net.n_transitions + 2 if max_actions is None else max_actions
@@ -155,6 +178,8 @@ class RecoveringExecutor:
         self.look_every_s = look_every_s
         self.dt_s = dt_s
         self.max_states = max_states
+        self.interrupts = tuple(interrupts)
+        self.failed_actions = failed_actions
 
     def run(self, world: Embodiment, perception: Perception) -> RunResult:
         """Carry the task out in ``world``, perceived through ``perception``, until the goal or a stop."""
@@ -162,6 +187,8 @@ class RecoveringExecutor:
             raise RecoveryError("max_actions and max_asks must be at least 1, reperceive at least 0")
         if not (self.settle_s >= 0 and self.look_every_s > 0 and self.dt_s > 0):
             raise RecoveryError("settle_s must be >= 0, look_every_s and dt_s positive")
+        if self.failed_actions not in FAILED_ACTIONS:
+            raise RecoveryError(f"failed_actions must be one of {', '.join(FAILED_ACTIONS)}, not {self.failed_actions!r}")
         return _Run(self, world, perception).go()
 
 
@@ -260,9 +287,18 @@ class _Run:
             t = self.plan[0]
             expected = self.task.net.fire(marking, t)
             failure = self.act(t)
-            if failure is not None:
+            if failure is not None and self.ex.failed_actions == "stop" and not self.ex.interrupts:
                 return self.result(False, failure)
+            if failure is not None:
+                self.note("action_failed", t, cause=failure)
             report = self.monitor(expected, t)
+            firing = self.interrupted(report, t, failure)
+            if firing is not None:
+                if not self.take_rule(firing, report, marking, t):
+                    return self.result(False, self.stop_reason)
+                continue
+            if failure is not None and self.ex.failed_actions == "stop":
+                return self.result(False, failure)
             if report.ok:
                 self.history.append(expected)
                 self.plan.pop(0)
@@ -314,6 +350,58 @@ class _Run:
                   unknown=[s.place_id() for s in report.unknown], unseen=list(report.unseen))
         return self.learn(report, before, failed)
 
+    # -------------------------------------------------------------- execution rules
+    def interrupted(self, report: MonitorReport, t: str, failure: str | None) -> Firing | None:
+        """The first interrupt that fires after ``t`` (None when none does or there are none)."""
+        if not self.ex.interrupts:
+            return None
+        net = self.task.net
+        names = (t, *(str(n) for n in net.transition(t).meta.get("pnp", ())))
+        moment = Moment(t, names, frozenset(p for p, n in report.observed.named().items() if n),
+                        frozenset(p for p, n in report.expected.named().items() if n), frozenset(net.place_ids),
+                        tuple(s.place_id() for s in report.unknown), tuple(report.unseen), failure is not None,
+                        failure)
+        for interrupt in self.ex.interrupts:
+            firing = interrupt.during(moment)
+            if firing is not None:
+                self.note("interrupt", t, rule=firing.rule, number=firing.number, ending=firing.ending,
+                          failure=report.describe())
+                return firing
+        return None
+
+    def take_rule(self, firing: Firing, report: MonitorReport, before: Marking, t: str) -> bool:
+        """Take a fired rule's ending (module docstring); False when the robot stops."""
+        name = f"rule {firing.number} ({firing.rule})"
+        if firing.ending == "fail_plan":
+            self.stop_reason = f"{name} ended the plan: fail_plan"
+            return False
+        target = {"restart_action": before, "skip_action": report.expected,
+                  "restart_plan": self.history[0]}[firing.ending]
+        if report.unseen:
+            self.stop_reason = f"{name}: {', '.join(report.unseen)} not seen; the robot cannot bring it back"
+            return False
+        net = self.task.net
+        if not report.unknown:
+            there = plan_to_goal(net, report.observed, target, max_states=self.ex.max_states)
+            rest = self.task.plan(target, max_states=self.ex.max_states)
+            if there is None or rest is None:
+                self.stop_reason = f"{name}: no plan from the perceived marking through the {firing.ending} marking"
+                return False
+            self.history.append(report.observed)
+            self.plan = there + rest
+            self.note("rule_recovery", t, rule=firing.rule, ending=firing.ending, plan=self.plan)
+            return True
+        error_scene = self.believed(self.percept) if self.percept is not None else {}
+        refused = self.try_extension(error_scene, self.task.scene(target), before, t, None, robot_corrects=True)
+        if refused is not None:
+            self.stop_reason = f"{name}: its recovery was refused: {refused}"
+            return False
+        ext = self.extensions[-1][0]
+        self.task.net.transition(ext.correction).meta["rule"] = firing.rule
+        self.note("rule_recovery", t, rule=firing.rule, ending=firing.ending, correction=ext.correction,
+                  plan=list(self.plan))
+        return True
+
     # -------------------------------------------------------------- learning
     def learn(self, report: MonitorReport, before: Marking | None, failed: str | None) -> bool:
         """Ask for a correction, extend, verify; True when an accepted extension lets the run go on."""
@@ -359,8 +447,12 @@ class _Run:
         return motion
 
     def try_extension(self, error_scene: dict[str, ObjectState], fixed: dict[str, ObjectState],
-                      before: Marking | None, failed: str | None, motion: Any) -> str | None:
-        """None when the extension was accepted and the run can go on, else the refusal's reason."""
+                      before: Marking | None, failed: str | None, motion: Any, *,
+                      robot_corrects: bool = False) -> str | None:
+        """None when the extension was accepted and the run can go on, else the refusal's reason.
+
+        ``robot_corrects``: the world is still in the error (an execution rule's recovery): the plan
+        starts at the error marking, with the correction, instead of at the corrected marking."""
         net = self.task.net
         try:
             ext = extend_with_correction(net, error_scene, fixed, failed=failed, before=before, motion=motion)
@@ -375,6 +467,9 @@ class _Run:
         self.task = self.task.with_net(ext.net)
         self.note("extension_accepted", failed, failure=ext.failure, correction=ext.correction,
                   new_places=ext.new_places)
+        if robot_corrects:
+            self.history.append(ext.error)
+            return None if self.replan(ext.error) else "no plan to the goal from the error through the correction"
         self.history.extend([ext.error, ext.target])
         if not self.replan(ext.target):
             return "no plan to the goal from the corrected scene"
