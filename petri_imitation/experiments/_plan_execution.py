@@ -10,7 +10,8 @@ For a PDDL block-stacking problem:
    perception from those frames alone (:class:`~petri_imitation.vision.perceiver.CameraPerceiver`);
    it is told where the table's spots are (a position for each it does not see a block on);
 4. **the plan in the robot's words** (:func:`petri_imitation.planning.words.in_robot_words`): the
-   problem's blocks by their colours, the spots by the robot's positions;
+   problem's blocks by their colours (:func:`world_plan`), the spots by the robot's positions
+   (:func:`robot_plan`);
 5. **the run**: :func:`~.session.run_task` (the one executor), with the accepted execution rules
    as interrupts, scored against the world's truth afterwards.
 
@@ -109,31 +110,32 @@ def prepare(problem_path: Path, domain: Path | None = None, *, planner: str = "p
     return PlanSetup(name, planned, pnp, painted, colours, start)
 
 
-def robot_eyes(world: PhysicalWorld, *, seed: int, looks: int = 12) -> CameraPerceiver:
+def robot_eyes(world: PhysicalWorld, *, seed: int, looks: int = 12, spots: Sequence[str] = SPOTS) -> CameraPerceiver:
     """The robot's perception, learned from ``looks`` frames of the start scene (1/6 s apart), told the
-    table's spots: a position at each spot's x where it has none (see the module docstring)."""
+    table's ``spots``: a position at each spot's x where it has none (see the module docstring)."""
     frames = []
     for _ in range(looks):
         frames.append(world.sensor.frame())
         world.wait(1 / 6)
     eyes = new_perception(seed).fit(frames)
     settings = eyes.positions or PositionSettings()
-    for spot in SPOTS:
+    for spot in spots:
         if nearest_position(eyes.positions_, LOCATION_X_MM[spot], settings) is None:
             eyes.positions_ = add_position(eyes.positions_, LOCATION_X_MM[spot], settings)
     return eyes.reset()
 
 
-def robot_plan(setup: PlanSetup, eyes: CameraPerceiver) -> TaskNet:
-    """The plan's task net in the robot's words (its colours, its positions for the spots)."""
+def robot_plan(task: TaskNet, eyes: CameraPerceiver) -> TaskNet:
+    """A task net in the world's words (:func:`world_plan`) in the robot's: each spot by the robot's
+    position at its x. Raises ExperimentError for a spot the robot has no position for."""
     settings = eyes.positions or PositionSettings()
     spots = {}
-    for spot in SPOTS:
-        name = nearest_position(eyes.positions_, LOCATION_X_MM[spot], settings)
+    for spot in sorted({task.state_of(p).location for p in task.net.place_ids}):
+        name = nearest_position(eyes.positions_, LOCATION_X_MM[spot], settings) if spot in LOCATION_X_MM else None
         if name is None:
-            raise ExperimentError(f"the robot has no position for spot {spot} (x = {LOCATION_X_MM[spot]} mm)")
+            raise ExperimentError(f"the robot has no position for spot {spot!r}")
         spots[spot] = name
-    return in_robot_words(setup.task, setup.colours, spots, eyes.positions_mm)
+    return in_robot_words(task, {b: b for b in task.blocks}, spots, eyes.positions_mm)
 
 
 def verified_rules(setup: PlanSetup, rules: Sequence[Rule]) -> RulesResult:
@@ -201,7 +203,7 @@ def run_plan(setup: PlanSetup, *, seed: int, executor: str = "nao", interfere: s
     world = physical_world(setup.start, setup.home_x_mm, seed=seed, executor=executor, jitter_mm=2.0,
                            specs=block_specs(setup.problem), **faults)
     eyes = robot_eyes(world, seed=seed)
-    task = robot_plan(setup, eyes)
+    task = robot_plan(world_plan(setup), eyes)
     interrupts = RuleInterrupts(list(rules))
     interrupts.check(task.net.place_ids)
     result, _ = run_task(task, world, eyes, interrupts=[interrupts] if rules else ())

@@ -389,7 +389,7 @@ class _Run:
                 return False
             self.history.append(report.observed)
             self.plan = there + rest
-            self.note("rule_recovery", t, rule=firing.rule, ending=firing.ending, plan=self.plan)
+            self.note("rule_recovery", t, rule=firing.rule, ending=firing.ending, plan=list(self.plan))
             return True
         error_scene = self.believed(self.percept) if self.percept is not None else {}
         refused = self.try_extension(error_scene, self.task.scene(target), before, t, None, robot_corrects=True)
