@@ -36,6 +36,7 @@ from typing import Any
 from ..embodiment.physical import PhysicalWorld
 from ..petrinet.net import PetriNet
 from ..planning.build import Planned, plan_from_pddl
+from ..planning.pddl import DEFAULT_PLANNER
 from ..planning.words import in_robot_words
 from ..recovery.help import person_help
 from ..rules import Rule, RulesResult, add_rules
@@ -94,7 +95,7 @@ class PlanSetup:
         return {b: LOCATION_X_MM[s.location] for b, s in self.start.items() if s.on_table}
 
 
-def prepare(problem_path: Path, domain: Path | None = None, *, planner: str = "pyperplan") -> PlanSetup:
+def prepare(problem_path: Path, domain: Path | None = None, *, planner: str = DEFAULT_PLANNER) -> PlanSetup:
     """Plan ``problem_path`` (domain found by :func:`domain_of` when not given), as a task net and a PNP net."""
     domain = domain or domain_of(problem_path)
     planned = plan_from_pddl(domain, problem_path, planner=planner, form="task")

@@ -12,7 +12,9 @@ plan's PNP net first and act as interrupts when accepted. ``--learned`` also lea
 watching the person do it and runs that net with the same interference (recovery through the
 net, or the person's help). The JSON: one row per run (the executor's keys, plus ``net``,
 ``problem``, ``goal_reached``, ``cause``, the interference, the rules and their verdicts),
-and a summary (runs, goals reached, each failure's cause).
+and a summary (runs, goals reached, each failure's cause). ``--runs R`` runs each problem with
+seeds ``--seed`` .. ``--seed + R - 1`` (a fresh world, camera and arm each); the learned net is
+learned once per problem.
 """
 
 from __future__ import annotations
@@ -55,13 +57,14 @@ def _chosen(folder: Path, problem: str) -> list[Path]:
 
 
 def run(*, seed: int, out: Path, data: str, problem: str, interfere: str, step: int, rules: str, ending: str,
-        learned: bool, executor: str, **_: Any) -> ExperimentResult:
+        learned: bool, executor: str, runs: int, **_: Any) -> ExperimentResult:
     """Carry each chosen problem's plan out (see the module docstring)."""
     from ..files import write_json_atomic, write_text_atomic
     from ..petrinet.errors import PetriNetError
     from ..rules import read_rules
     from ..rules.syntax import Rule
     from ._imitation_study import markdown_table
+    from ._blocksworld_study import learn_problem
     from ._plan_execution import prepare, restart_rules, run_learned, run_plan, summary, verified_rules, world_plan
 
     paths = _chosen(_folder(data), problem)
@@ -81,12 +84,15 @@ def run(*, seed: int, out: Path, data: str, problem: str, interfere: str, step: 
         chosen = given if given is not None else (restart_rules(world_plan(setup), at, ending) if kind else [])
         verdicts = verified_rules(setup, chosen) if chosen else None
         accepted = [r for r, v in zip(chosen, verdicts.verdicts, strict=True) if v.accepted] if verdicts else []
-        row = run_plan(setup, seed=seed, executor=executor, interfere=kind, step=at, rules=accepted)
-        row["plan_length"] = plan_length
-        row["verdicts"] = [v.to_dict() for v in verdicts.verdicts] if verdicts else []
-        rows.append(row)
-        if learned:
-            rows.append(run_learned(setup, seed=seed, executor=executor, interfere=kind, step=at))
+        watched = learn_problem(setup.problem, seed=seed)[:2] if learned else None
+        for r in range(runs):
+            row = run_plan(setup, seed=seed + r, executor=executor, interfere=kind, step=at, rules=accepted)
+            row["plan_length"] = plan_length
+            row["verdicts"] = [v.to_dict() for v in verdicts.verdicts] if verdicts else []
+            rows.append(row)
+            if watched is not None:
+                rows.append(run_learned(setup, seed=seed + r, executor=executor, interfere=kind, step=at,
+                                        learned=watched))
     report_progress(len(paths), len(paths))
     totals = summary(rows)
     data_out = {"runs": rows, "summary": totals, "skipped": skipped, "seed": seed, "executor": executor,
@@ -119,6 +125,7 @@ EXPERIMENT = Experiment(
         Option("ending", str, "restart_action", "the default rule's ending",
                ("restart_action", "skip_action", "restart_plan", "fail_plan")),
         Option("learned", bool, False, "also learn each problem by watching and run the learned net likewise"),
+        Option("runs", int, 1, "runs per problem (seeds --seed, --seed + 1, ...)", low=1),
         Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand", ("nao", "hand")),
     ),
     default_seed=0,

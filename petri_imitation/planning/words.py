@@ -41,8 +41,8 @@ def in_robot_words(task: TaskNet, blocks: Mapping[str, str], spots: Mapping[str,
                    positions_mm: Mapping[str, float]) -> TaskNet:
     """The plan ``task`` renamed (see the module docstring); ``positions_mm``: x of the robot's positions, mm.
 
-    Raises PlanningError when a block or spot of the plan has no name, two blocks get one
-    name, or a spot's position has no x.
+    Raises PlanningError when a block or spot of the plan has no name, two blocks or two spots
+    get one name, or a spot's position has no x.
     """
     if len(set(blocks.values())) != len(blocks):
         raise PlanningError(f"two blocks of the plan get the same name in the robot's words: {dict(blocks)}")
@@ -51,8 +51,11 @@ def in_robot_words(task: TaskNet, blocks: Mapping[str, str], spots: Mapping[str,
         raise PlanningError(f"the robot's positions {missing} have no x in positions_mm")
     net = task.net
     ids = {pid: renamed_state(task.state_of(pid), blocks, spots).place_id() for pid in net.place_ids}
-    if len(set(ids.values())) != len(ids):
-        raise PlanningError("two spots of the plan fall on one position of the robot: their states merge")
+    used = {task.state_of(pid).location for pid in net.place_ids}
+    merged = sorted(s for s in used if [spots[o] for o in used].count(spots[s]) > 1)
+    if merged:
+        raise PlanningError(f"spots {merged} of the plan fall on one position of the robot; it could not tell "
+                            "them apart")
     new = PetriNet(net.name, id=net.id)
     new.meta = dict(net.meta)
     for pid, place in net.places.items():
@@ -70,6 +73,5 @@ def in_robot_words(task: TaskNet, blocks: Mapping[str, str], spots: Mapping[str,
         target = ids.get(arc.target, arc.target)
         new.add_arc(source, target, arc.weight)
     new.meta["words"] = {"blocks": dict(blocks), "spots": dict(spots)}
-    used = {spots[task.state_of(pid).location] for pid in net.place_ids}
     return TaskNet(new, tuple(ids[p] for p in task.goal), tuple(tuple(ids[p] for p in s) for s in task.initial_scenes),
-                   {p: float(positions_mm[p]) for p in sorted(used)})
+                   {spots[s]: float(positions_mm[spots[s]]) for s in sorted(used)})
