@@ -183,3 +183,87 @@ def test_image_encodings():
     msg.encoding = "yuv422"
     with pytest.raises(RosError, match="image encoding 'yuv422' is not one of"):
         image_array(msg)
+
+
+# ---------------------------------------------------------------- end to end: abort -> recovery
+
+
+class Slipping:
+    """The arm behind the controller: the world's NAO arms, whose first ``misses`` carries slip (nothing moves)."""
+
+    def __init__(self, body: Body, misses: int = 1) -> None:
+        self.body, self.misses = body, misses
+
+    def carry(self, action: Action) -> Outcome:
+        if self.misses > 0:
+            self.misses -= 1
+            return Outcome(False, "the gripper slipped")
+        return self.body.carry(action)
+
+
+class RosWorld:
+    """The physical world as the robot meets it through ROS 2: each action a goal to the controller's
+    stand-in, each frame an image from the camera topic (published on demand by the camera's stand-in)."""
+
+    kind = "physical via ros"
+
+    def __init__(self, world, body: RosBody, camera: CameraStandIn, sensor: RosCameraSensor) -> None:
+        self.world, self.body, self.camera, self.topic = world, body, camera, sensor
+        self.sensor = self
+
+    def frame(self) -> Frame:
+        for _ in range(100):  # until the subscription has matched and the image arrived
+            self.camera.publish()
+            self.topic.executor.spin_once(timeout_sec=0.02)
+            if self.topic._fresh:
+                break
+        return self.topic.frame()
+
+    @property
+    def time_s(self) -> float:
+        return self.world.time_s
+
+    def wait(self, seconds: float) -> None:
+        self.world.wait(seconds)
+
+    def truth(self) -> dict[str, ObjectState]:
+        return self.world.truth()
+
+
+def test_an_aborted_action_is_its_failing_outcome_and_recovery_takes_over(context):
+    from petri_imitation.embodiment import Embodiment
+    from petri_imitation.experiments.session import physical_world, run_task
+    from petri_imitation.world.layout import TASKS
+    from tests.learned import learned
+
+    watched = learned("three_blocks")
+    definition = TASKS["three_blocks"]
+    world = physical_world(definition.initial_scene(), definition.initial_x_mm, seed=5,
+                           positions_mm=watched.task.positions_mm)
+    nodes = [rclpy.create_node(n, context=context) for n in ("nao_controller", "nao_camera", "robot_e2e", "eyes_e2e")]
+    standin = ArmControllerStandIn(nodes[0], Slipping(world.body), "carry_e2e")
+    camera = CameraStandIn(nodes[1], world.sensor, "e2e/image_raw")
+    spinner = spin_in_background(nodes[:1])
+    body = RosBody(nodes[2], "carry_e2e", server_timeout_s=5.0, result_timeout_s=60.0)
+    ros_world = RosWorld(world, body, camera, RosCameraSensor(nodes[3], "e2e/image_raw", timeout_s=5.0))
+    assert isinstance(ros_world, Embodiment)
+    try:
+        stopped, _ = run_task(watched.task, ros_world, watched.perception)  # by default a failed action stops
+        assert not stopped.reached_goal and stopped.reason.endswith("could not be carried out: the gripper slipped")
+        assert [g["status"] for g in standin.goals] == ["aborted"]
+        standin.body = Slipping(world.body)  # the next first carry slips again
+        result, _ = run_task(watched.task, ros_world, watched.perception, failed_actions="recover")
+    finally:
+        body.close()
+        spinner.shutdown()
+        for node in nodes:
+            node.destroy_node()
+    plan = watched.task.plan()
+    assert result.reached_goal and result.world_at_goal  # the world's truth: the goal
+    assert [g["status"] for g in standin.goals[1:]] == ["aborted"] + ["succeeded"] * len(plan)
+    failed = next(e for e in result.events if e.kind == "action_failed")
+    assert failed.detail["cause"].endswith("the gripper slipped") and failed.transition == plan[0]
+    known = next(e for e in result.events if e.kind == "known_error")  # recovery: a new plan from what it sees
+    assert known.transition == plan[0] and known.detail["plan"] == plan
+    assert result.fired == [plan[0], *plan] and camera.published > 0
+    assert all(f.kind == "camera" for f, _ in result.looks)
