@@ -9,7 +9,15 @@ from pathlib import Path
 import pytest
 
 from petri_imitation.experiments._plan_execution import (
-    interference, prepare, restart_rules, robot_eyes, robot_plan, run_plan, verified_rules, world_plan)
+    interference,
+    prepare,
+    restart_rules,
+    robot_eyes,
+    robot_plan,
+    run_plan,
+    verified_rules,
+    world_plan,
+)
 from petri_imitation.experiments.session import physical_world, run_task
 from petri_imitation.recovery import person_help
 from petri_imitation.rules import parse_rule

@@ -63,8 +63,8 @@ def run(*, seed: int, out: Path, data: str, problem: str, interfere: str, step: 
     from ..petrinet.errors import PetriNetError
     from ..rules import read_rules
     from ..rules.syntax import Rule
-    from ._imitation_study import markdown_table
     from ._blocksworld_study import learn_problem
+    from ._imitation_study import markdown_table
     from ._plan_execution import prepare, restart_rules, run_learned, run_plan, summary, verified_rules, world_plan
 
     paths = _chosen(_folder(data), problem)

@@ -188,7 +188,8 @@ class RecoveringExecutor:
         if not (self.settle_s >= 0 and self.look_every_s > 0 and self.dt_s > 0):
             raise RecoveryError("settle_s must be >= 0, look_every_s and dt_s positive")
         if self.failed_actions not in FAILED_ACTIONS:
-            raise RecoveryError(f"failed_actions must be one of {', '.join(FAILED_ACTIONS)}, not {self.failed_actions!r}")
+            raise RecoveryError(f"failed_actions must be one of {', '.join(FAILED_ACTIONS)}, "
+                                f"not {self.failed_actions!r}")
         return _Run(self, world, perception).go()
 
 
@@ -284,26 +285,30 @@ class _Run:
                 return self.result(True, "goal reached")
             if len(self.fired) >= self.ex.max_actions:
                 return self.result(False, f"max_actions={self.ex.max_actions} reached")
-            t = self.plan[0]
-            expected = self.task.net.fire(marking, t)
-            failure = self.act(t)
-            if failure is not None and self.ex.failed_actions == "stop" and not self.ex.interrupts:
-                return self.result(False, failure)
-            if failure is not None:
-                self.note("action_failed", t, cause=failure)
-            report = self.monitor(expected, t)
-            firing = self.interrupted(report, t, failure)
-            if firing is not None:
-                if not self.take_rule(firing, report, marking, t):
-                    return self.result(False, self.stop_reason)
-                continue
-            if failure is not None and self.ex.failed_actions == "stop":
-                return self.result(False, failure)
-            if report.ok:
-                self.history.append(expected)
-                self.plan.pop(0)
-            elif not self.recover(report, marking, t):
+            if not self.step(marking, self.plan[0]):
                 return self.result(False, self.stop_reason)
+
+    def step(self, marking: Marking, t: str) -> bool:
+        """Fire ``t``: act, monitor, then take a fired rule or recover; False when the robot stops."""
+        expected = self.task.net.fire(marking, t)
+        failure = self.act(t)
+        if failure is not None and self.ex.failed_actions == "stop" and not self.ex.interrupts:
+            self.stop_reason = failure
+            return False
+        if failure is not None:
+            self.note("action_failed", t, cause=failure)
+        report = self.monitor(expected, t)
+        firing = self.interrupted(report, t, failure)
+        if firing is not None:
+            return self.take_rule(firing, report, marking, t)
+        if failure is not None and self.ex.failed_actions == "stop":
+            self.stop_reason = failure
+            return False
+        if report.ok:
+            self.history.append(expected)
+            self.plan.pop(0)
+            return True
+        return self.recover(report, marking, t)
 
     def act(self, t: str) -> str | None:
         """Carry ``t`` out in the world; the reason when the body could not (grasp missed, no path)."""
