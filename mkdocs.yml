@@ -72,6 +72,7 @@ nav:
       - Error recovery: recovery.md
       - Plans as nets: planning.md
       - Execution rules: rules.md
+      - Plans in the world: plans.md
       - ROS 2: ros.md
   - API reference:
       - petrinet: reference/petrinet.md

@@ -97,3 +97,21 @@ def test_a_learned_net_recovers_from_the_person_through_its_net():
                            positions_mm=task.positions_mm)
     result, _ = run_task(task, world, eyes, helper=person_help(world))
     assert result.reached_goal and result.world_at_goal and result.asked == 1 and result.taught == 1
+
+
+def test_the_plan_run_command(stack3, shared_dir, tmp_path, capsys):
+    import json
+
+    from petri_imitation.cli.main import main
+
+    data = str(shared_dir / "data" / "blocksworld")
+    code = main(["experiment", "plan-run", "--data", data, "--problem", "nao_stack3", "--interfere", "displace",
+                 "--seed", "1", "--out", str(tmp_path), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["summary"]["runs"] == 1 and out["summary"]["reached"] == 1
+    row = out["runs"][0]
+    assert row["verdicts"][0]["accepted"] and row["rules"] == [row["verdicts"][0]["rule"]]
+    assert [e["kind"] for e in row["events"]][:3] == ["interrupt", "extension_accepted", "rule_recovery"]
+    assert (tmp_path / "plan_run.json").is_file() and (tmp_path / "plan_run.md").is_file()
+    assert main(["experiment", "plan-run", "--data", data, "--problem", "nope", "--out", str(tmp_path / "x")]) != 0
+    assert "no problem 'nope' under" in capsys.readouterr().err

@@ -182,8 +182,8 @@ def interference(task: TaskNet, step: int, kind: str) -> tuple[str, dict[str, Ob
 def _row(result: Any, **extra: Any) -> dict[str, Any]:
     row = result.to_dict()
     events = row.pop("events")
-    return {**extra, **row, "goal_reached": bool(result.world_at_goal),
-            "cause": None if result.world_at_goal else result.reason,
+    done = bool(result.world_at_goal) and result.reached_goal
+    return {**extra, **row, "goal_reached": bool(result.world_at_goal), "cause": None if done else result.reason,
             "events": [e for e in events if e["kind"] not in ("fired", "perception_noise")]}
 
 
@@ -246,8 +246,10 @@ def problems_in(folder: Path) -> list[Path]:
 
 
 def summary(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """How many runs reached the goal, and each failure's cause."""
-    return {"runs": len(rows), "reached": sum(bool(r["goal_reached"]) for r in rows),
-            "failures": [{"problem": r["problem"], "net": r["net"], "interference": r.get("interference"),
-                          "cause": r["cause"], "robot_saw_goal": r["reached_goal"]}
-                         for r in rows if not r["goal_reached"]]}
+    """How many runs reached the goal (the world in the goal scene and the robot seeing it), and each
+    failure's cause (the robot's reason to stop; ``world_at_goal`` says whether the world got there anyway)."""
+    failed = [r for r in rows if not (r["goal_reached"] and r["reached_goal"])]
+    return {"runs": len(rows), "reached": len(rows) - len(failed),
+            "failures": [{"problem": r["problem"], "net": r["net"], "seed": r["seed"],
+                          "interference": r.get("interference"), "cause": r["cause"],
+                          "world_at_goal": r["goal_reached"]} for r in failed]}
