@@ -12,11 +12,13 @@ are the object states the blocks go through (ids like ``c_CL_table``, with the w
 spots from :func:`petri_imitation.task.blocksworld.placements`), one transition per distinct
 move (``t1``, ``t2``, ...; input the block's old state, output its new one, a self-loop on the
 state of the block it is put on; ``meta["pnp"]`` the PNP names of the plan steps it stands for,
-which execution rules name), one token per block, the goal the plan's final scene.
+which execution rules name; ``meta["motion"]`` how the robot carries the block, :func:`carry_exemplar`,
+as nobody showed it), one token per block, the goal the plan's final scene.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from typing import Any
@@ -31,10 +33,23 @@ from .errors import PlanningError
 from .grounding import Fact, GroundedProblem
 from .pddl import GroundAction
 
-__all__ = ["is_block_stacking", "plan_moves", "plan_task_net", "HELD"]
+__all__ = ["is_block_stacking", "plan_moves", "plan_task_net", "carry_exemplar", "HELD", "CARRY_LIFT_MM", "CARRY_S"]
 
 HELD = "hand"
+#: How high a plan's carry lifts a block above the straight line from start to goal, mm.
+CARRY_LIFT_MM = 60.0
+#: How long a plan's carry takes, s.
+CARRY_S = 1.5
 _TABLE_PREDICATES = ("ontable", "on-table")
+
+
+def carry_exemplar(lift_mm: float = CARRY_LIFT_MM, duration_s: float = CARRY_S, samples: int = 40) -> dict[str, Any]:
+    """How the robot carries a block for a plan, where nobody showed the motion: a ``"path"`` exemplar
+    (:mod:`petri_imitation.task.motions`) rising ``lift_mm`` above the straight line at its middle
+    (a half sine), over ``duration_s``."""
+    s = [k / (samples - 1) for k in range(samples)]
+    points = [[round(100.0 * u, 3), round(lift_mm * math.sin(math.pi * u), 3)] for u in s]
+    return {"kind": "path", "points_mm": points, "duration_s": float(duration_s)}
 
 
 def is_block_stacking(problem: GroundedProblem) -> bool:
@@ -134,7 +149,8 @@ def plan_task_net(problem: GroundedProblem, plan: Sequence[GroundAction],
         specs[key] = {"action": " ".join(s.label() for s in steps), "block": move.block, "instances": 1,
                       "effect": f"{new.describe()} (was {old.describe()})",
                       "move": {"block": move.block, "source": move.source, "target": move.target},
-                      "pddl": [s.pddl() for s in steps], "pnp": [s.pnp_name() for s in steps]}
+                      "pddl": [s.pddl() for s in steps], "pnp": [s.pnp_name() for s in steps],
+                      "motion": carry_exemplar()}
     for k, ((source, target, support), meta) in enumerate(specs.items()):
         tid = f"t{k + 1}"
         net.add_transition(tid, meta=meta)

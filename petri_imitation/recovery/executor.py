@@ -397,7 +397,8 @@ class _Run:
             self.note("rule_recovery", t, rule=firing.rule, ending=firing.ending, plan=list(self.plan))
             return True
         error_scene = self.believed(self.percept) if self.percept is not None else {}
-        refused = self.try_extension(error_scene, self.task.scene(target), before, t, None, robot_corrects=True)
+        motion = net.transition(t).meta.get("motion")  # the robot puts the blocks right as it does the action
+        refused = self.try_extension(error_scene, self.task.scene(target), before, t, motion, robot_corrects=True)
         if refused is not None:
             self.stop_reason = f"{name}: its recovery was refused: {refused}"
             return False
