@@ -115,3 +115,21 @@ def test_the_plan_run_command(stack3, shared_dir, tmp_path, capsys):
     assert (tmp_path / "plan_run.json").is_file() and (tmp_path / "plan_run.md").is_file()
     assert main(["experiment", "plan-run", "--data", data, "--problem", "nope", "--out", str(tmp_path / "x")]) != 0
     assert "no problem 'nope' under" in capsys.readouterr().err
+
+
+def test_the_domain_of_a_problem_and_the_interference(stack3, shared_dir):
+    from petri_imitation.experiments._plan_execution import domain_of
+    from petri_imitation.experiments.base import ExperimentError
+
+    root = shared_dir / "data" / "blocksworld"
+    assert domain_of(root / "blocks-3op" / "pfile4.pddl") == root / "blocks-3op" / "domain.pddl"  # beside it
+    assert domain_of(root / "nao_stack3.pddl") == root / "ipc2000-typed" / "domain.pddl"  # by (:domain BLOCKS)
+    task = world_plan(stack3)
+    block, undo = interference(task, 1, "undo")
+    assert block == "blue" and undo == task.scene(task.net.fire(task.net.initial_marking, "t1"))
+    block, moved = interference(task, 1, "displace")
+    assert moved["blue"].location == "R" and task.place_of(moved["blue"]) is None  # a state the plan has no place for
+    with pytest.raises(ExperimentError, match="plan step 2 does not exist: the plan has 2 steps"):
+        interference(task, 2, "undo")
+    with pytest.raises(ExperimentError, match="interference must be one of displace, undo"):
+        interference(task, 0, "knock")
