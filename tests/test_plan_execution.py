@@ -133,3 +133,23 @@ def test_the_domain_of_a_problem_and_the_interference(stack3, shared_dir):
         interference(task, 2, "undo")
     with pytest.raises(ExperimentError, match="interference must be one of displace, undo"):
         interference(task, 0, "knock")
+
+
+def test_rules_given_to_plan_run(stack3, shared_dir, tmp_path, capsys):
+    import json
+
+    from petri_imitation.cli.main import main
+
+    data = str(shared_dir / "data" / "blocksworld")
+    rules = tmp_path / "rules.er"
+    rules.write_text("*if* unexpected *during* stack_blue_green *do* restart_plan  # refused: breaks the plan\n")
+    code = main(["experiment", "plan-run", "--data", data, "--problem", "nao_stack3", "--rules", str(rules),
+                 "--seed", "1", "--out", str(tmp_path / "a"), "--json"])
+    row = json.loads(capsys.readouterr().out)["runs"][0]
+    assert code == 0 and row["goal_reached"] and row["rules"] == []  # the refused rule does not act
+    assert row["verdicts"][0]["refused_by"] == "goal_reachable" and row["verdicts"][0]["witness_names"]
+    python = tmp_path / "rules.py"
+    python.write_text("RULES = [lambda net: net]\n")
+    assert main(["experiment", "plan-run", "--data", data, "--problem", "nao_stack3", "--rules", str(python),
+                 "--out", str(tmp_path / "b")]) != 0
+    assert "rules written as Python functions change the plan net but cannot act" in capsys.readouterr().err

@@ -71,7 +71,11 @@ def run(*, seed: int, out: Path, data: str, problem: str, interfere: str, step: 
     kind = None if interfere == "none" else interfere
     rows: list[dict[str, Any]] = []
     skipped: list[dict[str, str]] = []
-    given = [r for r in read_rules(rules) if isinstance(r, Rule)] if rules else None
+    given = read_rules(rules) if rules else None
+    if given is not None and not all(isinstance(r, Rule) for r in given):
+        raise ExperimentError(f"{rules}: rules written as Python functions change the plan net but cannot act "
+                              "while it runs; write them as Rule objects or in the .er syntax")
+    chosen_rules = [r for r in given if isinstance(r, Rule)] if given is not None else None
     for k, path in enumerate(paths):
         report_progress(k, len(paths))
         try:
@@ -81,7 +85,8 @@ def run(*, seed: int, out: Path, data: str, problem: str, interfere: str, step: 
             continue
         plan_length = len(setup.task.plan() or [])
         at = min(step, plan_length - 1)
-        chosen = given if given is not None else (restart_rules(world_plan(setup), at, ending) if kind else [])
+        chosen = chosen_rules if chosen_rules is not None else \
+            (restart_rules(world_plan(setup), at, ending) if kind else [])
         verdicts = verified_rules(setup, chosen) if chosen else None
         accepted = [r for r, v in zip(chosen, verdicts.verdicts, strict=True) if v.accepted] if verdicts else []
         watched = learn_problem(setup.problem, seed=seed)[:2] if learned else None
