@@ -23,14 +23,17 @@ Every report says which engine answered (``engine``) and why (``engine_reason``)
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..petrinet.net import PetriNet
 
 if TYPE_CHECKING:
+    from .reachability import ReachabilityGraph
     from .symbolic.space import SymbolicExplorer, SymbolicStateSpace
 
-__all__ = ["ENGINES", "TRIAL_STATES", "TRIAL_SECONDS", "EXPLICIT_SECONDS", "symbolic_refusal", "symbolic_first"]
+__all__ = ["ENGINES", "TRIAL_STATES", "TRIAL_SECONDS", "EXPLICIT_SECONDS", "symbolic_refusal", "symbolic_first",
+           "QueryEngine", "query_engine"]
 
 #: The values of ``--engine``.
 ENGINES = ("auto", "explicit", "symbolic")
@@ -198,3 +201,85 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
     figures.update(engine="symbolic", engine_reason=why, symbolic_peak_bytes=space.peak_bytes,
                    symbolic_seconds=round(space.seconds, 6))
     return figures, ""
+
+
+@dataclass
+class QueryEngine:
+    """The engine that answers ``check``'s queries on one net, chosen once (:func:`query_engine`).
+
+    ``engine`` is ``"explicit"`` or ``"symbolic"``; ``graph`` an explicit graph already
+    explored (the ``auto`` trial that finished), ``space`` the complete symbolic state
+    space, or a stopped one (``space.complete`` false: the limits stopped it, and the
+    queries are unknown); ``reason`` says why, in words.
+    """
+
+    engine: str
+    reason: str
+    graph: ReachabilityGraph | None = None
+    space: SymbolicStateSpace | None = None
+
+
+def query_engine(net: PetriNet, engine: str, *, max_states: int | None, max_seconds: float | None,
+                 max_bytes: int | None = None) -> QueryEngine:
+    """Which engine answers the queries of ``check`` on ``net`` (``engine``: auto, explicit or symbolic).
+
+    ``symbolic`` saturates within the limits; a start the safe encoding cannot take, or a
+    net it finds unsafe, goes to the explicit engine. ``auto`` first explores at most
+    :data:`TRIAL_STATES` markings for at most :data:`TRIAL_EXPLICIT_SECONDS` explicitly (a
+    small state space is answered from that graph); a trial that went :data:`DEEP_LEVELS`
+    levels deep met a narrow state space, the explicit engine's kind; a shallow one
+    saturates symbolically for :data:`TRIAL_SECONDS` (the whole limit when that is
+    shorter), and the explicit engine takes what the symbolic one did not finish.
+    """
+    import time
+
+    from .symbolic.space import SymbolicExplorer
+
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    if engine == "explicit":
+        return QueryEngine("explicit", "asked for (--engine explicit)")
+    t0 = time.perf_counter()
+    deadline = None if max_seconds is None else t0 + max_seconds
+    refusal = symbolic_refusal(net.initial_marking.tokens, [])
+    if refusal is not None:
+        return QueryEngine("explicit", f"{refusal}; the explicit engine answers")
+    seconds = _left(deadline)
+    if engine == "auto":
+        trial = _query_trial(net, max_states, deadline)
+        if isinstance(trial, QueryEngine):
+            return trial
+        why, seconds = trial, _cap(deadline, TRIAL_SECONDS)
+    else:
+        why = "asked for (--engine symbolic)"
+    space = SymbolicExplorer(net, max_bytes=max_bytes).explore(seconds)
+    if space.stop_reason == "not_safe":
+        return QueryEngine("explicit", f"{_unsafe_reason(space)}; the explicit engine answers")
+    if not space.complete and engine == "auto" and space.stop_reason == "max_seconds":
+        left = _left(deadline)
+        if left is None or left > 0:
+            return QueryEngine("explicit", f"{why}, but the symbolic trial did not finish in {TRIAL_SECONDS:g} s; "
+                                           f"the explicit engine answers")
+    return QueryEngine("symbolic", why, space=space)
+
+
+def _query_trial(net: PetriNet, max_states: int | None, deadline: float | None) -> QueryEngine | str:
+    """The explicit trial of ``auto`` for ``check``: the explicit engine's answer, or why the symbolic one tries."""
+    from .reachability import reachability_graph
+
+    if net.n_places * net.n_transitions > TRIAL_MAX_CELLS:
+        return (f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit "
+                f"engine's {TRIAL_MAX_CELLS:,} cells")
+    trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
+    try:
+        g = reachability_graph(net, max_states=trial, max_seconds=_cap(deadline, TRIAL_EXPLICIT_SECONDS))
+    except MemoryError:
+        g = None
+    if g is not None and g.complete:
+        return QueryEngine("explicit", f"auto: the explicit trial ({trial:,} markings at most) finished "
+                                       f"with {g.n_states:,}", graph=g)
+    depth = g.depth(g.n_states - 1) if g is not None and g.n_states else 0
+    if depth >= DEEP_LEVELS:
+        return QueryEngine("explicit", f"auto: the explicit trial reached depth {depth} (a narrow state "
+                                       f"space, the explicit engine's kind)")
+    return f"auto: the explicit trial reached depth {depth} only, with {trial:,} markings: a wide state space"

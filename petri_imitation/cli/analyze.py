@@ -74,26 +74,32 @@ def _text(value: object) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..analysis.properties import analysis_report
-    from .common import check_limits, load_net
+    from .common import busy, check_limits, load_net
 
     check_limits(args)
     net = load_net(args)  # within --max-memory: main() sets the limit around every command
-    report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds,
-                             engine=args.engine, max_bytes=engine_memory_bytes(args))
+    with busy(f"analyze {net.id}"):  # a status line on a terminal past a second; nothing when piped
+        report = analysis_report(net, max_states=args.max_states, max_seconds=args.max_seconds,
+                                 engine=args.engine, max_bytes=engine_memory_bytes(args))
     if args.json:
         from .main import print_json
 
         print_json(report)
     else:
         _print_report(report)
+    from .check import EXIT_INCOMPLETE
+
     if report.get("stop_reason") == "max_memory":
         import sys
 
         print(f"petri-imitation analyze: the {report.get('engine')} engine stopped incomplete: the limit of "
               f"{args.max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
               file=sys.stderr)
-        return 3
-    return 0
+    return EXIT_INCOMPLETE if report.get("stop_reason") in LIMITS else 0
+
+
+#: The ``stop_reason`` values of a limit: ``analyze`` then exits with status 3, as ``check`` does.
+LIMITS = ("max_states", "max_seconds", "max_memory")
 
 
 def _print_unbounded(report: dict[str, Any]) -> None:

@@ -37,8 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     from .common import add_net_arguments
 
     add_net_arguments(parser)
+    from .analyze import add_engine_argument
     from .common import add_memory_argument
 
+    add_engine_argument(parser)
     add_memory_argument(parser)
     parser.set_defaults(func=run)
 
@@ -54,8 +56,11 @@ def run(args: argparse.Namespace) -> int:
     net = load_net(args)
     if args.goal is not None:
         set_goal(net, args.goal)
+    from .analyze import engine_memory_bytes
+
     checker = Checker(net, max_states=args.max_states, max_seconds=args.max_seconds,
-                      deadlock=args.deadlock, on_the_fly=args.formula is not None)
+                      deadlock=args.deadlock, on_the_fly=args.formula is not None,
+                      engine=args.engine, max_bytes=engine_memory_bytes(args))
     if args.formula is not None:
         from ..logic import FormulaSyntaxError
 
@@ -78,27 +83,64 @@ def run(args: argparse.Namespace) -> int:
         results = pnp_checks(net, checker=checker)
     else:
         results = task_checks(net, checker=checker)
+    nothing = {k: (r.stop_reason or "")[len(NOTHING):] for k, r in results.items()
+               if r.verdict is None and (r.stop_reason or "").startswith(NOTHING)}
+    engine = checker.choice
     if args.json:
-        from .main import print_json
-
-        payload: dict[str, Any] = {
-            "net": net.id,
-            "results": {k: r.verdict for k, r in results.items()},
-            "witnesses": {k: (r.witness.to_dict() if r.witness else None) for k, r in results.items()},
-            "complete": {k: r.complete for k, r in results.items()},
-            "n_states": max((r.n_states for r in results.values()), default=0),
-        }
-        print_json(payload)
+        _print_json(net.id, engine, results, nothing)
     else:
-        for key, r in results.items():
-            verdict = "unknown (state space not fully explored: " + str(r.stop_reason) + ")" \
-                if r.verdict is None else str(r.verdict).lower() if isinstance(r.verdict, bool) else str(r.verdict)
-            label = str(r.formula) if key == "formula" else key
-            print(f"{label}: {verdict}")
-            if r.witness is not None:
-                for line in _describe(r.witness):
-                    print(f"    {line}")
-    return 0 if all(r.verdict is not None for r in results.values()) else 3
+        _print_text(engine, results, nothing)
+    unknown = [k for k, r in results.items() if r.verdict is None and k not in nothing]
+    return EXIT_INCOMPLETE if unknown else 0
+
+
+#: ``stop_reason`` prefix of a task check with nothing to check (no goal, no block).
+NOTHING = "nothing to check: "
+
+#: Exit status of ``check`` and ``analyze`` when a limit (``--max-states``, ``--max-seconds``,
+#: ``--max-memory``) stopped the exploration before an answer was known.
+EXIT_INCOMPLETE = 3
+
+
+def _verdict_text(r: Any, nothing: str | None) -> str:
+    """One verdict in words: the value, ``nothing to check: why``, or ``unknown (why)``."""
+    if nothing is not None:
+        return f"nothing to check ({nothing})"
+    if r.verdict is None:
+        return f"unknown: a limit stopped the exploration first ({r.stop_reason})"
+    return str(r.verdict).lower() if isinstance(r.verdict, bool) else str(r.verdict)
+
+
+def _print_json(net_id: str, engine: Any, results: dict[str, Any], nothing: dict[str, str]) -> None:
+    """One JSON object: verdicts, witnesses, which engine answered each and why."""
+    from .main import print_json
+
+    print_json({
+        "net": net_id,
+        "engine": engine.engine,
+        "engine_reason": engine.reason,
+        "results": {k: r.verdict for k, r in results.items()},
+        "witnesses": {k: (r.witness.to_dict() if r.witness else None) for k, r in results.items()},
+        "complete": {k: r.complete for k, r in results.items()},
+        "engines": {k: r.engine for k, r in results.items()},
+        "engine_reasons": {k: r.engine_reason for k, r in results.items() if r.engine != engine.engine},
+        "stop_reasons": {k: r.stop_reason for k, r in results.items() if r.verdict is None and k not in nothing},
+        "nothing_to_check": nothing,
+        "n_states": max((r.n_states for r in results.values()), default=0),
+    })
+
+
+def _print_text(engine: Any, results: dict[str, Any], nothing: dict[str, str]) -> None:
+    """One line per verdict, its witness indented under it; the engine that answered last."""
+    for key, r in results.items():
+        label = str(r.formula) if key == "formula" else key
+        print(f"{label}: {_verdict_text(r, nothing.get(key))}")
+        if r.engine != engine.engine:
+            print(f"    answered by the {r.engine} engine: {r.engine_reason}")
+        if r.witness is not None and key not in nothing:
+            for line in _describe(r.witness):
+                print(f"    {line}")
+    print(f"engine: {engine.engine} ({engine.reason})")
 
 
 def _describe(w: Any, depth: int = 0) -> list[str]:
@@ -122,4 +164,4 @@ def _describe(w: Any, depth: int = 0) -> list[str]:
     return out
 
 
-__all__ = ["register", "run", "PetriNetError"]
+__all__ = ["register", "run", "PetriNetError", "EXIT_INCOMPLETE"]

@@ -22,11 +22,12 @@ from __future__ import annotations
 import inspect
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..analysis import ReachabilityGraph, reachability_graph
+from ..analysis.engines import QueryEngine
 from ..petrinet.net import PetriNet
 from . import ctl
 from .atoms import MarkingEvaluator, bind, is_propositional
@@ -54,6 +55,9 @@ from .formulas import (
 from .ltl import Lasso, Product, nnf, reduce, translate
 from .masks import MaskCache
 from .parser import parse
+
+if TYPE_CHECKING:
+    from .symbolic import SymbolicLabels
 
 __all__ = ["check", "check_all", "Checker", "CheckResult", "Witness"]
 
@@ -147,6 +151,11 @@ class CheckResult:
         Wall-clock time of this check, exploration included, in seconds.
     stop_reason : str or None
         Why exploration stopped early, when it did.
+    engine : str
+        ``"explicit"`` or ``"symbolic"``: the engine that answered.
+    engine_reason : str
+        Why that engine answered (the choice of ``auto``, or why a query fell back to
+        the explicit engine).
     """
 
     formula: Formula
@@ -157,6 +166,8 @@ class CheckResult:
     n_states: int = 0
     seconds: float = 0.0
     stop_reason: str | None = None
+    engine: str = "explicit"
+    engine_reason: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict."""
@@ -169,6 +180,8 @@ class CheckResult:
             "seconds": round(self.seconds, 6),
             "stop_reason": self.stop_reason,
             "witness": self.witness.to_dict() if self.witness else None,
+            "engine": self.engine,
+            "engine_reason": self.engine_reason,
         }
 
 
@@ -199,6 +212,13 @@ class Checker:
         graph has not been built.
     graph : ReachabilityGraph, optional
         A graph already explored from the initial marking (with edges).
+    engine : {"explicit", "symbolic", "auto"}
+        Which engine answers (:func:`~petri_imitation.analysis.engines.query_engine`, chosen
+        once, on the first query): ``symbolic`` answers CTL and upper bounds on safe nets
+        with decision diagrams (:mod:`.symbolic`); another query, or a net it cannot take,
+        falls back to the explicit engine, and each result says which answered and why.
+    max_bytes : int or None
+        Resident size (bytes) past which the symbolic engine stops (``"max_memory"``).
     """
 
     def __init__(
@@ -210,6 +230,8 @@ class Checker:
         deadlock: str = "mcc",
         on_the_fly: bool = True,
         graph: ReachabilityGraph | None = None,
+        engine: str = "explicit",
+        max_bytes: int | None = None,
     ) -> None:
         if deadlock not in ctl.DEADLOCK_SEMANTICS:
             raise LogicError(f"deadlock must be one of {ctl.DEADLOCK_SEMANTICS}, got {deadlock!r}")
@@ -223,6 +245,14 @@ class Checker:
         self._eval: MarkingEvaluator | None = None
         self._sat = MaskCache(hot=32)  # labels by state formula, bit-packed
         self._parent: tuple[np.ndarray, np.ndarray] | None = None
+        from ..analysis.engines import ENGINES
+
+        if engine not in ENGINES:
+            raise LogicError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        self.engine = engine
+        self.max_bytes = max_bytes
+        self._choice: QueryEngine | None = None
+        self._labels: SymbolicLabels | None = None
 
     # ------------------------------------------------------------------ graph
     @property
@@ -246,12 +276,49 @@ class Checker:
             self._eval = MarkingEvaluator(self.net, self.graph)
         return self._eval
 
+    @property
+    def choice(self) -> QueryEngine:
+        """The engine chosen for this net's queries (decided on first use; see ``engine``)."""
+        if self._choice is None:
+            from ..analysis.engines import query_engine
+
+            if self.engine == "explicit" or self._graph is not None:
+                self._choice = QueryEngine("explicit", "asked for (--engine explicit)" if self.engine == "explicit"
+                                           else "the explicit graph was explored already")
+            else:
+                self._choice = query_engine(self.net, self.engine, max_states=self.max_states,
+                                            max_seconds=self.max_seconds, max_bytes=self.max_bytes)
+                if self._choice.graph is not None:
+                    self._graph = self._choice.graph
+                    self.on_the_fly = False
+        return self._choice
+
     # ------------------------------------------------------------------ public
     def check(self, formula: Formula | str) -> CheckResult:
         """Answer ``formula`` in the initial marking (see :func:`check`)."""
         start = time.perf_counter()
         original = parse(formula) if isinstance(formula, str) else formula
         bound = bind(self.net, original)
+        choice = self.choice
+        if choice.engine == "symbolic":
+            from .symbolic import unsupported
+
+            why = unsupported(bound)
+            if why is None:
+                result = self._symbolic(original, bound, choice)
+                result.seconds = time.perf_counter() - start
+                return result
+            fallback = f"{why}; the explicit engine answers"
+        else:
+            fallback = choice.reason
+        result = self._explicit(original, bound)
+        result.engine_reason = fallback
+        result.seconds = time.perf_counter() - start
+        return result
+
+    def _explicit(self, original: Formula, bound: Formula) -> CheckResult:
+        """``bound`` answered on the explicit engine."""
+        start = time.perf_counter()
         if isinstance(bound, UpperBound):
             result = self._upper_bound(original, bound)
         elif (
@@ -265,6 +332,43 @@ class Checker:
             result = self._on_graph(original, bound)
         result.seconds = time.perf_counter() - start
         return result
+
+    def _symbolic(self, original: Formula, bound: Formula, choice: QueryEngine) -> CheckResult:
+        """``bound`` (CTL or an upper bound) answered on the symbolic state space."""
+        from ..analysis.symbolic.saturation import Stopped
+        from .symbolic import SymbolicLabels, timed_poll
+
+        space = choice.space
+        assert space is not None
+        states = space.n_states if space.complete else 0
+        if not space.complete:
+            return CheckResult(original, None, False, None, "symbolic", states, stop_reason=space.stop_reason,
+                               engine="symbolic", engine_reason=choice.reason)
+        if self._labels is None:
+            self._labels = SymbolicLabels(space, self.deadlock)
+        labels = self._labels
+        labels.poll = timed_poll(self.max_seconds)
+        try:
+            if isinstance(bound, UpperBound):
+                best, attained = labels.upper_bound(tuple(bound.places))
+                path = labels.path_to(attained)
+                witness = None if path is None else self._path_witness(
+                    path, f"attains {best} tokens in {', '.join(bound.places)}", kind="marking")
+                return CheckResult(original, best, True, witness, "symbolic-bound", states,
+                                   engine="symbolic", engine_reason=choice.reason)
+            verdict = labels.holds_at_start(labels.sat(bound))
+            witness = None
+            kind = _ef_ag(bound)
+            if kind is not None and (kind[0] == "EF") == verdict:  # a path to a p-marking (EF) or not-p (AG)
+                target = kind[1] if kind[0] == "EF" else Not(kind[1])
+                path = labels.path_to(labels.sat(target))
+                if path is not None:
+                    witness = self._path_witness(path, f"reaches a marking where {target} holds")
+            return CheckResult(original, verdict, True, witness, "symbolic-ctl", states,
+                               engine="symbolic", engine_reason=choice.reason)
+        except Stopped as stopped:
+            return CheckResult(original, None, False, None, "symbolic-ctl", states, stop_reason=stopped.reason,
+                               engine="symbolic", engine_reason=choice.reason)
 
     # ------------------------------------------------------------------ methods
     def _on_the_fly(self, original: Formula, bound: Formula) -> CheckResult:
@@ -706,6 +810,15 @@ def _unreachable_by_state_equation(net: PetriNet, target: Formula) -> bool:
     return True
 
 
+def _ef_ag(f: Formula) -> tuple[str, Formula] | None:
+    """``("EF", p)`` or ``("AG", p)`` for a CTL ``EF p`` / ``AG p`` with p any state formula."""
+    if isinstance(f, Exists) and not f.ltl and isinstance(f.path, Finally) and is_state_formula(f.path.operand):
+        return "EF", f.path.operand
+    if isinstance(f, All) and not f.ltl and isinstance(f.path, Globally) and is_state_formula(f.path.operand):
+        return "AG", f.path.operand
+    return None
+
+
 def _reachability_kind(f: Formula) -> tuple[str, Formula] | None:
     """``("EF", p)`` or ``("AG", p)`` for a pure reachability formula with p propositional."""
     if isinstance(f, Exists) and isinstance(f.path, Finally) and is_propositional(f.path.operand):
@@ -803,6 +916,7 @@ def check(
     max_seconds: float | None = None,
     deadlock: str = "mcc",
     graph: ReachabilityGraph | None = None,
+    engine: str = "explicit",
 ) -> CheckResult:
     """Check a property of ``net`` in its initial marking.
 
@@ -820,6 +934,8 @@ def check(
         Reading of finite maximal paths (see :class:`Checker`); ``"mcc"`` is the contest's.
     graph : ReachabilityGraph, optional
         Reuse a graph explored from the initial marking.
+    engine : {"explicit", "symbolic", "auto"}
+        Which engine answers (see :class:`Checker`).
 
     Returns
     -------
@@ -844,7 +960,7 @@ def check(
     True
     """
     return Checker(net, max_states=max_states, max_seconds=max_seconds, deadlock=deadlock,
-                   graph=graph).check(formula)
+                   graph=graph, engine=engine).check(formula)
 
 
 def check_all(
@@ -854,9 +970,10 @@ def check_all(
     max_states: int | None = 10_000_000,
     max_seconds: float | None = None,
     deadlock: str = "mcc",
+    engine: str = "explicit",
 ) -> dict[str, CheckResult]:
     """Check several formulas on one exploration; keys are the dict's, or ``str(i)`` for a list."""
     items = formulas.items() if isinstance(formulas, dict) else ((str(i), f) for i, f in enumerate(formulas))
     checker = Checker(net, max_states=max_states, max_seconds=max_seconds, deadlock=deadlock,
-                      on_the_fly=False)
+                      on_the_fly=False, engine=engine)
     return {key: checker.check(f) for key, f in items}

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-__all__ = ["exact_count", "max_true", "contains", "pick_assignment", "level_values"]
+__all__ = ["exact_count", "max_true", "max_weight", "contains", "pick_assignment", "level_values"]
 
 T = TypeVar("T")
 
@@ -77,6 +77,24 @@ def max_true(bdd: Any, root: Any, n_levels: int) -> int | None:
 
     value, level = _fold(bdd, root, n_levels, 0, _NONE, combine)
     return None if value < 0 else value + level
+
+
+def max_weight(bdd: Any, root: Any, weights: Sequence[int]) -> int | None:
+    """Largest sum of ``weights[level]`` over the true variables of a satisfying assignment, None when
+    unsatisfiable. Weights are >= 0; a level an edge jumps over is free, so its weight counts."""
+    n = len(weights)
+    skipped = [0] * (n + 1)  # skipped[k]: the weights of levels k..n-1
+    for k in range(n - 1, -1, -1):
+        skipped[k] = skipped[k + 1] + weights[k]
+
+    def free(a: int, b: int) -> int:  # the levels a .. b-1
+        return skipped[a] - skipped[b] if b > a else 0
+
+    def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
+        return max(lv + free(level + 1, ll), hv + weights[level] + free(level + 1, hl))
+
+    value, level = _fold(bdd, root, n, 0, _NONE, combine)
+    return None if value < 0 else value + free(0, level)
 
 
 def contains(bdd: Any, root: Any, values: Sequence[bool], var_index: dict[str, int]) -> bool:
