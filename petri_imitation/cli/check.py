@@ -46,9 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..logic import Checker, read_mcc_properties
-    from ..logic.pnp import is_pnp_plan, pnp_checks
-    from ..logic.task_checks import task_checks
+    from ..logic import Checker
     from ..pnml.goals import set_goal
     from .common import check_limits, load_net
 
@@ -61,28 +59,23 @@ def run(args: argparse.Namespace) -> int:
     checker = Checker(net, max_states=args.max_states, max_seconds=args.max_seconds,
                       deadlock=args.deadlock, on_the_fly=args.formula is not None,
                       engine=args.engine, max_bytes=engine_memory_bytes(args))
-    if args.formula is not None:
-        from ..logic import FormulaSyntaxError
+    try:
+        results = _results(args, net, checker)
+    except MemoryError:  # the explicit engine under --max-memory: the same incomplete answer as analyze's
+        from ..logic import CheckResult, parse
+        from ..logic.formulas import Const
 
-        try:
-            results = {"formula": checker.check(args.formula)}
-        except FormulaSyntaxError as error:
-            import sys
+        what = parse(args.formula) if args.formula is not None else Const(True)
+        results = {"formula" if args.formula is not None else "checks": CheckResult(
+            what, None, False, None, "", 0, stop_reason="max_memory", engine="explicit",
+            engine_reason=checker.choice.reason)}
+    stopped = next((r for r in results.values() if r.stop_reason == "max_memory"), None)
+    if stopped is not None:
+        import sys
 
-            print(error.pointer(), file=sys.stderr)  # the query with a caret under the column
-            raise
-    elif args.mcc is not None:
-        from .common import progress
-
-        properties = read_mcc_properties(args.mcc)
-        results = {
-            prop.id: checker.check(prop.formula)
-            for prop in progress(properties, total=len(properties), desc="formulas")
-        }
-    elif is_pnp_plan(net):
-        results = pnp_checks(net, checker=checker)
-    else:
-        results = task_checks(net, checker=checker)
+        print(f"petri-imitation check: the {stopped.engine} engine stopped incomplete: the limit of "
+              f"{args.max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
+              file=sys.stderr)
     nothing = {k: (r.stop_reason or "")[len(NOTHING):] for k, r in results.items()
                if r.verdict is None and (r.stop_reason or "").startswith(NOTHING)}
     engine = checker.choice
@@ -92,6 +85,33 @@ def run(args: argparse.Namespace) -> int:
         _print_text(engine, results, nothing)
     unknown = [k for k, r in results.items() if r.verdict is None and k not in nothing]
     return EXIT_INCOMPLETE if unknown else 0
+
+
+def _results(args: argparse.Namespace, net: Any, checker: Any) -> dict[str, Any]:
+    """The results of what ``args`` asks: one formula, an MCC file's formulas, or the task checks."""
+    from ..logic import read_mcc_properties
+    from ..logic.pnp import is_pnp_plan, pnp_checks
+    from ..logic.task_checks import task_checks
+
+    if args.formula is not None:
+        from ..logic import FormulaSyntaxError
+
+        try:
+            return {"formula": checker.check(args.formula)}
+        except FormulaSyntaxError as error:
+            import sys
+
+            print(error.pointer(), file=sys.stderr)  # the query with a caret under the column
+            raise
+    if args.mcc is not None:
+        from .common import progress
+
+        properties = read_mcc_properties(args.mcc)
+        return {prop.id: checker.check(prop.formula)
+                for prop in progress(properties, total=len(properties), desc="formulas")}
+    if is_pnp_plan(net):
+        return pnp_checks(net, checker=checker)
+    return task_checks(net, checker=checker)
 
 
 #: ``stop_reason`` prefix of a task check with nothing to check (no goal, no block).

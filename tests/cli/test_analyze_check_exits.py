@@ -1,0 +1,89 @@
+"""``analyze`` and ``check``: one exit status per verdict, the same incomplete answer on both engines,
+"nothing to check" said as such, and no status line when piped."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from petri_imitation.analysis.properties import analysis_report
+from petri_imitation.cli.check import EXIT_INCOMPLETE
+from petri_imitation.cli.main import main
+from petri_imitation.petrinet import thesis_example_net
+from petri_imitation.pnml import dump
+from tests.nets import build_net
+
+
+@pytest.fixture
+def thesis(tmp_path):
+    path = str(tmp_path / "thesis.pnml")
+    dump(thesis_example_net(), path)
+    return path
+
+
+def _ring(n: int):
+    """A safe ring of ``n`` places with one token: ``n`` markings, ``n`` breadth-first levels."""
+    places = [(f"p{i}", int(i == 0)) for i in range(n)]
+    arcs = [a for i in range(n) for a in ((f"p{i}", f"t{i}"), (f"t{i}", f"p{(i + 1) % n}"))]
+    return build_net(places, [f"t{i}" for i in range(n)], arcs)
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic", "auto"])
+def test_a_limit_gives_exit_3_on_both_commands(thesis, capsys, engine):
+    assert main(["analyze", thesis, "--max-states", "2", "--engine", "explicit", "--json"]) == EXIT_INCOMPLETE
+    assert json.loads(capsys.readouterr().out)["complete"] is False
+    assert main(["check", thesis, "--formula", "EG p1 + p2 >= 0", "--max-states", "2", "--engine", "explicit",
+                 "--json"]) == EXIT_INCOMPLETE
+    data = json.loads(capsys.readouterr().out)
+    assert data["results"]["formula"] is None and data["stop_reasons"]["formula"] == "max_states"
+    # the same verdicts complete: exit 0 on both, whichever engine answers
+    assert main(["analyze", thesis, "--engine", engine, "--json"]) == 0
+    assert main(["check", thesis, "--formula", "EG p1 + p2 >= 0", "--engine", engine]) == 0
+
+
+def test_symbolic_time_limit_is_incomplete_alike(tmp_path, capsys):
+    path = str(tmp_path / "ring.pnml")
+    dump(_ring(400), path)
+    assert main(["analyze", path, "--engine", "symbolic", "--max-seconds", "0", "--json"]) == EXIT_INCOMPLETE
+    report = json.loads(capsys.readouterr().out)
+    assert report["engine"] == "symbolic" and report["stop_reason"] == "max_seconds" and report["states"] is None
+    assert main(["check", path, "--formula", "AG p0 + p1 <= 1", "--engine", "symbolic", "--max-seconds", "0",
+                 "--json"]) == EXIT_INCOMPLETE
+    data = json.loads(capsys.readouterr().out)
+    assert data["engine"] == "symbolic" and data["stop_reasons"]["formula"] == "max_seconds"
+
+
+def test_memory_limit_gives_the_same_incomplete_report_on_both_engines(monkeypatch):
+    """The symbolic engine past its byte limit and the explicit engine's MemoryError: the same keys unknown."""
+    net = _ring(64)
+    symbolic = analysis_report(net, engine="symbolic", max_bytes=1)
+    import petri_imitation.analysis.properties as properties
+
+    def out_of_memory(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(properties, "reachability_graph", out_of_memory)
+    explicit = analysis_report(net, engine="explicit")
+    assert symbolic["stop_reason"] == explicit["stop_reason"] == "max_memory"
+    assert symbolic["complete"] is explicit["complete"] is False
+    unknown = {k for k, v in explicit.items() if v is None}
+    assert {"states", "deadlock_reachable", "live", "safe"} <= unknown
+    assert all(symbolic[k] is None for k in unknown if k in symbolic)
+
+
+def test_nothing_to_check_is_said_plainly_and_is_no_unknown(thesis, capsys):
+    assert main(["check", thesis, "--task-checks"]) == 0  # the thesis net names no goal and no block
+    text = capsys.readouterr().out
+    assert "nothing to check (the net names no goal" in text
+    assert "unknown" not in text and "not fully explored" not in text
+    assert main(["check", thesis, "--task-checks", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["nothing_to_check"] and set(data["nothing_to_check"]) <= set(data["results"])
+    assert data["stop_reasons"] == {}
+
+
+def test_analyze_writes_no_status_line_when_piped(thesis, capsys):
+    assert main(["analyze", thesis]) == 0
+    err = capsys.readouterr().err
+    assert "\r" not in err and "analyze" not in err
