@@ -60,6 +60,7 @@ def check_category(checker: Checker, folder: Path, category: str, oracle: dict, 
             out["unknown"] += 1
             out["mismatches"].append((prop.id, want, f"not answered: {type(error).__name__} {error}"))
             continue
+        out["answered_by"][result.engine] = out["answered_by"].get(result.engine, 0) + 1
         if result.verdict is None:
             out["unknown"] += 1
             out["mismatches"].append((prop.id, want, f"undecided ({result.stop_reason})"))
@@ -72,20 +73,26 @@ def check_category(checker: Checker, folder: Path, category: str, oracle: dict, 
 
 
 def check_net(folder: Path, max_states: int | None, deadlock: str,
-              categories: tuple[str, ...] | list[str] = CATEGORIES, verbose: bool = False) -> dict[str, Any]:
-    """Check one net's formulas; returns counts, mismatches and timings."""
+              categories: tuple[str, ...] | list[str] = CATEGORIES, verbose: bool = False,
+              engine: str = "explicit") -> dict[str, Any]:
+    """Check one net's formulas on ``engine``; returns counts, mismatches and timings."""
     net = load(folder / "model.pnml")
     oracle = json.loads((folder / "properties.json").read_text())["verdicts"]
     wall, cpu = time.perf_counter(), time.process_time()
-    checker = Checker(net, max_states=max_states, deadlock=deadlock, on_the_fly=False)
-    graph = checker.graph
+    checker = Checker(net, max_states=max_states, deadlock=deadlock, on_the_fly=False, engine=engine)
+    choice = checker.choice
+    if choice.space is not None:
+        states, complete = (choice.space.n_states if choice.space.complete else None), choice.space.complete
+    else:
+        states, complete = checker.graph.n_states, checker.graph.complete
     out: dict[str, Any] = {
-        "net": folder.name, "states": graph.n_states, "complete": graph.complete,
+        "net": folder.name, "states": states, "complete": complete, "engine": choice.engine,
+        "engine_reason": choice.reason,
         "explore_s": time.perf_counter() - wall, "explore_cpu_s": time.process_time() - cpu,
-        "categories": {}, "mismatches": [], "unknown": 0,
+        "categories": {}, "mismatches": [], "unknown": 0, "answered_by": {},
     }
     if verbose:
-        print(f"  {folder.name}: {graph.n_states} states explored in {out['explore_s']:.1f}s", flush=True)
+        print(f"  {folder.name}: {states} states explored in {out['explore_s']:.1f}s ({choice.engine})", flush=True)
     for cat in categories:
         v = out["categories"][cat] = check_category(checker, folder, cat, oracle, out)
         if verbose:
@@ -99,7 +106,8 @@ def check_net(folder: Path, max_states: int | None, deadlock: str,
 def report_line(r: dict[str, Any]) -> str:
     cats = "  ".join(f"{c}:{v['agree']}/{v['formulas']}({v['wall_s']:.1f}s wall, {v['cpu_s']:.1f}s cpu)"
                      for c, v in r["categories"].items())
-    return (f"{r['net']}: {r['states']} states (explored in {r['explore_s']:.1f}s) {cats} "
+    return (f"{r['net']}: {r['states']} states ({r['engine']}, explored in {r['explore_s']:.1f}s; answered by "
+            f"{r['answered_by']}) {cats} "
             f"[process peak {r['peak_mb']:.0f} MB, load {r['load_average'][0]:.1f}]")
 
 
@@ -111,6 +119,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--categories", nargs="*", default=list(CATEGORIES))
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     parser.add_argument("--verbose", action="store_true", help="a line per category as it ends")
+    parser.add_argument("--engine", default="explicit", choices=("explicit", "symbolic", "auto"),
+                        help="the checker's engine (symbolic: CTL and bounds on decision diagrams, LTL explicit)")
     args = parser.parse_args(argv)
     root = mcc_dir()
     folders = sorted(p for p in root.iterdir() if (p / "model.pnml").exists())
@@ -118,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         folders = [f for f in folders if f.name in set(args.nets)]
     results = []
     for folder in folders:
-        r = check_net(folder, args.max_states, args.deadlock, args.categories, args.verbose)
+        r = check_net(folder, args.max_states, args.deadlock, args.categories, args.verbose, args.engine)
         results.append(r)
         print(report_line(r), flush=True)
         for pid, want, got in r["mismatches"]:

@@ -55,15 +55,50 @@ EXPLICIT_SECONDS = 10.0
 
 
 def symbolic_refusal(start: tuple[int, ...], bounds: list[int | None]) -> str | None:
-    """Why the symbolic engine (safe encoding) cannot take a net, or None when it can try.
+    """Why the symbolic engine cannot take a net, or None when it can try.
 
-    ``bounds`` are the proven place bounds (None: none known); the net may still prove
-    unsafe while the engine runs, which it reports with a witness.
+    ``bounds`` are the proven place bounds (None where none is known; ``[]``: not
+    computed). A 0/1 start takes the safe encoding, which may still find the net unsafe
+    while it runs (with a witness); another start needs a proven bound for every place
+    (the binary encoding).
     """
     over = next((i for i, v in enumerate(start) if v > 1), None)
-    if over is not None:
-        return f"the start puts {start[over]} tokens in a place: the symbolic engine takes safe nets only"
+    if over is not None and (not bounds or any(b is None for b in bounds)):
+        return (f"the start puts {start[over]} tokens in a place and not every place bound is proven: the "
+                f"symbolic engine takes safe nets and nets of proven bounds only")
     return None
+
+
+def proven_bounds(net: PetriNet) -> list[int] | None:
+    """Every place's proven bound (capacity or state-equation LP), or None when one is unknown."""
+    import numpy as np
+
+    from ._packing import tight_bounds
+
+    bounds = tight_bounds(net, np.asarray(net.initial_marking.tokens, dtype=np.int64))
+    return None if any(b is None for b in bounds) else [int(b) for b in bounds if b is not None]
+
+
+def _encoding_bounds(net: PetriNet) -> tuple[list[int] | None, str | None]:
+    """(the bounds of the binary encoding, or None for the safe one; why neither can be used, or None)."""
+    if all(v <= 1 for v in net.initial_marking.tokens):
+        return None, None
+    bounds = proven_bounds(net)
+    refusal = symbolic_refusal(net.initial_marking.tokens, list(bounds) if bounds is not None else [])
+    return bounds, refusal
+
+
+def _binary_retry(net: PetriNet, space: SymbolicStateSpace, max_bytes: int | None,
+                  deadline: float | None) -> tuple[SymbolicStateSpace | None, str]:
+    """A net the safe encoding found unsafe, again on the binary encoding when every bound is proven."""
+    from .symbolic.space import SymbolicExplorer
+
+    bounds = proven_bounds(net)
+    if bounds is None:
+        return None, f"{_unsafe_reason(space)}, and not every place bound is proven"
+    retry = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds).explore(_left(deadline))
+    return retry, (f"{_unsafe_reason(space).split(':')[0]}: binary-encoded within its proven bounds "
+                   f"(at most {max(bounds)} tokens a place)")
 
 
 #: Place x transition cells past which ``auto`` skips the explicit trial (its matrices are dense).
@@ -172,12 +207,12 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
     from .symbolic.report import symbolic_figures
     from .symbolic.space import SymbolicExplorer
 
-    refusal = symbolic_refusal(net.initial_marking.tokens, [])
+    bounds, refusal = _encoding_bounds(net)
     if refusal is not None:
         return None, refusal
 
     def make() -> SymbolicExplorer:
-        explorer = SymbolicExplorer(net, max_bytes=max_bytes)
+        explorer = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds)
         clock.done("symbolic order")
         return explorer
 
@@ -193,7 +228,11 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
             f"auto: {net.n_places:,} places x {net.n_transitions:,} transitions is past the explicit "
             f"engine's {TRIAL_MAX_CELLS:,} cells")
     if space.stop_reason == "not_safe":
-        return None, _unsafe_reason(space)
+        retry, unsafe = _binary_retry(net, space, max_bytes, deadline)
+        clock.done("binary encoding")
+        if retry is None:
+            return None, unsafe
+        space, why = retry, f"{why}; {unsafe}"
     if not space.complete:
         return _incomplete(space, why), ""
     figures = symbolic_figures(space, deadline=deadline)
@@ -241,7 +280,7 @@ def query_engine(net: PetriNet, engine: str, *, max_states: int | None, max_seco
         return QueryEngine("explicit", "asked for (--engine explicit)")
     t0 = time.perf_counter()
     deadline = None if max_seconds is None else t0 + max_seconds
-    refusal = symbolic_refusal(net.initial_marking.tokens, [])
+    bounds, refusal = _encoding_bounds(net)
     if refusal is not None:
         return QueryEngine("explicit", f"{refusal}; the explicit engine answers")
     seconds = _left(deadline)
@@ -252,9 +291,12 @@ def query_engine(net: PetriNet, engine: str, *, max_states: int | None, max_seco
         why, seconds = trial, _cap(deadline, TRIAL_SECONDS)
     else:
         why = "asked for (--engine symbolic)"
-    space = SymbolicExplorer(net, max_bytes=max_bytes).explore(seconds)
+    space = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds).explore(seconds)
     if space.stop_reason == "not_safe":
-        return QueryEngine("explicit", f"{_unsafe_reason(space)}; the explicit engine answers")
+        retry, unsafe = _binary_retry(net, space, max_bytes, deadline)
+        if retry is None:
+            return QueryEngine("explicit", f"{unsafe}; the explicit engine answers")
+        space, why = retry, f"{why}; {unsafe}"
     if not space.complete and engine == "auto" and space.stop_reason == "max_seconds":
         left = _left(deadline)
         if left is None or left > 0:

@@ -117,8 +117,8 @@ class SymbolicLabels:
         """Whether the initial marking is in the set ``sat``."""
         from ..analysis.symbolic import _walk
 
-        tokens = [bool(v) for v in self.space.net.initial_marking.tokens]
-        return _walk.contains(self.bdd, sat, tokens, self.encoding.var_index)
+        values = self.encoding.values_of(self.space.net.initial_marking.tokens)
+        return _walk.contains(self.bdd, sat, values, self.encoding.var_index)
 
     def path_to(self, target: Any, max_seconds: float | None = WITNESS_SECONDS) -> list[str] | None:
         """A firing sequence from the start to a marking of ``target`` (None: empty, or not found in time)."""
@@ -130,11 +130,20 @@ class SymbolicLabels:
         from ..analysis.symbolic import _walk
 
         net, enc = self.space.net, self.encoding
-        weights = [0] * net.n_places
-        for name in places:
-            weights[enc.level[net.place_index(name)]] += 1
+        coefficients = self._bits(_coefficients(net, places, 1))
+        weights = [0] * enc.n_vars
+        for var, c in coefficients.items():
+            weights[enc.level[var]] = c
         best = _walk.max_weight(self.bdd, self.reach, weights) or 0
-        return best, self._linear(_coefficients(net, places, 1), ">=", best) & self.reach
+        return best, self._linear(coefficients, ">=", best) & self.reach
+
+    def _bits(self, by_place: dict[int, int]) -> dict[int, int]:
+        """Coefficients by place as coefficients by variable: bit ``k`` of a place weighs ``2**k`` times."""
+        out: dict[int, int] = {}
+        for place, c in by_place.items():
+            for k, var in enumerate(self.encoding.place_vars[place]):
+                out[var] = c << k
+        return out
 
     # ------------------------------------------------------------------ labels
     def sat(self, f: Formula) -> Any:
@@ -270,10 +279,10 @@ class SymbolicLabels:
         coefficients = _coefficients(net, left.places, 1)
         for index, c in _coefficients(net, right.places, -1).items():
             coefficients[index] = coefficients.get(index, 0) + c
-        return self._linear(coefficients, f.op, right.constant - left.constant)
+        return self._linear(self._bits(coefficients), f.op, right.constant - left.constant)
 
     def _linear(self, coefficients: dict[int, int], op: str, bound: int) -> Any:
-        """The markings (0/1 per place) where ``sum c_p x_p op bound``, over all markings.
+        """The assignments where ``sum c_v x_v op bound`` (``coefficients`` by variable index), over all of them.
 
         Built bottom level first over the places with a coefficient; a partial sum whose
         every completion decides the comparison the same way is a constant, so only the
@@ -281,7 +290,7 @@ class SymbolicLabels:
         """
         bdd, enc = self.bdd, self.encoding
         compare = _OPS[op]
-        terms = sorted(((enc.level[p], p, c) for p, c in coefficients.items() if c), reverse=True)  # bottom first
+        terms = sorted(((enc.level[v], v, c) for v, c in coefficients.items() if c), reverse=True)  # bottom first
         m = len(terms)
         low_rest = [0] * (m + 1)  # the least and most the terms from k on add (k counted from the top)
         high_rest = [0] * (m + 1)
@@ -309,8 +318,8 @@ class SymbolicLabels:
                 fixed = decided(k, s)
                 if fixed is not None:
                     continue
-                _, place, c = top_down[k]
-                var = self.bdd.var(enc.var_names[place])
+                _, index, c = top_down[k]
+                var = self.bdd.var(enc.var_names[index])
                 here[s] = bdd.ite(var, _value(below, decided, k + 1, s + c, bdd),
                                   _value(below, decided, k + 1, s, bdd))
             below = here

@@ -30,8 +30,8 @@ def _ring(n: int) -> PetriNet:
     return net
 
 
-def _run(capsys, *argv: str) -> dict:
-    assert main([*argv, "--json"]) == 0
+def _run(capsys, *argv: str, code: int = 0) -> dict:
+    assert main([*argv, "--json"]) == code
     return json.loads(capsys.readouterr().out)
 
 
@@ -84,7 +84,7 @@ def test_unsafe_net_falls_back_with_a_reason(tmp_path, capsys):
 def test_time_limit_gives_the_same_incomplete_shape(tmp_path, capsys, engine):
     path = str(tmp_path / "ring.pnml")
     dump(_ring(400), path)
-    report = _run(capsys, "analyze", path, "--engine", engine, "--max-seconds", "0")
+    report = _run(capsys, "analyze", path, "--engine", engine, "--max-seconds", "0", code=3)  # a limit: exit 3
     assert report["complete"] is False and report["stop_reason"] == "max_seconds"
     assert report["states"] is None and report["deadlock_reachable"] is None
     assert report["engine"] == engine

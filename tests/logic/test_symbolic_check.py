@@ -41,9 +41,9 @@ CATEGORIES = (
     "LTLCardinality", "LTLFireability", "UpperBounds",
 )
 
-#: The safe nets of ../shared/models/mcc small enough for the test budget (the others:
-#: analysis/check_mcc_properties.py --engine symbolic).
-SAFE_NETS = ("Philosophers-PT-000005", "Eratosthenes-PT-010", "ResAllocation-PT-R003C002", "SharedMemory-PT-000005")
+#: Safe nets of ../shared/models/mcc small enough for the test budget (every net, safe or bounded:
+#: ``python analysis/check_mcc_properties.py --engine symbolic``).
+SAFE_NETS = ("Philosophers-PT-000005", "Eratosthenes-PT-010", "ResAllocation-PT-R003C002")
 
 
 @pytest.mark.shared
@@ -144,7 +144,7 @@ def test_random_ctl_labels_equal_the_explicit_ones(seed):
 def _member(space, diagram, marking) -> bool:
     from petri_imitation.analysis.symbolic import _walk
 
-    return _walk.contains(space.bdd, diagram, [bool(v) for v in marking], space.encoding.var_index)
+    return _walk.contains(space.bdd, diagram, space.encoding.values_of(marking), space.encoding.var_index)
 
 
 def test_reachability_witnesses_replay_and_upper_bounds_match():

@@ -123,6 +123,9 @@ class SafeEncoding:
         for level, place in enumerate(order):
             self.level[place] = level
         self._vars = [bdd.var(name) for name in self.var_names]
+        self.n_vars = net.n_places
+        self.place_vars = [[i] for i in range(net.n_places)]  # the variables of each place, lowest bit first
+        self.bounds = [1] * net.n_places
         self._caps = net.capacities
         self._table = net.firing_table()
         self._names = net.transition_ids
@@ -176,7 +179,15 @@ class SafeEncoding:
         """The singleton set of a 0/1 marking."""
         return self.cube({self.var_names[i]: bool(v) for i, v in enumerate(tokens)})
 
-    def enabled(self, event: Event) -> Any:
+    def values_of(self, tokens: tuple[int, ...] | list[int]) -> list[bool]:
+        """A marking (tokens by place) as an assignment of the variables (by variable index)."""
+        return [bool(v) for v in tokens]
+
+    def tokens_of(self, values: list[bool]) -> tuple[int, ...]:
+        """The marking of an assignment of the variables (by variable index)."""
+        return tuple(int(v) for v in values)
+
+    def enabled(self, event: Any) -> Any:
         """The markings (safe ones) that enable ``event``: the cube of its guard, or false."""
         if event.after is None and not event.unsafe_all:
             return self.bdd.false

@@ -32,7 +32,7 @@ EXACT_EDGE_WORK = 2_000_000
 
 def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
     """Reachable (marking, transition) pairs, exactly: CUDD's double below 2**53, else Python folds."""
-    bdd, n = space.bdd, space.net.n_places
+    bdd, n = space.bdd, space.encoding.n_vars
     reach = space.reachable
     if space.n_states < 2**53 and n <= 1000:  # CUDD's count is a double: exact below 2**53, and 2**n must not overflow
         return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
@@ -51,15 +51,37 @@ def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
 
 
 def _stable(space: SymbolicStateSpace) -> dict[str, int]:
-    """Places with the same count in every reachable marking, with that count (one pass over the diagram)."""
+    """Places with the same count in every reachable marking, with that count (one pass over the diagram):
+    those whose every bit takes one value only."""
     enc = space.encoding
-    by_level = _walk.level_values(space.bdd, space.reachable, space.net.n_places)
+    by_level = _walk.level_values(space.bdd, space.reachable, enc.n_vars)
     out = {}
     for i, pid in enumerate(space.net.place_ids):
-        values = by_level[enc.level[i]]
-        if len(values) == 1:
-            out[pid] = int(next(iter(values)))
+        values = [by_level[enc.level[v]] for v in enc.place_vars[i]]
+        if all(len(v) == 1 for v in values):
+            out[pid] = sum(int(next(iter(v))) << k for k, v in enumerate(values))
     return out
+
+
+def _bounds(space: SymbolicStateSpace, stable: dict[str, int]) -> tuple[dict[str, int], int]:
+    """The most tokens each place holds in a reachable marking, and the most in a marking (weighted folds)."""
+    enc, bdd, reach = space.encoding, space.bdd, space.reachable
+    if max(enc.bounds, default=0) <= 1:  # one variable a place
+        bounds = {pid: (0 if stable.get(pid) == 0 else 1) for pid in space.net.place_ids}
+        return bounds, _walk.max_true(bdd, reach, enc.n_vars) or 0
+    every = [0] * enc.n_vars
+    bounds = {}
+    for i, pid in enumerate(space.net.place_ids):
+        if pid in stable:
+            bounds[pid] = stable[pid]
+        else:
+            weights = [0] * enc.n_vars
+            for k, v in enumerate(enc.place_vars[i]):
+                weights[enc.level[v]] = 1 << k
+            bounds[pid] = _walk.max_weight(bdd, reach, weights) or 0
+        for k, v in enumerate(enc.place_vars[i]):
+            every[enc.level[v]] = 1 << k
+    return bounds, _walk.max_weight(bdd, reach, every) or 0
 
 
 def _backward(space: SymbolicStateSpace, limits: _Limits) -> _Saturator:
@@ -92,7 +114,6 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     bdd, enc, net = space.bdd, space.encoding, space.net
     enabled = [enc.enabled(e) for e in enc.events]
     reach = space.reachable
-    n = net.n_places
     dead = _dead_set(space, enabled)
     deadlock = dead != bdd.false
     dead_transitions = [t for i, t in enumerate(net.transition_ids) if i not in space.fired]
@@ -103,14 +124,14 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         targets.update({f"t:{t}": enabled[i] for i, t in enumerate(net.transition_ids) if t not in dead_transitions})
     paths = space.paths_to(targets, max_seconds=remaining) if targets else {}
     stable = _stable(space)
-    bounds = {pid: (0 if stable.get(pid) == 0 else 1) for pid in net.place_ids}
+    bounds, most = _bounds(space, stable)
     live, reversible, live_reason = _liveness(space, enabled, deadlock, dead_transitions, deadline)
     edges = _edges(space, enabled)
     figures: dict[str, Any] = {
         "states": space.n_states, "edges": edges, "complete": True, "stop_reason": None,
-        "states_found": space.n_states, "edges_found": edges, "bounded": True, "safe": True,
-        "max_tokens_in_place": max(bounds.values(), default=0),
-        "max_tokens_in_marking": _walk.max_true(bdd, reach, n) or 0,
+        "states_found": space.n_states, "edges_found": edges, "bounded": True,
+        "safe": max(bounds.values(), default=0) <= 1,
+        "max_tokens_in_place": max(bounds.values(), default=0), "max_tokens_in_marking": most,
         "deadlock_reachable": deadlock, "dead_markings": space.count(dead) if deadlock else 0,
         "deadlock_witness": paths.get("deadlock") if deadlock else None,
         "quasi_live": not dead_transitions, "dead_transitions": dead_transitions,

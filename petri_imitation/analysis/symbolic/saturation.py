@@ -12,9 +12,12 @@ explicit stack of generators: diagrams have as many levels as the net has places
 from __future__ import annotations
 
 from collections.abc import Callable, Generator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .encoding import Event, SafeEncoding
+
+if TYPE_CHECKING:
+    from .bounded import BoundedEncoding
 
 __all__ = ["saturate", "dead_markings", "Stopped"]
 
@@ -31,17 +34,17 @@ _Frame = Generator[tuple[int, Any], Any, Any]
 
 
 class _Saturator:
-    def __init__(self, encoding: SafeEncoding, check: bool, poll: Callable[[], str | None],
+    def __init__(self, encoding: SafeEncoding | BoundedEncoding, check: bool, poll: Callable[[], str | None],
                  backward: bool = False, dead: bool = False) -> None:
         self.bdd = encoding.bdd
         self.check = check
         self.poll = poll
         self.backward = backward
         self.dead = dead  # remove the markings that enable a transition, instead of firing it
-        n = encoding.net.n_places
+        n = encoding.n_vars
         self.n = n
-        self.vars = [self.bdd.var(encoding.var_names[p]) for p in encoding.order]  # by level
-        self.at: list[list[Event]] = [[] for _ in range(n + 1)]
+        self.vars = [self.bdd.var(encoding.var_names[v]) for v in encoding.order]  # by level
+        self.at: list[list[Any]] = [[] for _ in range(n + 1)]  # Event or BoundedEvent
         for event in encoding.events:
             if event.after is not None or event.unsafe_all or event.unsafe_if_true:
                 self.at[event.top].append(event)
@@ -121,7 +124,7 @@ class _Saturator:
                 self.memo[key] = (f, result)  # f kept alive: its node id stays its own
 
 
-def dead_markings(encoding: SafeEncoding, markings: Any, poll: Callable[[], str | None]) -> Any:
+def dead_markings(encoding: SafeEncoding | BoundedEncoding, markings: Any, poll: Callable[[], str | None]) -> Any:
     """The markings of ``markings`` that enable no transition, one sub-diagram at a time.
 
     Each transition's enabling cube depends only on the levels from its top down, so it is
@@ -130,7 +133,7 @@ def dead_markings(encoding: SafeEncoding, markings: Any, poll: Callable[[], str 
     return _Saturator(encoding, False, poll, dead=True).run(markings)
 
 
-def saturate(encoding: SafeEncoding, start: Any, *, check: bool, poll: Callable[[], str | None],
+def saturate(encoding: SafeEncoding | BoundedEncoding, start: Any, *, check: bool, poll: Callable[[], str | None],
              backward: bool = False) -> Any:
     """Every marking reachable from ``start`` (``backward``: every marking reaching ``start``).
 

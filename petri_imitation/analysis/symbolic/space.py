@@ -12,12 +12,18 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Union
 
 from ...petrinet.net import PetriNet
 from . import _walk
-from .encoding import Event, SafeEncoding, UnsafeFiring
+from .encoding import SafeEncoding, UnsafeFiring
 from .order import force_order
+
+if TYPE_CHECKING:
+    from .bounded import BoundedEncoding
+
+#: Either encoding: one variable per place of a safe net, or each place's bits within its bound.
+Encoding = Union[SafeEncoding, "BoundedEncoding"]
 
 __all__ = ["SymbolicStateSpace", "symbolic_state_space", "UnsafeWitness", "new_manager", "process_memory",
            "SymbolicExplorer"]
@@ -67,7 +73,7 @@ class SymbolicStateSpace:
     """
 
     net: PetriNet
-    encoding: SafeEncoding
+    encoding: Encoding
     reachable: Any
     complete: bool
     stop_reason: str | None
@@ -87,21 +93,21 @@ class SymbolicStateSpace:
     def n_states(self) -> int:
         """The exact number of markings in ``reachable``."""
         if self._count is None:
-            self._count = _walk.exact_count(self.bdd, self.reachable, self.net.n_places)
+            self._count = _walk.exact_count(self.bdd, self.reachable, self.encoding.n_vars)
         return self._count
 
     def count(self, subset: Any) -> int:
         """The exact number of markings in a diagram ``subset`` over the same variables."""
-        return _walk.exact_count(self.bdd, subset, self.net.n_places)
+        return _walk.exact_count(self.bdd, subset, self.encoding.n_vars)
 
     def contains(self, tokens: Sequence[int]) -> bool:
-        """Whether the 0/1 marking ``tokens`` (by place index) is in ``reachable``."""
-        return _walk.contains(self.bdd, self.reachable, [bool(v) for v in tokens], self.encoding.var_index)
+        """Whether the marking ``tokens`` (by place index) is in ``reachable``."""
+        return _walk.contains(self.bdd, self.reachable, self.encoding.values_of(tuple(tokens)), self.encoding.var_index)
 
     def pick(self, subset: Any) -> tuple[int, ...] | None:
         """One marking of ``subset`` (places set by no constraint are empty), or None."""
-        values = _walk.pick_assignment(self.bdd, subset, self.encoding.var_index, self.net.n_places)
-        return None if values is None else tuple(int(v) for v in values)
+        values = _walk.pick_assignment(self.bdd, subset, self.encoding.var_index, self.encoding.n_vars)
+        return None if values is None else self.encoding.tokens_of(values)
 
     def markings(self, limit: int = 1_000_000) -> list[tuple[int, ...]]:
         """Every reachable marking, sorted (at most ``limit``; ValueError past it). For tests and small nets."""
@@ -110,7 +116,7 @@ class SymbolicStateSpace:
         names = self.encoding.var_names
         out = []
         for assignment in self.bdd.pick_iter(self.reachable, care_vars=set(names)):
-            out.append(tuple(int(assignment[name]) for name in names))
+            out.append(self.encoding.tokens_of([bool(assignment[name]) for name in names]))
         return sorted(out)
 
     def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None) -> dict[str, list[str] | None]:
@@ -123,7 +129,7 @@ class SymbolicStateSpace:
         return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, limits.exceeded)
 
 
-def _chain_order(encoding: SafeEncoding) -> list[Event]:
+def _chain_order(encoding: Encoding) -> list[Any]:
     """Transitions in the order the rounds apply them: deepest bottom level first, then by top level."""
     return sorted(encoding.events, key=lambda e: (-e.bottom, -e.top, e.index))
 
@@ -158,17 +164,25 @@ class SymbolicExplorer:
     """
 
     def __init__(self, net: PetriNet, *, max_bytes: int | None = None, proven_safe: bool = False,
-                 order: list[int] | None = None, bdd: Any = None) -> None:
+                 order: list[int] | None = None, bdd: Any = None, bounds: Sequence[int] | None = None) -> None:
         from .saturation import _Saturator
 
         start_tokens = net.initial_marking.tokens
-        if any(v > 1 for v in start_tokens):
-            raise ValueError(f"net {net.id!r} starts with more than one token in a place: not a safe net")
+        manager = bdd if bdd is not None else new_manager(max_bytes)
         self.net = net
         self.max_bytes = max_bytes
-        self.check = not proven_safe
-        self.encoding = SafeEncoding(net, bdd if bdd is not None else new_manager(max_bytes),
-                                     order or force_order(net))
+        self.encoding: Encoding
+        if bounds is not None and max(bounds, default=0) > 1:  # proven bounds: the binary encoding, no check
+            from .bounded import BoundedEncoding
+
+            self.check = False
+            self.encoding = BoundedEncoding(net, manager, order or force_order(net), list(bounds))
+        else:
+            if any(v > 1 for v in start_tokens):
+                raise ValueError(f"net {net.id!r} starts with more than one token in a place: not a safe net "
+                                 f"(give its proven place bounds for the binary encoding)")
+            self.check = not (proven_safe or bounds is not None)
+            self.encoding = SafeEncoding(net, manager, order or force_order(net))
         self.start = self.encoding.marking_cube(start_tokens)
         self._limits = _Limits(None, max_bytes)
         self._saturator = _Saturator(self.encoding, self.check, lambda: self._limits.exceeded())
@@ -202,8 +216,11 @@ class SymbolicExplorer:
 
 def symbolic_state_space(net: PetriNet, *, max_seconds: float | None = None, max_bytes: int | None = None,
                          proven_safe: bool = False, order: list[int] | None = None,
-                         bdd: Any = None) -> SymbolicStateSpace:
+                         bdd: Any = None, bounds: Sequence[int] | None = None) -> SymbolicStateSpace:
     """The reachable markings of ``net`` read as a safe net, by saturation on a FORCE order.
+
+    ``bounds``: proven place bounds (every reachable marking within them); past 1 token the
+    places are binary-encoded within them (:mod:`.bounded`), and no safeness is checked.
 
     ``proven_safe`` skips the overflow check (give it only when every place bound <= 1
     is proven). A net that turns out unsafe stops with ``stop_reason="not_safe"`` and a
@@ -216,12 +233,14 @@ def symbolic_state_space(net: PetriNet, *, max_seconds: float | None = None, max
     >>> symbolic_state_space(thesis_example_net()).n_states
     5
     """
-    explorer = SymbolicExplorer(net, max_bytes=max_bytes, proven_safe=proven_safe, order=order, bdd=bdd)
+    explorer = SymbolicExplorer(net, max_bytes=max_bytes, proven_safe=proven_safe, order=order, bdd=bdd,
+                                bounds=bounds)
     return explorer.explore(max_seconds)
 
 
-def _unsafe_witness(encoding: SafeEncoding, over: UnsafeFiring, limits: _Limits) -> UnsafeWitness | None:
+def _unsafe_witness(encoding: Encoding, over: UnsafeFiring, limits: _Limits) -> UnsafeWitness | None:
     """The path to a marking that enables the overflowing transition, then that transition (None past the limits)."""
+    assert isinstance(encoding, SafeEncoding)  # only the safe encoding checks safeness
     start = encoding.marking_cube(encoding.net.initial_marking.tokens)
     space = SymbolicStateSpace(encoding.net, encoding, start, False, "not_safe", True, 0.0)
     event = encoding.events[over.transition]

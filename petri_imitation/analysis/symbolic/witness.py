@@ -106,7 +106,7 @@ def trace_back(space: SymbolicStateSpace, rounds: list[Any], targets: dict[str, 
     pending: dict[int, list[tuple[str, list[bool], list[str]]]] = {}
     for name, target in targets.items():
         hit = target & rounds[last]
-        values = _walk.pick_assignment(bdd, hit, space.encoding.var_index, space.net.n_places)
+        values = _walk.pick_assignment(bdd, hit, space.encoding.var_index, space.encoding.n_vars)
         if values is not None:
             pending.setdefault(_first_round(space, rounds, values, last), []).append((name, values, []))
     for j in range(last, 0, -1):
