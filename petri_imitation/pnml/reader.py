@@ -997,8 +997,11 @@ def _read(data: bytes, path: str | None, strict: bool = False) -> tuple[list[Pet
         listing = "; ".join(problems[:3]) + (f"; and {len(problems) - 3} more" if len(problems) > 3 else "")
         raise PNMLError(f"not ISO/IEC 15909-2 PNML (strict reading): {report.summary()}"
                         + (f" ({listing})" if listing else ""), path=path)
+    from .nupn import attach_nupn
+
     for net in nets:
         vars(net)["pnml_report"] = report
+        attach_nupn(net, path)  # the contest's unit tree, as plain data for the symbolic engine's order
     return nets, report
 
 

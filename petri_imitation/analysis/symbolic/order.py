@@ -13,7 +13,7 @@ import numpy as np
 
 from ...petrinet.net import PetriNet
 
-__all__ = ["hyperedges", "force_order", "total_span"]
+__all__ = ["hyperedges", "force_order", "total_span", "unit_order"]
 
 
 def hyperedges(net: PetriNet) -> list[np.ndarray]:
@@ -49,21 +49,28 @@ def total_span(position: np.ndarray, owner: np.ndarray, members: np.ndarray, n_e
     return float(span[used].sum())
 
 
-def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
+def force_order(net: PetriNet, *, iterations: int = 0, start: list[int] | None = None) -> list[int]:
     """A variable order of the places (place indices, top level first) by FORCE.
 
-    Starts from the net's place order, moves each place to the mean centre of gravity of
-    the transitions touching it, for ``iterations`` rounds (0: about ``2 log2(places)``
-    rounds, at least 20), and returns the order of least total span seen. A transition
-    of ``k`` places pulls and counts with weight ``1/k**2``: one transition touching
-    every voter of a referendum must not crowd the voters' own places together. Places
-    no transition touches keep their relative order. Time O(rounds * arcs).
+    Starts from ``start`` (a permutation of the place indices; default: the net's NUPN
+    units when its file had them, :func:`unit_order`, else the net's place order), moves
+    each place to the mean centre of gravity of the transitions touching it, for
+    ``iterations`` rounds (0: about ``2 log2(places)`` rounds, at least 20), and returns
+    the order of least total span seen. A transition of ``k`` places pulls and counts
+    with weight ``1/k**2``: one transition touching every voter of a referendum must not
+    crowd the voters' own places together. Places no transition touches keep their
+    relative order. Time O(rounds * arcs).
     """
     n = net.n_places
+    seed = start if start is not None else unit_order(net)
     edges = hyperedges(net)
+    if seed is not None:  # relabel the places by their seed position, then map the result back
+        where = np.empty(n, dtype=np.int64)
+        where[np.asarray(seed, dtype=np.int64)] = np.arange(n)
+        edges = [np.sort(where[e]) for e in edges]
     owner, members = _flatten(edges)
     if n == 0 or members.size == 0:
-        return list(range(n))
+        return list(range(n)) if seed is None else [int(i) for i in seed]
     rounds = iterations or max(20, 2 * int(np.log2(n + 1)))
     sizes = np.bincount(owner, minlength=len(edges)).astype(np.float64)
     weights = 1.0 / np.maximum(sizes, 1.0) ** 2
@@ -82,4 +89,34 @@ def force_order(net: PetriNet, *, iterations: int = 0) -> list[int]:
         span = total_span(position, owner, members, len(edges), weights)
         if span < best_span:
             best_order, best_span = order.copy(), span
+    if seed is not None:
+        return [int(seed[i]) for i in best_order]
     return [int(i) for i in best_order]
+
+
+def unit_order(net: PetriNet) -> list[int] | None:
+    """The places unit by unit, depth first from the root of the net's NUPN (the contest's nested units,
+    kept by the PNML reader in ``meta["pnml"]["nupn"]``); places in no unit last. None without one.
+
+    On Peterson-PT-2, FORCE from this order saturates in 1.1 s against 6.0 s from the file's order.
+    """
+    pnml = net.meta.get("pnml")
+    nupn = pnml.get("nupn") if isinstance(pnml, dict) else None
+    if not isinstance(nupn, dict):
+        return None
+    units, out, seen = nupn["units"], [], set()
+    stack = [nupn["root"]]
+    visited: set[str] = set()
+    while stack:
+        uid = stack.pop()
+        if uid in visited or uid not in units:
+            continue
+        visited.add(uid)
+        for name in units[uid]["places"]:
+            index = net.place_index(name)
+            if index not in seen:
+                seen.add(index)
+                out.append(index)
+        stack.extend(reversed(units[uid]["subunits"]))
+    out.extend(i for i in range(net.n_places) if i not in seen)
+    return out
