@@ -623,6 +623,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
             report.update(counts)
             clock.done("semiflows", stopped=stopped)
             report["unbounded_places"] = []
+            _structural_deadlock(net, report)
             report.update(clock.figures())
             report["seconds"] = round(time.perf_counter() - t0, 6)
             return report
@@ -669,9 +670,22 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     report.update(counts)
     clock.done("semiflows", stopped=stopped)
     report.update(tail)
+    _structural_deadlock(net, report)
     report.update(clock.figures())
     report["seconds"] = round(time.perf_counter() - t0, 6)
     return report
+
+
+def _structural_deadlock(net: PetriNet, report: dict) -> None:
+    """A deadlock verdict the limits left unknown, decided from the structure where a transition is
+    never disabled (:mod:`.always_enabled`): ``deadlock_reachable: false``, ``deadlock_method: "structural"``."""
+    if report.get("deadlock_reachable") is not None:
+        return
+    from .always_enabled import structural_deadlock_freedom
+
+    free = structural_deadlock_freedom(net)
+    if free is not None:
+        report.update(deadlock_reachable=False, deadlock_method="structural", deadlock_reason=free)
 
 
 def _bounded_figures(net: PetriNet, max_states: int | None, deadline: float | None, bounds: list[int | None],
@@ -796,9 +810,15 @@ def _unbounded_figures(net: PetriNet, max_states: int | None, deadline: float | 
         "states_found": rg.n_states, "edges_found": rg.n_edges,
     }
     if not d.found:
-        out["deadlock_reason"] = (
-            f"no dead marking among the {rg.n_states} markings explored ({rg.stop_reason}); "
-            "the coverability graph does not decide deadlocks of an unbounded net")
+        from .always_enabled import structural_deadlock_freedom
+
+        free = structural_deadlock_freedom(net)
+        if free is not None:
+            out.update(deadlock_reachable=False, dead_markings=0, deadlock_method="structural", deadlock_reason=free)
+        else:
+            out["deadlock_reason"] = (
+                f"no dead marking among the {rg.n_states} markings explored ({rg.stop_reason}); "
+                "the coverability graph does not decide deadlocks of an unbounded net")
     if live is None:
         out["live_reason"] = "liveness of an unbounded net is not decided by the coverability graph"
     if not cov.complete:

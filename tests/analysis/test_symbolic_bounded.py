@@ -87,3 +87,25 @@ def test_mcc_bounded_nets_give_the_oracle_figures(shared_dir, model):
                 "quasi_live", "stable_marking", "live"):
         if key in expected:
             assert report[key] == expected[key], key
+
+
+def test_deadlock_freedom_from_a_transition_never_disabled():
+    """An unbounded net whose pump is always enabled: deadlock-free by the structure (LoLA agrees)."""
+    from petri_imitation.analysis.always_enabled import always_enabled
+
+    net = PetriNet("pump")
+    for p, k in (("run", 1), ("grow", 0), ("idle", 0)):
+        net.add_place(p, tokens=k)
+    for t in ("pump", "drain"):
+        net.add_transition(t)
+    for s, d in (("run", "pump"), ("pump", "run"), ("pump", "grow"), ("grow", "drain"), ("drain", "idle")):
+        net.add_arc(s, d)
+    assert always_enabled(net) == ["pump"]
+    report = analysis_report(net)
+    assert report["bounded"] is False
+    assert report["deadlock_reachable"] is False and report["deadlock_method"] == "structural"
+    assert "'pump' is enabled in every reachable marking" in report["deadlock_reason"]
+    net.add_transition("stop")  # a transition that empties run: the rule no longer applies
+    net.add_arc("run", "stop")
+    assert always_enabled(net) == []
+    assert analysis_report(net)["deadlock_reachable"] is True  # firing stop leads to a dead marking

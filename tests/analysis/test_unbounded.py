@@ -98,7 +98,8 @@ def test_issue_example_lists_idle_too():
         w = unbounded_witnesses(net)[p]
         _assert_pump(net, p, w)
     assert r["quasi_live"] is True and r["dead_transitions"] == []
-    assert r["deadlock_reachable"] is None and "deadlock_reason" in r
+    # pump is never disabled (run starts marked, nothing empties it): deadlock-free by the structure
+    assert r["deadlock_reachable"] is False and r["deadlock_method"] == "structural" and "deadlock_reason" in r
 
 
 def test_chain_acceleration_and_self_loops():

@@ -87,3 +87,15 @@ def test_analyze_writes_no_status_line_when_piped(thesis, capsys):
     assert main(["analyze", thesis]) == 0
     err = capsys.readouterr().err
     assert "\r" not in err and "analyze" not in err
+
+
+def test_bounded_net_past_memory_counted_by_the_binary_encoding(tmp_path, capsys):
+    """24 places of 2 tokens: 3**24 markings, past any memory limit explicitly; exact on the binary encoding."""
+    net = build_net([p for i in range(24) for p in ((f"a{i}", 2), (f"b{i}", 0))], [f"t{i}" for i in range(24)],
+                    [a for i in range(24) for a in ((f"a{i}", f"t{i}"), (f"t{i}", f"b{i}"))])
+    path = str(tmp_path / "wide.pnml")
+    dump(net, path)
+    assert main(["analyze", path, "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["engine"] == "symbolic" and report["states"] == 3**24
+    assert report["max_tokens_in_place"] == 2 and report["safe"] is False and report["deadlock_reachable"] is True

@@ -76,7 +76,8 @@ def _exploding_net_file(tmp_path) -> str:
 def test_max_memory_stops_with_a_clean_error(tmp_path, capsys):
     path = _exploding_net_file(tmp_path)
     limit = _resident_mb() + 150  # the test process holds pytest's imports already
-    assert main(["analyze", path, "--max-memory", str(limit), "--max-states", "50000000"]) != 0
+    # the explicit engine stores every marking (the symbolic engine counts the 3**24 at once)
+    assert main(["analyze", path, "--max-memory", str(limit), "--max-states", "50000000", "--engine", "explicit"]) != 0
     err = capsys.readouterr().err
     assert f"the limit of {limit} MB (--max-memory) was reached" in err and "Traceback" not in err
 
