@@ -5,7 +5,11 @@ only (loading the net excluded), with its peak RSS (``ru_maxrss``) and a timeout
 shipped ``../shared/models/symbolic`` ones, a few MCC nets, and Philosophers-PT-N built by
 ``analysis/philosophers.py`` for the growth with N. Output: a Markdown table on stdout.
 
-    python analysis/bench_symbolic.py [--timeout 120] [--engines explicit,symbolic,auto]
+    python analysis/bench_symbolic.py [--timeout 120] [--engines explicit,symbolic,auto] [--runs 3] [--only A,B]
+
+Built nets: TokenRing, SharedMemory and Dekker by ``analysis/mcc_families.py``. A cell is
+the median of ``--runs`` fresh-process runs (engines interleaved), with the process's peak
+RSS and, for the symbolic engine, its own peak (``symbolic_peak_bytes``).
 """
 
 from __future__ import annotations
@@ -27,6 +31,10 @@ spec, engine = sys.argv[1], sys.argv[2]
 if spec.startswith("philosophers:"):
     from philosophers import philosophers_net
     net = philosophers_net(int(spec.split(":")[1]))
+elif spec.startswith("family:"):
+    from mcc_families import FAMILIES
+    _, family, size = spec.split(":")
+    net = FAMILIES[family](int(size))
 else:
     from petri_imitation.pnml import load
     net = load(spec)
@@ -35,7 +43,7 @@ r = analysis_report(net, engine=engine, max_seconds={seconds})
 seconds = time.perf_counter() - t
 print(json.dumps({{"seconds": seconds, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "states": r["states"], "engine": r["engine"], "complete": r["complete"],
-                  "deadlock": r["deadlock_reachable"]}}))
+                  "deadlock": r["deadlock_reachable"], "symbolic_mb": (r.get("symbolic_peak_bytes") or 0) / 2**20}}))
 """
 
 
@@ -44,7 +52,10 @@ def _nets() -> list[tuple[str, str]]:
     for name in ("LamportFastMutEx-PT-4", "SharedMemory-PT-000005", "Dekker-PT-010", "TokenRing-PT-005",
                  "Peterson-PT-2"):
         out.append((name, str(SHARED / "models" / "mcc" / name / "model.pnml")))
-    out += [(f"Philosophers-PT-{n:06d} (built)", f"philosophers:{n}") for n in (10, 50, 200, 500, 1000)]
+    out += [("TokenRing-PT-010 (built)", "family:token_ring:10"), ("SharedMemory-PT-000010 (built)",
+                                                                  "family:shared_memory:10")]
+    out += [(f"Dekker-PT-{n:03d} (built)", f"family:dekker:{n}") for n in (30, 50, 100)]
+    out += [(f"Philosophers-PT-{n:06d} (built)", f"philosophers:{n}") for n in (10, 50, 200, 500, 1000, 5000)]
     return out
 
 
@@ -66,7 +77,16 @@ def _cell(r: dict | None) -> str:
     if "error" in r:
         return "error"
     state = "" if r["complete"] else " (incomplete)"
-    return f"{r['seconds']:.2f} s, {r['peak_mb']:.0f} MB{state}"
+    diagram = f" (diagrams {r['symbolic_mb']:.0f} MB)" if r.get("symbolic_mb") else ""
+    return f"{r['seconds']:.2f} s, {r['peak_mb']:.0f} MB{diagram}{state}"
+
+
+def _median(runs: list[dict | None]) -> dict | None:
+    """The run of median time (a timeout counts as the longest)."""
+    done = sorted((r for r in runs if r is not None and "error" not in r), key=lambda r: r["seconds"])
+    if len(done) < len(runs) - len(done):
+        return next((r for r in runs if r is None or "error" in r), None)
+    return done[(len(done) - 1) // 2] if done else None
 
 
 def main() -> None:
@@ -74,6 +94,7 @@ def main() -> None:
     parser.add_argument("--timeout", type=float, default=120.0)
     parser.add_argument("--engines", default="explicit,symbolic,auto")
     parser.add_argument("--only", default=None, help="comma-separated net names (prefix match)")
+    parser.add_argument("--runs", type=int, default=1, help="fresh-process runs per cell (median shown)")
     args = parser.parse_args()
     engines = args.engines.split(",")
     print("| net | states | " + " | ".join(engines) + " | auto chose |")
@@ -81,7 +102,11 @@ def main() -> None:
     for name, spec in _nets():
         if args.only and not any(name.startswith(o) for o in args.only.split(",")):
             continue
-        results = {e: _run(spec, e, args.timeout) for e in engines}
+        runs: dict[str, list[dict | None]] = {e: [] for e in engines}
+        for _ in range(args.runs):  # engines interleaved run by run
+            for e in engines:
+                runs[e].append(_run(spec, e, args.timeout))
+        results = {e: _median(runs[e]) for e in engines}
         states = next((r["states"] for r in results.values() if r and r.get("states") is not None), None)
         digits = str(states)
         big = isinstance(states, int) and states > 10**9
