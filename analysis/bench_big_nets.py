@@ -1,0 +1,82 @@
+"""Benchmark: big nets load sparse and are analysed within their limits (issue 22, "Big nets load").
+
+Writes a chain of ``--chain`` places and transitions (one token walking down it) and
+Philosophers-PT-``--philosophers`` (``analysis/philosophers.py``) as PNML files, then, each
+in a fresh process: ``petri_imitation.pnml.load`` alone (seconds, peak RSS), and
+``petri-imitation analyze FILE --json --max-seconds S`` (wall seconds from outside, the
+engine, completeness, the exact state count and the symbolic engine's peak).
+
+    python analysis/bench_big_nets.py [--chain 20000] [--philosophers 5000] [--max-seconds 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "analysis"))
+
+LOAD = """
+import resource, sys, time
+t = time.perf_counter()
+from petri_imitation.pnml import load
+net = load(sys.argv[1])
+print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, net.n_places)
+"""
+
+
+def chain_net(n: int):  # noqa: ANN201 - a PetriNet; imported lazily
+    """``n`` places ``p0 .. p{n-1}`` and ``n`` transitions ``t_i: p_i -> p_{i+1}`` (the last back to p0), one token."""
+    from petri_imitation.petrinet import PetriNet
+
+    net = PetriNet(f"chain-{n}")
+    for i in range(n):
+        net.add_place(f"p{i}", tokens=int(i == 0))
+    for i in range(n):
+        net.add_transition(f"t{i}")
+        net.add_arc(f"p{i}", f"t{i}")
+        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
+    return net
+
+
+def _analyze(path: str, seconds: float) -> str:
+    argv = [sys.executable, "-m", "petri_imitation.cli.main", "analyze", path, "--json", "--max-seconds", str(seconds)]
+    start = time.perf_counter()
+    done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, timeout=seconds * 20 + 60)
+    wall = time.perf_counter() - start
+    report = json.loads(done.stdout)
+    return (f"{wall:.1f} s wall (limit {seconds:g} s), exit {done.returncode}, engine {report['engine']}, "
+            f"complete {report['complete']}, states {report['states']}, stop {report['stop_reason']}, "
+            f"symbolic peak {(report.get('symbolic_peak_bytes') or 0) / 2**20:.0f} MB")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--chain", type=int, default=20_000)
+    parser.add_argument("--philosophers", type=int, default=5_000)
+    parser.add_argument("--max-seconds", type=float, default=10.0)
+    args = parser.parse_args()
+    from philosophers import philosophers_net
+
+    from petri_imitation.pnml import dump
+
+    with tempfile.TemporaryDirectory() as tmp:
+        nets = {"chain": (chain_net(args.chain), args.max_seconds),
+                "philosophers": (philosophers_net(args.philosophers), 120.0)}
+        for name, (net, seconds) in nets.items():
+            path = str(Path(tmp) / f"{name}.pnml")
+            dump(net, path)
+            load = subprocess.run([sys.executable, "-c", LOAD, path], capture_output=True, text=True, cwd=ROOT)
+            load_s, load_mb, places = load.stdout.split()
+            print(f"{net.id}: {places} places, {net.n_transitions} transitions; load {float(load_s):.2f} s, "
+                  f"{float(load_mb):.0f} MB; analyze: {_analyze(path, seconds)}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
