@@ -26,8 +26,12 @@ WITNESS_SECONDS = 10.0
 #: Seconds the backward fixpoints of liveness and reversibility may take at most.
 LIVENESS_SECONDS = 5.0
 
-#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states or 1,000 places.
+#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states or 1,000 variables.
 EXACT_EDGE_WORK = 2_000_000
+
+#: Seconds the exact edge count by Python folds may take (Philosophers-PT-000100 on a 2,587-node diagram:
+#: 500 folds, 34 s on a loaded machine).
+EDGE_SECONDS = 2.0
 
 
 def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
@@ -38,7 +42,14 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
         return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
     if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
         return None
-    return sum(space.count(reach & e) for e in enabled if e != bdd.false)
+    deadline = time.perf_counter() + EDGE_SECONDS
+    total = 0
+    for e in enabled:
+        if e != bdd.false:
+            total += space.count(reach & e)
+            if time.perf_counter() > deadline:
+                return None
+    return total
 
 
 def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
@@ -140,8 +151,9 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         "bdd_nodes": reach.dag_size,
     }
     if edges is None:
-        figures["edges_reason"] = (f"the exact edge count (past 2**53 states or 1,000 places) would visit "
-                                   f"more than {EXACT_EDGE_WORK:,} diagram nodes")
+        figures["edges_reason"] = (f"the exact edge count (past 2**53 states or 1,000 variables) would visit "
+                                   f"more than {EXACT_EDGE_WORK:,} diagram nodes or take more than "
+                                   f"{EDGE_SECONDS:g} s")
     if deadlock and figures["deadlock_witness"] is None:
         figures["deadlock_witness_reason"] = (f"the witness search stopped at its time limit "
                                               f"({WITNESS_SECONDS:g} s at most)")
