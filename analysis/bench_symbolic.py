@@ -54,7 +54,7 @@ def _nets() -> list[tuple[str, str]]:
         out.append((name, str(SHARED / "models" / "mcc" / name / "model.pnml")))
     out += [("TokenRing-PT-010 (built)", "family:token_ring:10"), ("SharedMemory-PT-000010 (built)",
                                                                   "family:shared_memory:10")]
-    out += [(f"Dekker-PT-{n:03d} (built)", f"family:dekker:{n}") for n in (30, 50, 100)]
+    out += [(f"Dekker-PT-{n:03d} (built)", f"family:dekker:{n}") for n in (5, 15, 25, 30)]
     out += [(f"Philosophers-PT-{n:06d} (built)", f"philosophers:{n}") for n in (10, 50, 200, 500, 1000, 5000)]
     return out
 
