@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -99,3 +100,31 @@ def test_bounded_net_past_memory_counted_by_the_binary_encoding(tmp_path, capsys
     report = json.loads(capsys.readouterr().out)
     assert report["engine"] == "symbolic" and report["states"] == 3**24
     assert report["max_tokens_in_place"] == 2 and report["safe"] is False and report["deadlock_reachable"] is True
+
+
+def test_analyze_shows_a_status_line_on_a_terminal(thesis, monkeypatch, capsys):
+    """Past a second on a terminal, ``analyze`` rewrites one status line on stderr, then clears it."""
+    import io
+    import sys
+    import time
+
+    import petri_imitation.analysis.properties as properties
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    real = properties.analysis_report
+
+    def slow(*args, **kwargs):
+        time.sleep(1.6)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(properties, "analysis_report", slow)
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main(["analyze", thesis]) == 0
+    shown = terminal.getvalue()
+    net_id = thesis_example_net().id
+    assert re.search(rf"\r\033\[Kanalyze {net_id}: \(\d+ s\)", shown)  # the status line, with the seconds so far
+    assert shown.endswith("\r\033[K")  # cleared before the report
