@@ -364,7 +364,3 @@ def timed_poll(max_seconds: float | None) -> Callable[[], str | None]:
     deadline = time.perf_counter() + max_seconds
     return lambda: "max_seconds" if time.perf_counter() > deadline else None
 
-
-def is_upper_bound(f: Formula) -> bool:
-    """Whether ``f`` is an upper-bound query (answered by :meth:`SymbolicLabels.upper_bound`)."""
-    return isinstance(f, UpperBound)
