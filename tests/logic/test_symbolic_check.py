@@ -167,11 +167,11 @@ def test_reachability_witnesses_replay_and_upper_bounds_match():
     assert sum(best.witness.markings[-1][net.place_index(p)] for p in ("p1", "p2", "p5")) == best.verdict
 
 
-def test_ltl_falls_back_and_unsafe_nets_go_explicit(tmp_path, capsys):
+def test_ltl_falls_back_and_unbounded_nets_go_explicit(tmp_path, capsys):
     net = thesis_example_net()
     result = Checker(net, engine="symbolic").check("A G F p1 >= 1")  # LTL
     assert result.engine == "explicit" and "LTL" in result.engine_reason
-    two = PetriNet("two")
+    two = PetriNet("two")  # two tokens in a, bounded: binary-encoded, answered symbolically
     two.add_place("a", tokens=2)
     two.add_place("b")
     two.add_transition("t")
@@ -181,7 +181,13 @@ def test_ltl_falls_back_and_unsafe_nets_go_explicit(tmp_path, capsys):
     dump(two, path)
     assert main(["check", str(path), "--formula", "EF b = 2", "--engine", "symbolic", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["engine"] == "explicit" and "safe nets only" in data["engine_reason"]
+    assert data["engine"] == "symbolic" and data["results"]["formula"] is True
+    assert data["witnesses"]["formula"]["transitions"] == ["t", "t"]
+    two.add_arc("t", "a")  # t now pumps b without bound: no bound proven, the explicit engine answers
+    dump(two, path)
+    assert main(["check", str(path), "--formula", "EF b = 2", "--engine", "symbolic", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["engine"] == "explicit" and "not every place bound is proven" in data["engine_reason"]
     assert data["results"]["formula"] is True
 
 
