@@ -42,13 +42,14 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
         return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
     if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
         return None
-    deadline = time.perf_counter() + EDGE_SECONDS
+    start = time.perf_counter()
+    terms = [e for e in enabled if e != bdd.false]
     total = 0
-    for e in enabled:
-        if e != bdd.false:
-            total += space.count(reach & e)
-            if time.perf_counter() > deadline:
-                return None
+    for done, e in enumerate(terms, 1):
+        total += space.count(reach & e)
+        spent = time.perf_counter() - start
+        if spent / done * len(terms) > EDGE_SECONDS:  # the folds so far, extrapolated, say it would not finish
+            return None
     return total
 
 
