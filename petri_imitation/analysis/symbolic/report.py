@@ -26,19 +26,31 @@ WITNESS_SECONDS = 10.0
 #: Seconds the backward fixpoints of liveness and reversibility may take at most.
 LIVENESS_SECONDS = 5.0
 
-#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states or 1,000 places.
+#: Node visits (transitions x diagram nodes) the exact edge count may take past 2**53 states or 1,000 variables.
 EXACT_EDGE_WORK = 2_000_000
+
+#: Seconds the exact edge count by Python folds may take (Philosophers-PT-000100 on a 2,587-node diagram:
+#: 500 folds, 34 s on a loaded machine).
+EDGE_SECONDS = 2.0
 
 
 def _edges(space: SymbolicStateSpace, enabled: list[Any]) -> int | None:
     """Reachable (marking, transition) pairs, exactly: CUDD's double below 2**53, else Python folds."""
-    bdd, n = space.bdd, space.net.n_places
+    bdd, n = space.bdd, space.encoding.n_vars
     reach = space.reachable
     if space.n_states < 2**53 and n <= 1000:  # CUDD's count is a double: exact below 2**53, and 2**n must not overflow
         return sum(int(bdd.count(reach & e, n)) for e in enabled if e != bdd.false)
     if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
         return None
-    return sum(space.count(reach & e) for e in enabled if e != bdd.false)
+    start = time.perf_counter()
+    terms = [e for e in enabled if e != bdd.false]
+    total = 0
+    for done, e in enumerate(terms, 1):
+        total += space.count(reach & e)
+        spent = time.perf_counter() - start
+        if spent / done * len(terms) > EDGE_SECONDS:  # the folds so far, extrapolated, say it would not finish
+            return None
+    return total
 
 
 def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
@@ -51,15 +63,37 @@ def _dead_set(space: SymbolicStateSpace, enabled: list[Any]) -> Any:
 
 
 def _stable(space: SymbolicStateSpace) -> dict[str, int]:
-    """Places with the same count in every reachable marking, with that count (one pass over the diagram)."""
+    """Places with the same count in every reachable marking, with that count (one pass over the diagram):
+    those whose every bit takes one value only."""
     enc = space.encoding
-    by_level = _walk.level_values(space.bdd, space.reachable, space.net.n_places)
+    by_level = _walk.level_values(space.bdd, space.reachable, enc.n_vars)
     out = {}
     for i, pid in enumerate(space.net.place_ids):
-        values = by_level[enc.level[i]]
-        if len(values) == 1:
-            out[pid] = int(next(iter(values)))
+        values = [by_level[enc.level[v]] for v in enc.place_vars[i]]
+        if all(len(v) == 1 for v in values):
+            out[pid] = sum(int(next(iter(v))) << k for k, v in enumerate(values))
     return out
+
+
+def _bounds(space: SymbolicStateSpace, stable: dict[str, int]) -> tuple[dict[str, int], int]:
+    """The most tokens each place holds in a reachable marking, and the most in a marking (weighted folds)."""
+    enc, bdd, reach = space.encoding, space.bdd, space.reachable
+    if max(enc.bounds, default=0) <= 1:  # one variable a place
+        bounds = {pid: (0 if stable.get(pid) == 0 else 1) for pid in space.net.place_ids}
+        return bounds, _walk.max_true(bdd, reach, enc.n_vars) or 0
+    every = [0] * enc.n_vars
+    bounds = {}
+    for i, pid in enumerate(space.net.place_ids):
+        if pid in stable:
+            bounds[pid] = stable[pid]
+        else:
+            weights = [0] * enc.n_vars
+            for k, v in enumerate(enc.place_vars[i]):
+                weights[enc.level[v]] = 1 << k
+            bounds[pid] = _walk.max_weight(bdd, reach, weights) or 0
+        for k, v in enumerate(enc.place_vars[i]):
+            every[enc.level[v]] = 1 << k
+    return bounds, _walk.max_weight(bdd, reach, every) or 0
 
 
 def _backward(space: SymbolicStateSpace, limits: _Limits) -> _Saturator:
@@ -92,7 +126,6 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     bdd, enc, net = space.bdd, space.encoding, space.net
     enabled = [enc.enabled(e) for e in enc.events]
     reach = space.reachable
-    n = net.n_places
     dead = _dead_set(space, enabled)
     deadlock = dead != bdd.false
     dead_transitions = [t for i, t in enumerate(net.transition_ids) if i not in space.fired]
@@ -103,14 +136,14 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         targets.update({f"t:{t}": enabled[i] for i, t in enumerate(net.transition_ids) if t not in dead_transitions})
     paths = space.paths_to(targets, max_seconds=remaining) if targets else {}
     stable = _stable(space)
-    bounds = {pid: (0 if stable.get(pid) == 0 else 1) for pid in net.place_ids}
+    bounds, most = _bounds(space, stable)
     live, reversible, live_reason = _liveness(space, enabled, deadlock, dead_transitions, deadline)
     edges = _edges(space, enabled)
     figures: dict[str, Any] = {
         "states": space.n_states, "edges": edges, "complete": True, "stop_reason": None,
-        "states_found": space.n_states, "edges_found": edges, "bounded": True, "safe": True,
-        "max_tokens_in_place": max(bounds.values(), default=0),
-        "max_tokens_in_marking": _walk.max_true(bdd, reach, n) or 0,
+        "states_found": space.n_states, "edges_found": edges, "bounded": True,
+        "safe": max(bounds.values(), default=0) <= 1,
+        "max_tokens_in_place": max(bounds.values(), default=0), "max_tokens_in_marking": most,
         "deadlock_reachable": deadlock, "dead_markings": space.count(dead) if deadlock else 0,
         "deadlock_witness": paths.get("deadlock") if deadlock else None,
         "quasi_live": not dead_transitions, "dead_transitions": dead_transitions,
@@ -119,8 +152,9 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
         "bdd_nodes": reach.dag_size,
     }
     if edges is None:
-        figures["edges_reason"] = (f"the exact edge count (past 2**53 states or 1,000 places) would visit "
-                                   f"more than {EXACT_EDGE_WORK:,} diagram nodes")
+        figures["edges_reason"] = (f"the exact edge count (past 2**53 states or 1,000 variables) would visit "
+                                   f"more than {EXACT_EDGE_WORK:,} diagram nodes or take more than "
+                                   f"{EDGE_SECONDS:g} s")
     if deadlock and figures["deadlock_witness"] is None:
         figures["deadlock_witness_reason"] = (f"the witness search stopped at its time limit "
                                               f"({WITNESS_SECONDS:g} s at most)")
