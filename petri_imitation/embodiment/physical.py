@@ -225,6 +225,7 @@ class PhysicalWorld:
             k = self._handover_index(path)
             if k is not None:
                 return self._hand_over(block, path, k)
+        self._park("right" if side == "left" else "left")
         hand = robot.attach(world, side)
         reach = reach_trajectory(hand.position_mm, path[0], dt_s=world.dt_s, random_state=0)
         robot.execute(world, reach.positions_mm, side=side)
@@ -242,6 +243,20 @@ class PhysicalWorld:
         end = np.asarray(hand.position_mm, dtype=float)
         robot.execute(world, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / world.dt_s))), side=side)
         return Outcome(True, detail=detail)
+
+    def _park(self, side: ArmSide) -> None:
+        """Bring the ``side`` arm's hand back to its rest point if it is elsewhere (an idle hand left
+        over a tower would hide the top block from the camera)."""
+        world, robot = self.world, self.robot
+        assert robot is not None
+        hand = world.hands.get(robot.hand_name(side))
+        if hand is None or hand.held is not None:
+            return
+        rest = np.asarray(robot.rest_mm[side], dtype=float)
+        if float(np.hypot(*(np.asarray(hand.position_mm, dtype=float) - rest))) <= 5.0:
+            return
+        robot.execute(world, reach_trajectory(hand.position_mm, rest, dt_s=world.dt_s,
+                                              random_state=0).positions_mm, side=side)
 
     def _hand_over(self, block: str, path: NDArray[np.float64], k: int) -> Outcome:
         """The first arm carries ``block`` along ``path[:k + 1]``, hands it to the second at ``path[k]``,
@@ -263,6 +278,7 @@ class PhysicalWorld:
         taken = world.grasp(block, taker)
         withdraw = np.asarray(giver.position_mm, dtype=float)
         robot.execute(world, np.linspace(withdraw, withdraw + (0.0, 60.0), max(2, int(0.3 / world.dt_s))), side=first)
+        self._park(first)  # an idle arm left over the midline would hide the blocks from the camera
         if not taken:
             return Outcome(False, f"the hand-over of {block!r} at {np.round(path[k], 1).tolist()} failed: the "
                            f"{second} hand could not grip it", {"arm": f"{first} -> {second}"})
@@ -300,6 +316,7 @@ class PhysicalWorld:
             world.run_hand(np.linspace(back[-1], back[-1] + (0.0, 80.0), max(2, int(0.3 / world.dt_s))))
             return Outcome(True, detail={"arm": "hand", "kind": "push"})
         arm = self.choose_arm(centre_line[0], centre_line[-1])
+        self._park("right" if arm == "left" else "left")
         hand = self.robot.attach(world, arm)
         self.robot.execute(world, reach_trajectory(hand.position_mm, above, dt_s=world.dt_s,
                                                    random_state=0).positions_mm, side=arm)

@@ -150,6 +150,8 @@ class NaoRobot:
         self.arms: dict[ArmSide, NaoArm] = {"left": NaoArm("left"), "right": NaoArm("right")}
         self.solvers = {side: IKSolver(arm, **ik_options) for side, arm in self.arms.items()}
         rest = rest_mm or {"left": (-120.0, 160.0), "right": (120.0, 160.0)}
+        self.rest_mm = {side: (placement.midline_x_mm + x, y) for side, (x, y) in rest.items()}
+        """Each arm's rest point in the world plane, mm."""
         self.joints: dict[ArmSide, NDArray[np.float64]] = {}
         for side in self.arms:
             x, y = rest[side]
