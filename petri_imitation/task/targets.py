@@ -75,7 +75,9 @@ def place_target_mm(task: TaskNet, percept: Percept, state: ObjectState, *,
         if state.location not in task.positions_mm:
             raise TaskError(f"the task net knows no position {state.location!r} "
                             f"(known: {', '.join(sorted(task.positions_mm)) or 'none'})")
-        return np.array([task.positions_mm[state.location], half + release_gap_mm])
+        x = _clear_of_neighbours(percept, state.block, task.positions_mm[state.location],
+                                 height[1] - height[0], 2 * half + release_gap_mm)
+        return np.array([x, half + release_gap_mm])
     supports = state.support.split("+")
     unseen = [s for s in supports if s not in percept.blocks]
     if unseen:
@@ -83,6 +85,31 @@ def place_target_mm(task: TaskNet, percept: Percept, state: ObjectState, *,
     boxes = [_view_box(percept, s) for s in supports]
     x = float(np.mean([(left + right) / 2 for left, right, _, _ in boxes]))
     return np.array([x, max(top for *_, top in boxes) + half + release_gap_mm])
+
+
+def _clear_of_neighbours(percept: Percept, block: str, x_mm: float, width_mm: float, height_mm: float, *,
+                         gap_mm: float = 2.0, max_shift_mm: float = 9.0) -> float:
+    """``x_mm``, the centre of a table slot ``width_mm`` wide, moved sideways by up to ``max_shift_mm``
+    so that ``block`` set down there clears by ``gap_mm`` every other perceived block that stands
+    lower than ``height_mm`` and reaches into the slot (a neighbour set out a few mm off its own
+    position). Unchanged where nothing reaches in, where blocks reach in from both sides, or where
+    the shift needed is larger (the monitor then sees what happened)."""
+    left, right = x_mm - width_mm / 2, x_mm + width_mm / 2
+    shift_right = shift_left = 0.0
+    for name, view in percept.blocks.items():
+        if name == block or view.centre_mm is None or view.size_mm is None:
+            continue
+        o_left, o_right, o_bottom, _ = _view_box(percept, name)
+        if o_bottom >= height_mm or o_right <= left - gap_mm or o_left >= right + gap_mm:
+            continue
+        if (o_left + o_right) / 2 < x_mm:
+            shift_right = max(shift_right, o_right + gap_mm - left)
+        else:
+            shift_left = max(shift_left, right + gap_mm - o_left)
+    if shift_right and shift_left:
+        return x_mm
+    shift = shift_right or -shift_left
+    return x_mm + shift if abs(shift) <= max_shift_mm else x_mm
 
 
 def push_path(percept: Percept, block: str, support: str, *, dt_s: float, clearance_mm: float = 12.0,
