@@ -1,7 +1,7 @@
 """Is an extended net safe to use in place of the old one?
 
-Five named checks on the engine's analyses (boundedness by coverability, reachability graphs,
-P-semiflows); each says whether it held, with a detail, a witness and, where a run shows the
+Five named checks on the engine's analyses (boundedness by coverability, reachability graphs)
+and on linear programs (P-semiflows); each says whether it held, with a detail, a witness and, where a run shows the
 problem, a witness firing sequence (``Check.sequence``, transition ids from the new net's
 initial marking, or from the error marking when ``Check.start`` says so):
 
@@ -20,7 +20,9 @@ initial marking, or from the error marking when ``Check.start`` says so):
   marking) where no controllable transition is enabled, other than the goal and markings
   already dead in the old net;
 - ``semiflows``: each P-semiflow of the old net is the restriction of a P-semiflow of the
-  new net, with the same value at the initial marking.
+  new net, with the same value at the initial marking. Decided on the cones of semiflows by
+  linear programs (:mod:`._extends`), not by listing them: a blocks-world plan has more
+  minimal semiflows than any list keeps, an extension only a few new places.
 
 The new net must keep every place and transition of the old one (ids equal); new places
 start empty.
@@ -35,10 +37,11 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import ReachabilityGraph, is_bounded, is_safe, p_semiflows, reachability_graph
+from ..analysis import ReachabilityGraph, is_bounded, is_safe, reachability_graph
 from ..petrinet.errors import PetriNetError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
+from ._extends import semiflows_extend
 
 __all__ = ["Check", "VerificationReport", "VerificationError", "verify_extension", "CHECKS", "GOAL_FROM"]
 
@@ -292,19 +295,24 @@ def _check_deadlocks(old_g: ReachabilityGraph, graphs: list[tuple[str, Reachabil
     return Check("no_new_deadlocks", True, "no dead marking added besides the goal")
 
 
+def _breaking(new: PetriNet, flow: dict[str, int]) -> list[str]:
+    """The new net's transitions that change the weighted sum of ``flow`` (new places at weight 0)."""
+    y_new = np.array([flow.get(p, 0) for p in new.place_ids], dtype=np.int64)
+    return [t for t, row in zip(new.transition_ids, new.incidence_matrix, strict=True) if row @ y_new]
+
+
 def _check_semiflows(old: PetriNet, new: PetriNet) -> Check:
-    old_s, new_s = p_semiflows(old), p_semiflows(new)
-    if not (old_s.complete and new_s.complete):
-        return Check("semiflows", None, "semiflow computation stopped at a limit")
-    for y in old_s:
-        extended = [z for z in new_s if all(z.vector.get(p, 0) == y.vector.get(p, 0) for p in old.place_ids)]
-        if not any(z.value(new.initial_marking, new) == y.value(old.initial_marking, old) for z in extended):
-            y_new = np.array([y.vector.get(p, 0) for p in new.place_ids], dtype=np.int64)
-            breaks = [t for t, row in zip(new.transition_ids, new.incidence_matrix, strict=True) if row @ y_new]
-            return Check("semiflows", False, f"no P-semiflow of the new net extends {y}; transitions that change "
-                         "its weighted sum: " + ", ".join(breaks), str(y))
-    return Check("semiflows", True, f"all {len(old_s)} P-semiflows of the old net still hold: "
-                 + "; ".join(str(y) for y in old_s))
+    """Decided on the semiflow cones, without listing the semiflows (:func:`._extends.semiflows_extend`):
+    blocks-world plans have more minimal semiflows than an enumeration can keep."""
+    verdict = semiflows_extend(old, new)
+    if verdict.held is False and verdict.witness is not None:
+        return Check("semiflows", False, f"{verdict.detail}: {_flow_text(verdict.witness)}; transitions that "
+                     "change its weighted sum: " + ", ".join(_breaking(new, verdict.witness)), verdict.witness)
+    return Check("semiflows", verdict.held, verdict.detail)
+
+
+def _flow_text(flow: dict[str, int]) -> str:
+    return " + ".join(p if w == 1 else f"{w} {p}" for p, w in flow.items())
 
 
 def _undecided(report: VerificationReport, detail: str) -> VerificationReport:

@@ -120,6 +120,31 @@ def test_rules_that_break_the_plan_logic_are_refused_with_witnesses(shared_dir):
     assert names[-1] == "stack_green_red.interrupt [person_near]"
 
 
+@pytest.mark.parametrize("problem", ["instance-2", "instance-4"])
+def test_restart_rules_are_verified_on_plans_with_too_many_semiflows_to_list(shared_dir, problem):
+    """The big PNP plans (66 and 80 places, world facts included) have more minimal P-semiflows than
+    their enumeration keeps; the semiflow check decides without them, so the rules are not refused."""
+    pytest.importorskip("unified_planning", reason="the [planning] extra is not installed")
+    pytest.importorskip("up_pyperplan", reason="the [planning] extra is not installed")
+    from petri_imitation.analysis import p_semiflows
+    from petri_imitation.planning.build import plan_from_pddl
+
+    root = shared_dir / "data" / "blocksworld" / "ipc2000-typed"
+    if not root.is_dir():
+        pytest.skip("../shared/data/blocksworld/ipc2000-typed is absent")
+    net = plan_from_pddl(root / "domain.pddl", root / f"{problem}.pddl", form="pnp").net
+    assert not p_semiflows(net, max_seconds=5).complete
+    rules = [Rule("unknown_state", action, "restart_action") for action in ("pick-up", "put-down", "stack", "unstack")]
+    result = add_rules(net, rules)
+    for verdict in result.verdicts:
+        assert verdict.accepted, verdict.report.reasons
+        assert verdict.report.checks["semiflows"].detail.startswith("every P-semiflow of the old net extends")
+    # skipping an action breaks the plan's facts: refused by the goal check, the semiflow check decided too
+    skipped = add_rules(net, [Rule("unknown_state", "stack", "skip_action")]).verdicts[0]
+    assert skipped.refused_by is not None and skipped.refused_by.name == "goal_reachable"
+    assert skipped.report.checks["semiflows"].held is False
+
+
 def test_python_rules(tmp_path, printer, capsys):
     rules = tmp_path / "rules.py"
     rules.write_text(

@@ -105,3 +105,90 @@ def _stray():
     net = PetriNet("stray")
     net.add_place("p9", 1)
     return net.marking({"p9": 1})
+
+
+def ladder(stages: int) -> PetriNet:
+    """A cycle of ``stages`` transitions s_i, each taking x_i and y_i and giving x_{i+1} and y_{i+1}:
+    2**stages minimal P-semiflows (one place per stage), ``stages`` reachable markings."""
+    net = PetriNet("ladder")
+    for i in range(stages):
+        for side in ("x", "y"):
+            net.add_place(f"{side}{i}", 1 if i == 0 else 0)
+    for i in range(stages):
+        net.add_transition(f"s{i}")
+        for side in ("x", "y"):
+            net.add_arc(f"{side}{i}", f"s{i}")
+            net.add_arc(f"s{i}", f"{side}{(i + 1) % stages}")
+    return net
+
+
+def with_pause(net: PetriNet, *, both_back: bool) -> PetriNet:
+    """``net`` with a pause: ``stop`` takes x0 and y0 into ``paused``; ``resume`` gives them back
+    (only x0 unless ``both_back``)."""
+    new = net.copy()
+    new.add_place("paused")
+    new.add_transition("stop")
+    new.add_transition("resume")
+    for p in ("x0", "y0"):
+        new.add_arc(p, "stop")
+    new.add_arc("stop", "paused")
+    new.add_arc("paused", "resume")
+    new.add_arc("resume", "x0")
+    if both_back:
+        new.add_arc("resume", "y0")
+    return new
+
+
+def test_semiflows_are_decided_when_their_enumeration_runs_out_of_room():
+    from petri_imitation.analysis import p_semiflows
+
+    old = ladder(14)  # 16,384 minimal P-semiflows: more than the enumeration keeps
+    assert not p_semiflows(old).complete
+    goal_marking = old.marking({"x1": 1, "y1": 1})
+    report = verify_extension(old, with_pause(old, both_back=True), goal_marking, goal_from="all")
+    assert report.accepted, report.reasons
+    check = report.checks["semiflows"]
+    assert check.held is True and check.detail.startswith("every P-semiflow of the old net extends")
+    # resume gives back x0 only: no semiflow with y0 survives; the witness is one, checked here
+    broken = verify_extension(old, with_pause(old, both_back=False), goal_marking, goal_from="all")
+    check = broken.checks["semiflows"]
+    assert check.held is False and not broken.accepted
+    flow = check.witness
+    assert isinstance(flow, dict) and flow.get("y0", 0) > 0
+    for t in old.transition_ids:  # an old semiflow: every old transition keeps its weighted sum
+        assert sum(w * (old.postset(t).get(p, 0) - old.preset(t).get(p, 0)) for p, w in flow.items()) == 0
+    assert check.detail.endswith("change its weighted sum: stop")
+
+
+def with_fork(weight: int) -> PetriNet:
+    """The chain with t3: p1 -> a + b and t4: a + b -> ``weight`` p1."""
+    net = chain()
+    for p in ("a", "b"):
+        net.add_place(p)
+    net.add_transition("t3")
+    net.add_transition("t4")
+    net.add_arc("p1", "t3")
+    for p in ("a", "b"):
+        net.add_arc("t3", p)
+        net.add_arc(p, "t4")
+    net.add_arc("t4", "p1", weight)
+    return net
+
+
+def test_semiflow_check_through_two_new_places_at_once():
+    old = chain()
+    kept = verify_extension(old, with_fork(1), goal(old)).checks["semiflows"]
+    assert kept.held is True and "the weights of its 2 new places eliminated" in kept.detail
+    # t4 gives two tokens for one: p0 + p1 + p2 cannot extend (a + b would have to weigh 1 and 2)
+    doubled = verify_extension(old, with_fork(2), goal(old)).checks["semiflows"]
+    assert doubled.held is False and doubled.witness == {"p0": 1, "p1": 1, "p2": 1}
+    assert doubled.detail.endswith("p0 + p1 + p2; transitions that change its weighted sum: t3, t4")
+
+
+def test_the_semiflow_check_says_undecided_with_its_reason_when_out_of_room():
+    from petri_imitation.verification._extends import semiflows_extend
+
+    old = ladder(4)
+    verdict = semiflows_extend(old, with_pause(old, both_back=True), max_rows=1)
+    assert verdict.held is None and verdict.witness is None
+    assert verdict.detail == "eliminating the 1 new places' weights would keep more than 1 constraints"
