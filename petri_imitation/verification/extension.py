@@ -146,10 +146,14 @@ def _check_bounded(old: PetriNet, new: PetriNet, limit: int) -> Check:
         if run is None and b.witness is not None:
             run = [*getattr(b.witness, "prefix", ()), *getattr(b.witness, "pump", ())] or None
         return Check("bounded_safe", b.bounded, "unbounded places: " + ", ".join(places) if places
-                     else "boundedness undecided", getattr(b.witness, "sequence", None),
-                     None if run is None else list(run))
+                     else f"boundedness undecided: neither the structural LP nor the coverability graph "
+                     f"decided it ({b.stop_reason or 'a limit'}; max_states={limit:,})",
+                     getattr(b.witness, "sequence", None), None if run is None else list(run))
     if is_safe(old, max_states=limit).safe:
         s = is_safe(new, max_states=limit)
+        if s.safe is None:
+            return Check("bounded_safe", None, f"bounded, but whether it stays safe, as the old net was, is "
+                         f"undecided ({s.stop_reason or 'a limit'}; max_states={limit:,})")
         if s.safe is not True:
             return Check("bounded_safe", s.safe, "the old net was safe; the new one is not: places above 1: "
                          + ", ".join(s.unsafe_places), list(s.unsafe_places))

@@ -137,3 +137,21 @@ def test_satisficing_pyperplan_and_fast_downward_when_installed(blocks, tmp_path
         pytest.skip("up-fast-downward is not installed (optional)")
     fd = plan(capsys, str(domain), str(problem), "--out", str(tmp_path / "y.pnml"), "--planner", "fast-downward-opt")
     assert fd["length"] == 12
+
+
+def test_plan_loads_only_its_own_command():
+    """``plan`` registers its own subcommand alone: it does not import the camera, the world or the
+    experiments that other commands need (about 3 s of CPU before the planner starts)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "from petri_imitation.cli.main import main\n"
+            "try:\n    main(['plan', '--help'])\nexcept SystemExit:\n    pass\n"
+            "print(sorted(m for m in ('petri_imitation.vision', 'petri_imitation.world', 'petri_imitation.demo',\n"
+            "      'petri_imitation.experiments', 'sklearn') if m in sys.modules))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "--pnp" in done.stdout and done.stdout.strip().splitlines()[-1] == "[]"
+    unknown = subprocess.run([sys.executable, "-m", "petri_imitation.cli.main", "nosuch"], capture_output=True,
+                             text=True)
+    assert unknown.returncode == 2 and "choose from 'analyze', 'check'" in unknown.stderr
