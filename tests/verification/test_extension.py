@@ -192,3 +192,62 @@ def test_the_semiflow_check_says_undecided_with_its_reason_when_out_of_room():
     verdict = semiflows_extend(old, with_pause(old, both_back=True), max_rows=1)
     assert verdict.held is None and verdict.witness is None
     assert verdict.detail == "eliminating the 1 new places' weights would keep more than 1 constraints"
+
+
+def _random_extension(rng) -> tuple[PetriNet, PetriNet]:
+    old = PetriNet("old")
+    n_places = rng.randint(2, 5)
+    for i in range(n_places):
+        old.add_place(f"p{i}", rng.randint(0, 1))
+    for j in range(rng.randint(1, 4)):
+        old.add_transition(f"t{j}")
+        for i in rng.sample(range(n_places), rng.randint(1, 2)):
+            old.add_arc(f"p{i}", f"t{j}", rng.randint(1, 2))
+        for i in rng.sample(range(n_places), rng.randint(1, 2)):
+            old.add_arc(f"t{j}", f"p{i}", rng.randint(1, 2))
+    new = old.copy()
+    for i in range(rng.randint(0, 3)):
+        new.add_place(f"q{i}")
+    for j in range(rng.randint(1, 3)):
+        new.add_transition(f"u{j}")
+        for p in rng.sample(new.place_ids, rng.randint(1, 2)):
+            new.add_arc(p, f"u{j}", rng.randint(1, 2))
+        for p in rng.sample(new.place_ids, rng.randint(1, 2)):
+            new.add_arc(f"u{j}", p, rng.randint(1, 2))
+    return old, new
+
+
+def _each_semiflow_extends(old: PetriNet, new: PetriNet) -> bool:
+    """The definition, semiflow by semiflow: each minimal P-semiflow y of ``old`` has z >= 0 making
+    (y, z) a P-semiflow of ``new`` (one LP each)."""
+    import numpy as np
+    from scipy.optimize import linprog
+
+    from petri_imitation.analysis import p_semiflows
+
+    c = new.incidence_matrix.astype(float)
+    added = [i for i, p in enumerate(new.place_ids) if p not in old.places]
+    kept = [new.place_index(p) for p in old.place_ids]
+    for y in p_semiflows(old):
+        rhs = -(c[:, kept] @ np.array([y.vector.get(p, 0) for p in old.place_ids], dtype=float))
+        if not added:
+            if np.abs(rhs).max() > 1e-9:
+                return False
+            continue
+        if linprog(np.zeros(len(added)), A_eq=c[:, added], b_eq=rhs, bounds=(0, None), method="highs").status:
+            return False
+    return True
+
+
+def test_the_cone_decision_agrees_with_the_semiflows_one_by_one():
+    import random
+
+    from petri_imitation.verification._extends import semiflows_extend
+
+    rng = random.Random(7)
+    verdicts = []
+    for _ in range(80):
+        old, new = _random_extension(rng)
+        verdicts.append(semiflows_extend(old, new).held)
+        assert verdicts[-1] is _each_semiflow_extends(old, new)
+    assert True in verdicts and False in verdicts
