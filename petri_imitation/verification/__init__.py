@@ -5,6 +5,8 @@ One implementation serves the recovery subnets a robot learns from a person
 (:mod:`petri_imitation.rules`). It sits on the net layers only.
 """
 
+from ._extends import Extends, semiflows_extend
 from .extension import CHECKS, Check, VerificationError, VerificationReport, verify_extension
 
-__all__ = ["CHECKS", "Check", "VerificationError", "VerificationReport", "verify_extension"]
+__all__ = ["CHECKS", "Check", "Extends", "VerificationError", "VerificationReport", "semiflows_extend",
+           "verify_extension"]

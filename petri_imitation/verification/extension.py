@@ -21,7 +21,7 @@ initial marking, or from the error marking when ``Check.start`` says so):
   already dead in the old net;
 - ``semiflows``: each P-semiflow of the old net is the restriction of a P-semiflow of the
   new net, with the same value at the initial marking. Decided on the cones of semiflows by
-  linear programs (:mod:`._extends`), not by listing them: a blocks-world plan has more
+  linear programs (:func:`.semiflows_extend`), not by listing them: a blocks-world plan has more
   minimal semiflows than any list keeps, an extension only a few new places.
 
 The new net must keep every place and transition of the old one (ids equal); new places

@@ -10,7 +10,7 @@ from petri_imitation.petrinet import PetriNet
 from petri_imitation.recovery import RecoveryError
 from petri_imitation.recovery import verify_extension as recovery_verify
 from petri_imitation.recovery.known import FAILURE_OUTCOME
-from petri_imitation.verification import CHECKS, VerificationError, verify_extension
+from petri_imitation.verification import CHECKS, VerificationError, semiflows_extend, verify_extension
 
 
 def chain() -> PetriNet:
@@ -186,8 +186,6 @@ def test_semiflow_check_through_two_new_places_at_once():
 
 
 def test_the_semiflow_check_says_undecided_with_its_reason_when_out_of_room():
-    from petri_imitation.verification._extends import semiflows_extend
-
     old = ladder(4)
     verdict = semiflows_extend(old, with_pause(old, both_back=True), max_rows=1)
     assert verdict.held is None and verdict.witness is None
@@ -241,8 +239,6 @@ def _each_semiflow_extends(old: PetriNet, new: PetriNet) -> bool:
 
 def test_the_cone_decision_agrees_with_the_semiflows_one_by_one():
     import random
-
-    from petri_imitation.verification._extends import semiflows_extend
 
     rng = random.Random(7)
     verdicts = []
