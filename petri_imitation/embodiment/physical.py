@@ -100,8 +100,10 @@ class ArmBody:
         if action.path_mm is None or action.kind == "push":
             outcome = owner.push(action)
         else:
-            path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
-            outcome = owner.carry_along(action.block, path, turn_deg=action.turn_deg)
+            offset = owner.offsets_mm.get(k, 0.0)
+            path = _shifted(np.asarray(action.path_mm, dtype=float), offset)
+            # an injected release fault lets go at once, off the point, as a hasty arm would
+            outcome = owner.carry_along(action.block, path, turn_deg=action.turn_deg, settle=not offset)
         if k in owner.arrangements:
             owner.arrange(owner.arrangements[k])
         owner.world.settle(owner.settle_s)
@@ -159,6 +161,9 @@ class PhysicalWorld:
     # ------------------------------------------------------------------ the body
     #: An arm "reaches" a point when its IK puts the hand within this distance of it, mm.
     REACH_MM = 1.0
+    #: An arm holds a block at its place this long before it lets go, s (a block set down fast bounces
+    #: in the grip, and let go mid-bounce it lands off-centre: plan-run nao_stack3, 8 mm).
+    SETTLE_S = 0.3
 
     def reach_error_mm(self, side: ArmSide, point_mm: NDArray[np.float64]) -> float:
         """How far the ``side`` arm's hand stays from ``point_mm`` at best (IK within the joint limits), mm."""
@@ -191,12 +196,14 @@ class PhysicalWorld:
             return None
         return k
 
-    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0) -> Outcome:
+    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
+                    settle: bool = True) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path (turning the wrist by
-        ``turn_deg`` over it), release, withdraw."""
+        ``turn_deg`` over it), release (a NAO arm first holds the block at its place for
+        :attr:`SETTLE_S` when ``settle``), withdraw."""
         if self.robot is None:
             return self._carry_with_hand(block, path, turn_deg)
-        return self._carry_with_arm(block, path, turn_deg)
+        return self._carry_with_arm(block, path, turn_deg, settle_s=self.SETTLE_S if settle else 0.0)
 
     def _carry_with_hand(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0) -> Outcome:
         world = self.world
@@ -217,20 +224,22 @@ class PhysicalWorld:
         world.run_hand(np.linspace(end, end + (0.0, 80.0), max(2, int(0.3 / world.dt_s))))
         return Outcome(True, detail={"arm": "hand"})
 
-    def _carry_with_arm(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0) -> Outcome:
+    def _carry_with_arm(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0,
+                        settle_s: float = 0.0) -> Outcome:
         world, robot = self.world, self.robot
         assert robot is not None
         side = self.choose_arm(path[0], path[-1])
         if max(self.reach_error_mm(side, p) for p in (path[0], path[-1])) > self.REACH_MM:
             k = self._handover_index(path)
             if k is not None:
-                return self._hand_over(block, path, k)
+                return self._hand_over(block, path, k, settle_s)
         self._park("right" if side == "left" else "left")
         hand = robot.attach(world, side)
         reach = reach_trajectory(hand.position_mm, path[0], dt_s=world.dt_s, random_state=0)
         robot.execute(world, reach.positions_mm, side=side)
         turns = np.deg2rad(turn_deg) * turn_shares(path) if turn_deg else 0.0
-        carried = robot.execute(world, path, side=side, grasp=block, release=True, turn_rad=turns)
+        carried = robot.execute(world, path, side=side, grasp=block, release=True, turn_rad=turns,
+                                settle_s=settle_s)
         error = np.asarray(carried.error_mm, dtype=float)
         detail = {"arm": side, "max_error_mm": float(error.max()) if error.size else 0.0,
                   **({"wrist_turn_deg": round(float(turn_deg), 1)} if turn_deg else {}),
@@ -258,7 +267,7 @@ class PhysicalWorld:
         robot.execute(world, reach_trajectory(hand.position_mm, rest, dt_s=world.dt_s,
                                               random_state=0).positions_mm, side=side)
 
-    def _hand_over(self, block: str, path: NDArray[np.float64], k: int) -> Outcome:
+    def _hand_over(self, block: str, path: NDArray[np.float64], k: int, settle_s: float = 0.0) -> Outcome:
         """The first arm carries ``block`` along ``path[:k + 1]``, hands it to the second at ``path[k]``,
         which carries it along ``path[k:]`` and lets go (see the module docstring)."""
         world, robot = self.world, self.robot
@@ -282,7 +291,7 @@ class PhysicalWorld:
         if not taken:
             return Outcome(False, f"the hand-over of {block!r} at {np.round(path[k], 1).tolist()} failed: the "
                            f"{second} hand could not grip it", {"arm": f"{first} -> {second}"})
-        leg2 = robot.execute(world, path[k:], side=second, release=True)
+        leg2 = robot.execute(world, path[k:], side=second, release=True, settle_s=settle_s)
         errors = np.concatenate([np.asarray(leg1.error_mm, float), np.asarray(leg2.error_mm, float)])
         detail = {"arm": f"{first} -> {second}", "handover_mm": [round(float(v), 1) for v in path[k]],
                   "max_error_mm": float(errors.max()) if errors.size else 0.0,

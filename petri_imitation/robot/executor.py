@@ -186,6 +186,7 @@ class NaoRobot:
         arrive_mm: float = 1.0,
         max_wait_s: float = 1.0,
         turn_rad: float | ArrayLike = 0.0,
+        settle_s: float = 0.0,
     ) -> TrajectoryFollower:
         """A world controller that executes ``trajectory`` (shape (T, 2) mm, or an object with
         ``positions_mm`` and ``times_s``); ``times_s`` defaults to one sample per world step.
@@ -194,7 +195,9 @@ class NaoRobot:
         grip once the hand is at the start; ``release`` lets go at the end. ``turn_rad``: the wrist
         turns the hand (and a block it holds) counter-clockwise in the world plane: a number, the
         whole turn, done evenly with the plan's clock; or shape (T,), the turn done at each sample of
-        the trajectory. At most the wrist's yaw range either way.
+        the trajectory. At most the wrist's yaw range either way. ``settle_s``: with ``release``, the
+        hand holds the last point this long once there before it lets go (a block set down fast
+        bounces in the grip; let go mid-bounce, it lands off-centre).
         """
         missing = [name for name in _WORLD_API if not hasattr(world, name)]
         if missing:
@@ -204,15 +207,17 @@ class NaoRobot:
         chosen: ArmSide = side or self.placement.side_for(float(planned[0, 0]))
         if chosen not in self.arms:
             raise ExecutionError(f"arm side must be 'left' or 'right', not {chosen!r}")
-        if not (arrive_mm > 0 and max_wait_s >= 0):
-            raise ExecutionError(f"arrive_mm ({arrive_mm}) must be > 0 and max_wait_s ({max_wait_s}) >= 0")
+        if not (arrive_mm > 0 and max_wait_s >= 0 and 0 <= settle_s <= max_wait_s):
+            raise ExecutionError(f"arrive_mm ({arrive_mm}) must be > 0, max_wait_s ({max_wait_s}) >= 0 and "
+                                 f"settle_s ({settle_s}) between 0 and max_wait_s")
         turns = _turn_profile(turn_rad, len(planned))
         wrist = self.arms[chosen]
         reach = float(wrist.upper[-1] - wrist.lower[-1])  # the WristYaw joint's whole range
         if not np.all(np.isfinite(turns)) or float(np.max(np.abs(turns))) > reach:
             raise ExecutionError(f"a wrist turn of {float(np.max(np.abs(turns))):.3f} rad is beyond the {chosen} "
                                  f"WristYaw's range ({reach:.3f} rad)")
-        return TrajectoryFollower(self, chosen, planned, times, grasp, release, arrive_mm, max_wait_s, turns)
+        return TrajectoryFollower(self, chosen, planned, times, grasp, release, arrive_mm, max_wait_s, turns,
+                                  settle_s=settle_s if release else 0.0)
 
     def execute(self, world: _WorldLike, trajectory: ArrayLike | Any, **options: Any) -> Execution:
         """Run :meth:`follower` as a controller of ``world``, stepping the world until it is done.
@@ -259,8 +264,12 @@ class TrajectoryFollower:
         arrive_mm: float,
         max_wait_s: float,
         turns_rad: NDArray[np.float64] | None = None,
+        *,
+        settle_s: float = 0.0,
     ) -> None:
         self.robot = robot
+        self.settle_s = float(settle_s)
+        self._arrived_s: float | None = None
         self.turns_rad = turns_rad if turns_rad is not None else np.zeros(len(planned_mm))
         self._start_angle: float | None = None
         self.side = side
@@ -303,9 +312,13 @@ class TrajectoryFollower:
         assert self._phase_start_s is not None
         here = self.robot.hand_world_mm(self.side)
         goal = self.planned_mm[0 if self._phase == 0 else -1]
-        arrived = float(np.linalg.norm(here - goal)) <= self.arrive_mm
+        arrived = float(np.linalg.norm(here - goal)) <= self.arrive_mm or self._still
         timed_out = world.time_s - self._phase_start_s >= self.max_wait_s - 1e-9
-        return arrived or self._still or timed_out
+        if self._phase == 2 and self.settle_s > 0 and arrived and not timed_out:
+            if self._arrived_s is None:
+                self._arrived_s = world.time_s
+            return world.time_s - self._arrived_s >= self.settle_s - 1e-9
+        return arrived or timed_out
 
     def _advance(self, world: _WorldLike, hand: Any) -> None:
         """Leave the lead-in (grasp, start the clock) or the arrival (release, finish)."""

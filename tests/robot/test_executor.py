@@ -165,3 +165,19 @@ def test_the_wrist_turns_a_held_block_over_the_plan_and_refuses_a_turn_past_its_
     assert true_scene(world)["blue"] == ObjectState("blue", "C", "red", aligned=True)
     with pytest.raises(ExecutionError, match="beyond the right WristYaw's range"):
         robot.follower(world, plan, side="right", turn_rad=4.0)
+
+
+def test_settle_holds_the_block_at_its_place_before_letting_go() -> None:
+    """With ``settle_s`` the hand stays at the last point that long once there, then releases."""
+    runs = {}
+    for settle in (0.0, 0.3):
+        world = BlockWorld({"red": 0.0, "blue": 100.0})
+        world.settle()
+        plan = carry_trajectory((100.0, 20.0), (0.0, 60.0), dt_s=world.dt_s, random_state=1)
+        execution = NaoRobot().execute(world, plan, grasp="blue", release=True, settle_s=settle)
+        arrival = np.array([p == "arrival" for p in execution.phase])
+        runs[settle] = (execution, arrival.sum() * world.dt_s, world.dt_s)
+        assert execution.released == "blue"
+    assert runs[0.3][1] >= runs[0.0][1] + 0.3 - 2 * runs[0.3][2]
+    with pytest.raises(ExecutionError, match="settle_s"):
+        NaoRobot().follower(BlockWorld({"red": 0.0}), [[0.0, 60.0], [10.0, 60.0]], release=True, settle_s=2.0)
