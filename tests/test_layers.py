@@ -40,7 +40,8 @@ TOP = {"demo", "experiments"}  # may import every library layer, never the CLI
 
 def _layer_of(path: Path) -> str:
     parts = path.relative_to(PACKAGE).parts
-    return parts[0] if len(parts) > 1 else parts[0].removesuffix(".py")
+    layer = parts[0] if len(parts) > 1 else parts[0].removesuffix(".py")
+    return "cli" if layer == "__main__" else layer  # ``python -m petri_imitation`` is the command line
 
 
 def _imported_layers(source: str, parts: tuple[str, ...]) -> set[str]:

@@ -23,3 +23,12 @@ def test_progress_draws_a_bar_on_a_terminal(monkeypatch):
     monkeypatch.setattr(common.sys, "stderr", stream)
     assert list(common.progress(range(3), total=3, desc="formulas")) == [0, 1, 2]
     assert "formulas" in stream.getvalue()
+
+
+def test_python_dash_m_runs_the_same_command_line() -> None:
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "petri_imitation", "--version"], capture_output=True, text=True,
+                          timeout=120, check=False)
+    assert done.returncode == 0 and done.stdout.startswith("petri-imitation "), done.stderr
