@@ -51,3 +51,12 @@ def test_sweep_without_distributed_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
     with pytest.raises(RecoveryError, match=r"pip install 'petri_imitation\[dask\]'"):
         _mapper(1, "tcp://127.0.0.1:1")
+
+
+def test_python_dash_m_runs_the_command_line_of_this_checkout():
+    import subprocess
+
+    done = subprocess.run([sys.executable, "-m", "petri_imitation", "--version"], cwd=ROOT, capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("petri-imitation")

@@ -143,3 +143,11 @@ def test_mocap6_good_then_bad_sequences(tmp_path: Path) -> None:
     bad[1, 1] = np.inf
     with pytest.raises(MotionError, match="sequence 0: X holds a value that is not finite"):
         read_mocap6(_mat(tmp_path, _seq(bad, np.array([1, 2, 2]))))
+
+
+@pytest.mark.parametrize("content", [b"hello", b"MATLAB 5.0 MAT-file" + b"\0" * 200])
+def test_mocap6_file_that_is_not_a_mat_file(tmp_path: Path, content: bytes) -> None:
+    path = tmp_path / "mocap6.mat"
+    path.write_bytes(content)
+    with pytest.raises(MotionError, match=r"cannot read mocap6 file .*mocap6\.mat: "):
+        read_mocap6(path)

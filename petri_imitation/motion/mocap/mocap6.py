@@ -44,13 +44,14 @@ def _text(cell: object) -> str:
 def read_mocap6(path: str | Path) -> Mocap6:
     """Read ``mocap6.mat`` (the file, or the folder holding it)."""
     from scipy.io import loadmat
+    from scipy.io.matlab import MatReadError
 
     path = Path(path)
     if path.is_dir():
         path = path / "mocap6.mat"
     try:
         mat = loadmat(str(path))
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, MatReadError) as exc:  # MatReadError: not a MATLAB file, or a truncated one
         raise MotionError(f"cannot read mocap6 file {path}: {exc}") from None
     for key in ("DataBySeq", "ActionNames", "ChannelNames"):
         if key not in mat:
