@@ -112,6 +112,9 @@ def load_chain(path: str | os.PathLike[str], base: str, tip: str, *, treat_as_fi
         if link not in by_child:
             raise UrdfError(f"{source}: no joint leads to link {link!r} on the way from {tip!r} to {base!r}")
         joint = by_child[link]
+        if joint.kind not in _MOVING and joint.kind != "fixed":  # floating, planar or a typo: not a chain joint
+            raise UrdfError(f"{source}: joint {joint.name!r} (line {joint_lines[joint.name]}) has type "
+                            f"{joint.kind!r}; a chain takes {', '.join(_MOVING)} or fixed joints")
         chain.append(joint)
         link = joint.parent
         if link in visited:  # a joint cycle (or a joint whose parent is its child) never reaches the base

@@ -51,3 +51,10 @@ def test_bad_joint_values_name_the_joint(tmp_path: Path, inner: str, message: st
     path = _urdf(tmp_path, _joint("j1", "torso", "hand", inner))
     with pytest.raises(UrdfError, match=r"arm\.urdf: joint 'j1' \(line \d+\).*" + message):
         load_chain(path, "torso", "hand")
+
+
+@pytest.mark.parametrize("kind", ["floating", "planar", "revolut"])
+def test_a_joint_type_a_chain_cannot_move_is_refused_not_read_as_fixed(tmp_path: Path, kind: str) -> None:
+    path = _urdf(tmp_path, _joint("j1", "torso", "hand").replace("type='revolute'", f"type='{kind}'"))
+    with pytest.raises(UrdfError, match=rf"arm\.urdf: joint 'j1' \(line \d+\) has type '{kind}'"):
+        load_chain(path, "torso", "hand")
