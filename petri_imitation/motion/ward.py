@@ -8,6 +8,7 @@ import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
 from sklearn.base import BaseEstimator, ClusterMixin
 
+from ..learners import check_memory
 from ._validate import as_features
 from .errors import MotionError, NotFittedError
 
@@ -31,6 +32,9 @@ class WardClustering(ClusterMixin, BaseEstimator):
         n = features.shape[0]
         if not 1 <= self.n_clusters <= n:
             raise MotionError(f"n_clusters must lie in 1..{n}, got {self.n_clusters}")
+        # scipy's Ward linkage holds the condensed distances (n (n - 1) / 2 floats) and a working copy of them
+        check_memory(8.0 * n * (n - 1), f"WardClustering.fit on {n:,} points (two condensed {n:,} x {n:,} distance "
+                     "arrays)", "cluster a random subset of the points (or KMedoids on fewer)")
         self.n_features_in_ = features.shape[1]
         self.n_samples_ = n
         self.linkage_ = linkage(features, method="ward") if n > 1 else np.zeros((0, 4))

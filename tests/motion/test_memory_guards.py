@@ -9,7 +9,7 @@ import pytest
 
 from petri_imitation import PetriNetError
 from petri_imitation.learners import MemoryLimitError, default_memory_bytes
-from petri_imitation.motion import DMP, AffinityPropagation, KMedoids, affinity_propagation
+from petri_imitation.motion import DMP, AffinityPropagation, KMedoids, WardClustering, affinity_propagation
 from petri_imitation.vision import SelfOrganizingMap
 
 LIMIT_GIB = default_memory_bytes() / 2**30
@@ -54,3 +54,11 @@ def test_the_limit_is_a_parameter():
     _refused(lambda: SelfOrganizingMap(20, 20, max_memory_mb=1).fit(X), "max_memory_mb=1")
     assert AffinityPropagation(max_memory_mb=64).fit(X).labels_.shape == (300,)
     _refused(lambda: KMedoids(2).fit(np.zeros((40_000, 2))), "KMedoids.fit on 40,000 points")
+
+
+def test_ward_on_100000_points():
+    if default_memory_bytes() > 8 * 100_000**2:  # pragma: no cover - a machine with > 100 GB
+        pytest.skip("this machine could hold it")
+    _refused(lambda: WardClustering(3).fit(np.zeros((100_000, 3))), "WardClustering.fit on 100,000 points",
+             "74.5 GiB", "cluster a random subset")
+    assert WardClustering(2).fit(np.eye(3)).labels_.shape == (3,)  # small inputs untouched
