@@ -72,12 +72,14 @@ def _run_chunk(fn: Callable[[J], R], chunk: Sequence[J]) -> list[R]:
     return [fn(job) for job in chunk]
 
 
-def map_in_processes(fn: Callable[[J], R], jobs: Sequence[J], workers: int, chunksize: int = 1) -> list[R]:
+def map_in_processes(fn: Callable[[J], R], jobs: Sequence[J], workers: int, chunksize: int = 1,
+                     on_result: Callable[[R], object] | None = None) -> list[R]:
     """``[fn(j) for j in jobs]`` on ``workers`` processes, in order; SIGTERM or an error stops every worker.
 
     Jobs go in chunks of ``chunksize`` (as ``Executor.map`` does), but the futures are ours:
     ``Executor.map`` cancels them on the way out, which races with the pool noticing its
-    terminated workers.
+    terminated workers. ``on_result`` is called with each result, in order, as soon as its
+    chunk is back (a caller's progress), not only at the end.
     """
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),))
     finished = False
@@ -86,7 +88,11 @@ def map_in_processes(fn: Callable[[J], R], jobs: Sequence[J], workers: int, chun
             futures = [pool.submit(_run_chunk, fn, jobs[i:i + chunksize]) for i in range(0, len(jobs), chunksize)]
             out: list[R] = []
             for future in futures:
-                out.extend(future.result())
+                chunk = future.result()
+                out.extend(chunk)
+                if on_result is not None:
+                    for result in chunk:
+                        on_result(result)
         finished = True
         return out
     finally:

@@ -15,9 +15,10 @@ unknown fault variant needs a person once, and later episodes with it recover al
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -164,24 +165,33 @@ def _connect(address: str) -> Any:
         raise RecoveryError(f"no Dask scheduler answers at {address!r} within 10 s: {exc}") from None
 
 
-Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob]], Iterable[dict[str, Any]]]
+#: ``mapper(fn, jobs, deliver)`` runs ``fn`` on every job and hands each result to ``deliver`` as soon as it is
+#: back (in any order: a result carries its episode's index), so the sweep's progress advances during the run.
+Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob], Callable[[dict[str, Any]], None]],
+                  None]
 
 
 #: How long a sweep waits on a Dask cluster that has no worker left before it stops, in seconds.
 DASK_NO_WORKER_GRACE_S = 30.0
 
 
-def _wait_on_dask(client: Any, futures: list[Any], grace_s: float) -> None:
-    """Wait for ``futures``; RecoveryError when the cluster has had no worker for ``grace_s`` or is gone."""
+def _wait_on_dask(client: Any, futures: list[Any], grace_s: float,
+                  deliver: Callable[[Any], None] = lambda result: None) -> None:
+    """Wait for ``futures``, handing each finished one's result to ``deliver`` as it comes (checked every second);
+    RecoveryError when the cluster has had no worker for ``grace_s`` or is gone."""
     from distributed import wait
 
     idle_since: float | None = None
+    pending = list(futures)
     while True:
-        try:
-            wait(futures, timeout=1.0)
+        with contextlib.suppress(TimeoutError):  # a second passed: deliver what finished, look at the workers
+            wait(pending, timeout=1.0)
+        finished = [f for f in pending if f.done()]
+        for future in finished:
+            deliver(future.result())
+        pending = [f for f in pending if not f.done()] if finished else pending
+        if not pending:
             return
-        except TimeoutError:
-            pass
         try:
             n_workers = len(client.scheduler_info().get("workers", {}))
         except (OSError, TimeoutError) as exc:
@@ -191,7 +201,7 @@ def _wait_on_dask(client: Any, futures: list[Any], grace_s: float) -> None:
             continue
         idle_since = time.monotonic() if idle_since is None else idle_since
         if time.monotonic() - idle_since >= grace_s:
-            left = sum(not f.done() for f in futures)
+            left = len(pending)
             raise RecoveryError(f"the Dask cluster has had no worker for {grace_s:g} s (all died or left); "
                                 f"{left} of {len(futures)} episodes unfinished")
 
@@ -200,13 +210,13 @@ def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     if dask is not None:
         client = dask if isinstance(dask, _client_class()) else _connect(dask)
 
-        def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
+        def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob],
+                    deliver: Callable[[dict[str, Any]], None]) -> None:
             from distributed import KilledWorker
 
             futures = client.map(fn, list(jobs), pure=False)
             try:
-                _wait_on_dask(client, futures, DASK_NO_WORKER_GRACE_S)
-                return list(client.gather(futures))
+                _wait_on_dask(client, futures, DASK_NO_WORKER_GRACE_S, deliver)
             except KilledWorker as exc:
                 raise RecoveryError(f"Dask workers died running an episode (distributed.KilledWorker: {exc})") from None
             finally:
@@ -214,12 +224,19 @@ def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
 
         return on_dask, f"dask {dask if isinstance(dask, str) else 'client'}"
     if workers > 1:
-        def on_pool(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob]) -> list[dict[str, Any]]:
+        def on_pool(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob],
+                    deliver: Callable[[dict[str, Any]], None]) -> None:
             # workers stopped with the sweep: on SIGTERM, an error, or their parent's death (.pool)
-            return map_in_processes(fn, jobs, workers, chunksize=max(1, len(jobs) // (4 * workers)))
+            map_in_processes(fn, jobs, workers, chunksize=max(1, len(jobs) // (4 * workers)), on_result=deliver)
 
         return on_pool, f"{workers} processes"
-    return (lambda fn, jobs: [fn(j) for j in jobs]), "1 process"
+
+    def in_process(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob],
+                   deliver: Callable[[dict[str, Any]], None]) -> None:
+        for one in jobs:
+            deliver(fn(one))
+
+    return in_process, "1 process"
 
 
 def _first_teachable(specs: Sequence[FaultSpec]) -> list[tuple[str, int]]:
@@ -273,9 +290,12 @@ def recovery_sweep(
             progress(len(done), len(specs))
     rest = [job(i, current) for i in range(len(specs)) if i not in done]
     mapper, label = _mapper(workers, dask)
-    for out in mapper(run_episode, rest):
+
+    def deliver(out: dict[str, Any]) -> None:
         done[out["index"]] = out
         if progress is not None:
             progress(len(done), len(specs))
+
+    mapper(run_episode, rest, deliver)
     episodes = [done[i] for i in range(len(specs))]
     return SweepResult(episodes, current, time.perf_counter() - t0, label, sorted(taught))

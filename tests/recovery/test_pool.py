@@ -72,6 +72,12 @@ def test_results_in_order_over_chunks():
     assert map_in_processes(abs, [-1, -2, -3, -4, -5], 2, chunksize=2) == [1, 2, 3, 4, 5]
 
 
+def test_each_result_is_handed_on_as_its_chunk_comes_back():
+    seen: list[int] = []
+    assert map_in_processes(abs, [-1, -2, -3, -4, -5], 2, chunksize=2, on_result=seen.append) == [1, 2, 3, 4, 5]
+    assert seen == [1, 2, 3, 4, 5]
+
+
 def test_sigterm_stops_the_workers_with_the_sweep():
     parent, workers = _start_with_workers()
     parent.send_signal(signal.SIGTERM)

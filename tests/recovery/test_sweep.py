@@ -69,3 +69,21 @@ def test_a_dask_cluster_without_workers_stops_the_sweep_with_a_message(sweep_inp
         client.retire_workers(list(client.scheduler_info()["workers"]), close_workers=True)
         with pytest.raises(RecoveryError, match=r"the Dask cluster has had no worker for 1 s .* episodes unfinished"):
             recovery_sweep(*sweep_input, dask=client)
+
+
+def test_progress_advances_with_each_episode_not_all_at_the_end(sweep_input, monkeypatch):
+    from petri_imitation.experiments import _recovery_sweep as sweep
+
+    ran: list[int] = []
+    real = sweep.run_episode
+
+    def counted(job):
+        ran.append(job.index)
+        return real(job)
+
+    monkeypatch.setattr(sweep, "run_episode", counted)
+    seen: list[tuple[int, int]] = []
+    recovery_sweep(*sweep_input, progress=lambda done, total: seen.append((done, len(ran))))
+    n = len(sweep_input[1])
+    assert [done for done, _ in seen] == list(range(1, n + 1))
+    assert all(done == episodes_run for done, episodes_run in seen)  # each reported as soon as it has run
