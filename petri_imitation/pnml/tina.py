@@ -144,6 +144,8 @@ class _TinaReader:
         return token is not None and token[0] == "word" and token[1] in _KEYWORDS
 
     def read(self) -> PetriNet:
+        if not self.tokens:  # an empty file (or comments only) is no net, not an empty one
+            raise PNMLError("TINA .net: the file holds no declaration (it is empty or only comments)", path=self.path)
         while self.peek() is not None:
             token = self.peek()
             assert token is not None

@@ -166,3 +166,14 @@ def test_random_nets_round_trip(net, fmt):
     same_net(back, net)
     assert dict(zip(back.place_ids, back.capacities, strict=True)) == dict(
         zip(net.place_ids, net.capacities, strict=True))
+
+
+@pytest.mark.parametrize("text", ["", "\n  \n", "# a comment only\n"])
+def test_an_empty_tina_file_is_no_net(text, tmp_path):
+    with pytest.raises(PNMLError, match="TINA .net: the file holds no declaration"):
+        loads_tina(text)
+    path = tmp_path / "empty.net"
+    path.write_text(text)
+    with pytest.raises(PNMLError, match=r"empty\.net: TINA .net: the file holds no declaration"):
+        read_net(path)
+    assert loads_tina("net lonely")[0].id == "lonely"  # a declared net without nodes is still read
