@@ -11,7 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .base import Experiment, ExperimentResult, Option
+from .base import CAMERA_MAX_FPS, Experiment, ExperimentResult, Option
 
 __all__ = ["task_study_experiment"]
 
@@ -39,7 +39,8 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
             Option("runs", int, 20, "imitation rounds (each: one exact run, one run from each intermediate state)",
                    low=1),
             Option("demos", int, demos, "demonstrations in the world (cycling through the task's orders)", low=1),
-            Option("fps", float, 6.0, "camera frames a second when recording the demonstrations", above=0),
+            Option("fps", float, 6.0, "camera frames a second when recording the demonstrations", above=0,
+                   high=CAMERA_MAX_FPS),
             Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand",
                    ("nao", "hand")),
             Option("world", str, "physics", "where: the 2D pymunk world, or the 3D MuJoCo world (the [mujoco] "

@@ -22,12 +22,18 @@ from typing import Any
 from ..petrinet.errors import PetriNetError
 
 __all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES",
+           "CAMERA_MAX_FPS", "CAMERA_MAX_PERTURB", "MAX_COLOURED_BLOCKS",
            "locked_out", "LOCK_NAME", "report_progress", "progress_to"]
 
 #: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
 SEED_MAX = 2**32 - 1
 #: CPU cores of this machine: the most worker processes an option allows.
 CPU_CORES = os.cpu_count() or 1
+#: The camera's limits (``world.camera.MAX_FPS`` and ``MAX_PERTURB``) and the colours a random task has
+#: (``len(world.layout.PALETTE)``), restated so that declaring options imports no world (a test keeps them equal).
+CAMERA_MAX_FPS = 240.0
+CAMERA_MAX_PERTURB = 3.0
+MAX_COLOURED_BLOCKS = 6
 
 
 class ExperimentError(PetriNetError):

@@ -37,7 +37,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Any
 
-from .base import Experiment, ExperimentError, ExperimentResult, Option
+from .base import CAMERA_MAX_PERTURB, Experiment, ExperimentError, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
 
@@ -234,7 +234,8 @@ EXPERIMENT = Experiment(
     run=run,
     options=(
         Option("frames", int, 1500, "stationary test frames to render and score", low=1),
-        Option("perturb", float, 1.0, "scale of the camera's perturbations (1 = the full mix, 0 = clean)", low=0),
+        Option("perturb", float, 1.0, "scale of the camera's perturbations (1 = the full mix, 0 = clean)", low=0,
+               high=CAMERA_MAX_PERTURB),
         Option("train_frames", int, 400, "frames of separate scenes the perceiver learns from, without labels",
                low=1),
         Option(

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .base import Experiment, ExperimentResult, Option
+from .base import CAMERA_MAX_FPS, MAX_COLOURED_BLOCKS, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run", "scenario_of"]
 
@@ -51,11 +51,12 @@ EXPERIMENT = Experiment(
                 "camera",
     run=run,
     options=(
-        Option("blocks", int, 4, "blocks (2 to 6), each of its own colour"),
-        Option("runs", int, 3, "imitation rounds (each: one exact run, one run from each intermediate state)"),
-        Option("demos", int, 2, "demonstrations of the plan by the person, filmed"),
+        Option("blocks", int, 4, f"blocks (2 to {MAX_COLOURED_BLOCKS}), each of its own colour", low=2,
+               high=MAX_COLOURED_BLOCKS),
+        Option("runs", int, 3, "imitation rounds (each: one exact run, one run from each intermediate state)", low=1),
+        Option("demos", int, 2, "demonstrations of the plan by the person, filmed", low=1),
         Option("executor", str, "nao", "who executes: the NAO arms through IK, or an exact hand", ("nao", "hand")),
-        Option("fps", float, 6.0, "camera frames a second"),
+        Option("fps", float, 6.0, "camera frames a second", above=0, high=CAMERA_MAX_FPS),
     ),
     default_seed=0,
 )

@@ -43,9 +43,14 @@ from .errors import WorldError
 from .physics import BlockWorld
 
 __all__ = [
-    "CAMERA_FAULTS", "Camera", "CameraCalibration", "Frame", "Perturbations", "RulerMarks", "SKIN_RGB", "ROBOT_RGB",
+    "MAX_FPS", "MAX_PERTURB", "CAMERA_FAULTS", "Camera", "CameraCalibration", "Frame", "Perturbations", "RulerMarks",
+    "SKIN_RGB", "ROBOT_RGB",
     "WALL_RGB", "TABLE_RGB", "RULER_RGB",
 ]
+
+#: The fastest camera (frames a second) and the strongest perturbation scale a :class:`Camera` takes.
+MAX_FPS = 240.0
+MAX_PERTURB = 3.0
 
 CAMERA_FAULTS = ("frozen", "blank")
 """Ways a camera can be broken on purpose: the first image for ever, or uniform grey."""
@@ -204,10 +209,10 @@ class Camera:
             raise WorldError(f"camera fault {fault!r} is not one of {', '.join(CAMERA_FAULTS)}")
         self.fault = fault
         self._frozen: NDArray[np.uint8] | None = None
-        if not (0 < fps <= 240):
-            raise WorldError(f"fps = {fps!r} must be in (0, 240]")
-        if not (0 <= perturb <= 3):
-            raise WorldError(f"perturb = {perturb!r} must be in [0, 3]")
+        if not (0 < fps <= MAX_FPS):
+            raise WorldError(f"fps = {fps!r} must be in (0, {MAX_FPS:g}]")
+        if not (0 <= perturb <= MAX_PERTURB):
+            raise WorldError(f"perturb = {perturb!r} must be in [0, {MAX_PERTURB:g}]")
         self.calibration = calibration or CameraCalibration()
         self.fps = float(fps)
         self.perturb = float(perturb)

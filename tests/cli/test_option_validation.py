@@ -13,7 +13,7 @@ CASES = [
     ("demo --seed -1", "--seed must be a whole number from 0 to 4294967295"),
     ("experiment perception --seed 4294967296", "--seed must be a whole number from 0 to 4294967295"),
     ("experiment task-2block --seed -3", "--seed must be a whole number"),
-    ("experiment task-3block --fps 0", "--fps must be above 0, got 0.0"),
+    ("experiment task-3block --fps 0", "--fps must be above 0 and at most 240, got 0.0"),
     ("experiment task-3block --fps nan", "--fps must be a finite number, got nan"),
     ("experiment motion-small --noise-mm -5", "--noise-mm must be at least 0, got -5.0"),
     ("experiment recovery --mix interference=nan", "--mix: fault mix item 'interference=nan': weight must be a finite"),
@@ -23,6 +23,14 @@ CASES = [
     ("experiment recovery-unknown --offset-mm nan", "--offset-mm must be a finite number, got nan"),
     ("experiment recovery --workers 10000", "--workers must be at least 1 and at most"),
     ("experiment recovery --blunder-rate 1.5", "--blunder-rate must be at least 0 and at most 1, got 1.5"),
+    ("experiment task-3block --fps 1000", "--fps must be above 0 and at most 240, got 1000.0"),
+    ("experiment task-2block --fps 241", "--fps must be above 0 and at most 240, got 241.0"),
+    ("experiment perception --perturb 5", "--perturb must be at least 0 and at most 3, got 5.0"),
+    ("experiment task-custom --fps 0", "--fps must be above 0 and at most 240, got 0.0"),
+    ("experiment task-custom --runs 0", "--runs must be at least 1, got 0"),
+    ("experiment task-custom --demos 0", "--demos must be at least 1, got 0"),
+    ("experiment task-custom --blocks 1", "--blocks must be at least 2 and at most 6, got 1"),
+    ("experiment task-custom --blocks 7", "--blocks must be at least 2 and at most 6, got 7"),
 ]
 
 
@@ -66,3 +74,11 @@ def test_numpy_numbers_and_huge_whole_numbers():
         runs.validate(10**400)
     with pytest.raises(ExperimentError, match="--seed must be a whole number"):
         check_seed(2**64)
+
+
+def test_the_restated_camera_and_palette_limits_are_the_worlds():
+    from petri_imitation.experiments.base import CAMERA_MAX_FPS, CAMERA_MAX_PERTURB, MAX_COLOURED_BLOCKS
+    from petri_imitation.world.camera import MAX_FPS, MAX_PERTURB
+    from petri_imitation.world.layout import PALETTE
+
+    assert (MAX_FPS, MAX_PERTURB, len(PALETTE)) == (CAMERA_MAX_FPS, CAMERA_MAX_PERTURB, MAX_COLOURED_BLOCKS)
