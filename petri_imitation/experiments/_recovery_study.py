@@ -221,6 +221,16 @@ def run_sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: st
                     blunder_rate: float, world: str = "physics", arm: bool = True, progress: Any = None,
                     perception: str = "vision") -> tuple[dict[str, Any], list[Path]]:
     """``trials`` seeded episodes with faults from ``mix``; the summary and every episode as files."""
+    from ._recovery_sweep import connected
+
+    with connected(dask or None) as client:  # --dask: a scheduler that does not answer stops the study at once
+        return _sweep_study(seed=seed, out=out, trials=trials, workers=workers, dask=client, mix=mix,
+                            blunder_rate=blunder_rate, world=world, arm=arm, progress=progress,
+                            perception=perception)
+
+
+def _sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: Any, mix: str, blunder_rate: float,
+                 world: str, arm: bool, progress: Any, perception: str) -> tuple[dict[str, Any], list[Path]]:
     from ._recovery_sweep import recovery_sweep
 
     s = setting(world, arm=arm, seed=seed, perception=perception)
@@ -228,7 +238,7 @@ def run_sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: st
     valid = [graph.marking(i) for i in range(graph.n_states)]
     specs = draw_faults(s.run, s.plan, valid, trials, seed, parse_mix(mix), blunder_rate=blunder_rate,
                         slide_steps=[0] if world == "physics" else None)
-    result = recovery_sweep(s.task, specs, s.run, s.plan, workers=workers, dask=dask or None, world=world,
+    result = recovery_sweep(s.task, specs, s.run, s.plan, workers=workers, dask=dask, world=world,
                             progress=progress, perception=s.perception if world == "physics" else None,
                             executor=s.executor)
     summary = {"seed": seed, "mix": parse_mix(mix), "blunder_rate": blunder_rate, **result.summary(),

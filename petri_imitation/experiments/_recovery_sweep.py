@@ -18,7 +18,7 @@ from __future__ import annotations
 import contextlib
 import time
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -165,6 +165,29 @@ def _connect(address: str) -> Any:
         raise RecoveryError(f"no Dask scheduler answers at {address!r} within 10 s: {exc}") from None
 
 
+@contextlib.contextmanager
+def connected(dask: Any) -> Iterator[Any]:
+    """``dask`` as a ``distributed.Client`` within the block: an address is connected to at once (RecoveryError
+    when no scheduler answers, before any work) and the client closed after the block; a client or None is
+    passed through as it is."""
+    if not isinstance(dask, str):
+        yield dask
+        return
+    client = _connect(dask)
+    try:
+        yield client
+    finally:
+        with contextlib.suppress(Exception):  # a scheduler gone meanwhile: nothing left to close
+            client.close()
+
+
+def _label(dask: Any) -> str:
+    if isinstance(dask, str):
+        return f"dask {dask}"
+    address = getattr(getattr(dask, "scheduler", None), "address", None)
+    return f"dask {address}" if isinstance(address, str) else "dask client"
+
+
 #: ``mapper(fn, jobs, deliver)`` runs ``fn`` on every job and hands each result to ``deliver`` as soon as it is
 #: back (in any order: a result carries its episode's index), so the sweep's progress advances during the run.
 Mapper = Callable[[Callable[[EpisodeJob], dict[str, Any]], Sequence[EpisodeJob], Callable[[dict[str, Any]], None]],
@@ -186,10 +209,11 @@ def _wait_on_dask(client: Any, futures: list[Any], grace_s: float,
     while True:
         with contextlib.suppress(TimeoutError):  # a second passed: deliver what finished, look at the workers
             wait(pending, timeout=1.0)
-        finished = [f for f in pending if f.done()]
-        for future in finished:
-            deliver(future.result())
-        pending = [f for f in pending if not f.done()] if finished else pending
+        ready = [f.done() for f in pending]  # looked at once: a future finishing meanwhile waits for the next pass
+        for future, done in zip(pending, ready, strict=True):
+            if done:
+                deliver(future.result())
+        pending = [f for f, done in zip(pending, ready, strict=True) if not done]
         if not pending:
             return
         try:
@@ -208,7 +232,7 @@ def _wait_on_dask(client: Any, futures: list[Any], grace_s: float,
 
 def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
     if dask is not None:
-        client = dask if isinstance(dask, _client_class()) else _connect(dask)
+        client = _connect(dask) if isinstance(dask, str) else dask
 
         def on_dask(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob],
                     deliver: Callable[[dict[str, Any]], None]) -> None:
@@ -222,7 +246,7 @@ def _mapper(workers: int, dask: Any) -> tuple[Mapper, str]:
             finally:
                 client.cancel([f for f in futures if not f.done()])
 
-        return on_dask, f"dask {dask if isinstance(dask, str) else 'client'}"
+        return on_dask, _label(dask)
     if workers > 1:
         def on_pool(fn: Callable[[EpisodeJob], dict[str, Any]], jobs: Sequence[EpisodeJob],
                     deliver: Callable[[dict[str, Any]], None]) -> None:
@@ -272,9 +296,17 @@ def recovery_sweep(
         raise RecoveryError(f"workers must be at least 1, got {workers}")
     if world not in ("symbolic", "physics"):
         raise RecoveryError(f"world must be 'symbolic' or 'physics', not {world!r}")
+    with connected(dask) as client:  # an address that does not answer stops the sweep before any episode
+        return _sweep(task, specs, run, plan, workers, client, world, progress, perception, executor)
+
+
+def _sweep(task: TaskNet, specs: Sequence[FaultSpec], run: list[Marking], plan: list[str], workers: int, dask: Any,
+           world: str, progress: Callable[[int, int], None] | None, perception: Perception | None,
+           executor: str) -> SweepResult:
     t0 = time.perf_counter()
     done: dict[int, dict[str, Any]] = {}
     current, taught = task, frozenset[str]()
+    mapper, label = _mapper(workers, dask)
 
     def job(i: int, task: TaskNet, return_net: bool = False) -> EpisodeJob:
         return EpisodeJob(i, specs[i], task, run, plan, taught, return_net, world=world, perception=perception,
@@ -289,7 +321,6 @@ def recovery_sweep(
         if progress is not None:
             progress(len(done), len(specs))
     rest = [job(i, current) for i in range(len(specs)) if i not in done]
-    mapper, label = _mapper(workers, dask)
 
     def deliver(out: dict[str, Any]) -> None:
         done[out["index"]] = out

@@ -87,3 +87,49 @@ def test_progress_advances_with_each_episode_not_all_at_the_end(sweep_input, mon
     n = len(sweep_input[1])
     assert [done for done, _ in seen] == list(range(1, n + 1))
     assert all(done == episodes_run for done, episodes_run in seen)  # each reported as soon as it has run
+
+
+def test_a_dask_address_that_does_not_answer_stops_the_study_before_any_work(tmp_path, monkeypatch):
+    from petri_imitation import experiments
+    from petri_imitation.experiments import _recovery_study as study
+    from petri_imitation.experiments import _recovery_sweep as sweep
+
+    def no_scheduler(address):
+        raise RecoveryError(f"no Dask scheduler answers at {address!r} within 10 s: test")
+
+    def work(*args, **kwargs):
+        raise AssertionError("the study set its task up before connecting")
+
+    monkeypatch.setattr(sweep, "_connect", no_scheduler)
+    monkeypatch.setattr(study, "setting", work)
+    with pytest.raises(RecoveryError, match="no Dask scheduler answers at 'tcp://127.0.0.1:1'"):
+        experiments.run("recovery", out=tmp_path / "out", trials=3, dask="tcp://127.0.0.1:1")
+
+
+def test_dask_results_finishing_while_looked_at_are_all_delivered(monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    from petri_imitation.experiments import _recovery_sweep as sweep
+
+    class Flipping:  # not done when first asked, done ever after: finishes while the sweep looks
+        def __init__(self, value: int) -> None:
+            self.value, self.asked = value, 0
+
+        def done(self) -> bool:
+            self.asked += 1
+            return self.asked > 1
+
+        def result(self) -> int:
+            return self.value
+
+    class Done(Flipping):
+        def done(self) -> bool:
+            return True
+
+    class Client:
+        def scheduler_info(self):
+            return {"workers": {"w": {}}}
+
+    monkeypatch.setattr(distributed, "wait", lambda futures, timeout=None: None)
+    got: list[int] = []
+    sweep._wait_on_dask(Client(), [Done(0), *(Flipping(i) for i in range(1, 5))], 30.0, got.append)
+    assert sorted(got) == [0, 1, 2, 3, 4]
