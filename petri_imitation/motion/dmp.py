@@ -157,6 +157,11 @@ class DMP(BaseEstimator):
         step = float(dt)
         if len(y) < self.min_samples:
             y, step = resample(y, step, self.min_samples)
+        n, dofs = len(y), y.shape[1]
+        check_memory(8.0 * (3 * n * self.n_basis + 2 * self.n_basis**2 + n * (3 * dofs + 2)),
+                     f"DMP.fit with {self.n_basis:,} basis functions on {n:,} samples of {dofs} DoF (the "
+                     f"{n:,} x {self.n_basis:,} design and the {self.n_basis:,} x {self.n_basis:,} normal equations)",
+                     "use fewer basis functions (n_basis: tens are usual)")
         pos, vel, acc = derivatives(y, step, self.smoothing)
         tau = self.duration_
         self.y0_, self.goal_ = pos[0].copy(), pos[-1].copy()

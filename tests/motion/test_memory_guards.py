@@ -62,3 +62,10 @@ def test_ward_on_100000_points():
     _refused(lambda: WardClustering(3).fit(np.zeros((100_000, 3))), "WardClustering.fit on 100,000 points",
              "74.5 GiB", "cluster a random subset")
     assert WardClustering(2).fit(np.eye(3)).labels_.shape == (3,)  # small inputs untouched
+
+
+def test_dmp_fit_with_a_hundred_thousand_basis_functions():
+    t = np.linspace(0.0, 1.0, 101)
+    _refused(lambda: DMP(n_basis=100_000).fit(np.c_[t, t**2], 0.01), "DMP.fit with 100,000 basis functions",
+             "use fewer basis functions")
+    assert DMP(n_basis=5).fit(np.c_[t, t**2], 0.01).weights_.shape == (2, 5)
