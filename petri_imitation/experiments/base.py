@@ -22,7 +22,7 @@ from typing import Any
 from ..petrinet.errors import PetriNetError
 
 __all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES",
-           "CAMERA_MAX_FPS", "CAMERA_MAX_PERTURB", "MAX_COLOURED_BLOCKS",
+           "CAMERA_MAX_FPS", "CAMERA_MAX_PERTURB", "MAX_COLOURED_BLOCKS", "CAMERA_HALF_SPAN_MM",
            "locked_out", "LOCK_NAME", "report_progress", "progress_to"]
 
 #: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
@@ -34,6 +34,8 @@ CPU_CORES = os.cpu_count() or 1
 CAMERA_MAX_FPS = 240.0
 CAMERA_MAX_PERTURB = 3.0
 MAX_COLOURED_BLOCKS = 6
+#: Half the table's width the default camera sees (x = -240 .. +240 mm): the farthest a block can be put off-centre.
+CAMERA_HALF_SPAN_MM = 240.0
 
 
 class ExperimentError(PetriNetError):

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ._recovery_options import THESIS_RECOVERY_OPTIONS
-from .base import Experiment, ExperimentResult, Option
+from .base import CAMERA_HALF_SPAN_MM, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
 
@@ -42,7 +42,9 @@ EXPERIMENT = Experiment(
     run=run,
     options=(
         *THESIS_RECOVERY_OPTIONS,
-        Option("offset_mm", float, 14.0, "how far off-centre (mm) the green block is released at t3 (physics)"),
+        Option("offset_mm", float, 14.0, "how far off-centre (mm) the green block is released at t3 (physics; "
+               f"within the camera's view, {-CAMERA_HALF_SPAN_MM:g} to {CAMERA_HALF_SPAN_MM:g})",
+               low=-CAMERA_HALF_SPAN_MM, high=CAMERA_HALF_SPAN_MM),
     ),
     default_seed=0,
 )

@@ -31,6 +31,7 @@ CASES = [
     ("experiment task-custom --demos 0", "--demos must be at least 1, got 0"),
     ("experiment task-custom --blocks 1", "--blocks must be at least 2 and at most 6, got 1"),
     ("experiment task-custom --blocks 7", "--blocks must be at least 2 and at most 6, got 7"),
+    ("experiment recovery-unknown --offset-mm 1e9", "--offset-mm must be at least -240 and at most 240, got 1000000000.0"),
 ]
 
 
@@ -77,8 +78,16 @@ def test_numpy_numbers_and_huge_whole_numbers():
 
 
 def test_the_restated_camera_and_palette_limits_are_the_worlds():
-    from petri_imitation.experiments.base import CAMERA_MAX_FPS, CAMERA_MAX_PERTURB, MAX_COLOURED_BLOCKS
-    from petri_imitation.world.camera import MAX_FPS, MAX_PERTURB
+    from petri_imitation.experiments.base import (
+        CAMERA_HALF_SPAN_MM,
+        CAMERA_MAX_FPS,
+        CAMERA_MAX_PERTURB,
+        MAX_COLOURED_BLOCKS,
+    )
+    from petri_imitation.world.camera import MAX_FPS, MAX_PERTURB, CameraCalibration
     from petri_imitation.world.layout import PALETTE
 
     assert (MAX_FPS, MAX_PERTURB, len(PALETTE)) == (CAMERA_MAX_FPS, CAMERA_MAX_PERTURB, MAX_COLOURED_BLOCKS)
+    view = CameraCalibration()
+    assert view.origin_px[0] * view.mm_per_px == (view.width_px - view.origin_px[0]) * view.mm_per_px
+    assert view.origin_px[0] * view.mm_per_px == CAMERA_HALF_SPAN_MM
