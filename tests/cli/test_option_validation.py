@@ -31,7 +31,8 @@ CASES = [
     ("experiment task-custom --demos 0", "--demos must be at least 1, got 0"),
     ("experiment task-custom --blocks 1", "--blocks must be at least 2 and at most 6, got 1"),
     ("experiment task-custom --blocks 7", "--blocks must be at least 2 and at most 6, got 7"),
-    ("experiment recovery-unknown --offset-mm 1e9", "--offset-mm must be at least -240 and at most 240, got 1000000000.0"),
+    ("experiment recovery-unknown --offset-mm 1e9",
+     "--offset-mm must be at least -240 and at most 240, got 1000000000.0"),
 ]
 
 
