@@ -62,6 +62,11 @@ def _expm(matrix: np.ndarray) -> np.ndarray:
     return result
 
 
+def _is_number(value: Any) -> bool:
+    """A real number (a bool or a string is not), NaN included: the range tests refuse NaN."""
+    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
+
+
 class DMP(BaseEstimator):
     """A dynamic movement primitive over ``D`` DoFs with ``n_basis`` weights each.
 
@@ -119,10 +124,20 @@ class DMP(BaseEstimator):
             raise MotionError(f"n_basis must be a positive integer, got {self.n_basis!r}")
         if self.scaling not in ("amplitude", "none"):
             raise MotionError(f"scaling must be 'amplitude' or 'none', got {self.scaling!r}")
-        if not self.alpha_z > 0:
-            raise MotionError(f"alpha_z must be positive, got {self.alpha_z}")
-        if not 0 < self.overlap < 1:
-            raise MotionError(f"overlap must lie in (0, 1), got {self.overlap}")
+        if not (_is_number(self.alpha_z) and 0 < self.alpha_z < np.inf):
+            raise MotionError(f"alpha_z must be a positive finite number, got {self.alpha_z!r}")
+        if self.beta_z is not None and not (_is_number(self.beta_z) and 0 < self.beta_z < np.inf):
+            raise MotionError(f"beta_z must be None (alpha_z / 4) or a positive finite number, got {self.beta_z!r}")
+        if not _is_number(self.overlap) or not 0 < self.overlap < 1:
+            raise MotionError(f"overlap must lie in (0, 1), got {self.overlap!r}")
+        for name, value, high in (("reg", self.reg, np.inf), ("smoothing", self.smoothing, 1.0),
+                                  ("scale_tol", self.scale_tol, np.inf), ("alpha_err", self.alpha_err, np.inf)):
+            if not (_is_number(value) and 0 <= value < np.inf and value <= high):
+                bound = "[0, 1]" if high == 1.0 else "[0, inf)"
+                raise MotionError(f"{name} must be a finite number in {bound}, got {value!r}")
+        if isinstance(self.min_samples, bool) or not isinstance(self.min_samples, int | np.integer) \
+                or self.min_samples < 0:
+            raise MotionError(f"min_samples must be a whole number >= 0, got {self.min_samples!r}")
 
     @property
     def beta(self) -> float:

@@ -107,7 +107,10 @@ class KMedoids(ClusterMixin, BaseEstimator):
         else:
             raise MotionError(f"metric must be 'euclidean' or 'precomputed', got {self.metric!r}")
         self.n_features_in_ = D.shape[0] if features is None else features.shape[1]
-        medoids, labels, cost, swaps = pam(D, int(self.n_clusters), self.max_swaps)
+        for name, value, low in (("n_clusters", self.n_clusters, 1), ("max_swaps", self.max_swaps, 0)):
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+                raise MotionError(f"{name} must be a whole number >= {low}, got {value!r}")
+        medoids, labels, cost, swaps = pam(D, int(self.n_clusters), int(self.max_swaps))
         self.medoid_indices_, self.labels_, self.inertia_, self.n_swaps_ = medoids, labels, cost, swaps
         if features is not None:
             self.cluster_centers_ = features[medoids].copy()

@@ -30,8 +30,9 @@ class WardClustering(ClusterMixin, BaseEstimator):
         """Cluster the rows of ``X`` (n, d); ``y`` is ignored (scikit-learn's signature)."""
         features = as_features(X, "X")
         n = features.shape[0]
-        if not 1 <= self.n_clusters <= n:
-            raise MotionError(f"n_clusters must lie in 1..{n}, got {self.n_clusters}")
+        whole = isinstance(self.n_clusters, int | np.integer) and not isinstance(self.n_clusters, bool)
+        if not whole or not 1 <= self.n_clusters <= n:
+            raise MotionError(f"n_clusters must be a whole number in 1..{n}, got {self.n_clusters!r}")
         # scipy's Ward linkage holds the condensed distances (n (n - 1) / 2 floats) and a working copy of them
         check_memory(8.0 * n * (n - 1), f"WardClustering.fit on {n:,} points (two condensed {n:,} x {n:,} distance "
                      "arrays)", "cluster a random subset of the points (or KMedoids on fewer)")

@@ -91,3 +91,27 @@ def test_results_unchanged_by_the_contract():
     old_style.set_params(epochs=4)
     assert np.array_equal(old_style.fit(X).weights_, som.weights_)
     assert np.array_equal(KMedoids(2).fit(X).labels_, np.r_[np.zeros(20), np.ones(20)].astype(int))
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda: DMP(reg=float("nan")), "reg must be a finite number in \\[0, inf\\), got nan"),
+    (lambda: DMP(beta_z=float("nan")), "beta_z must be None \\(alpha_z / 4\\) or a positive finite number, got nan"),
+    (lambda: DMP(alpha_z=float("inf")), "alpha_z must be a positive finite number, got inf"),
+    (lambda: DMP(smoothing=5), "smoothing must be a finite number in \\[0, 1\\], got 5"),
+    (lambda: DMP(alpha_err=-1), "alpha_err must be a finite number in \\[0, inf\\), got -1"),
+    (lambda: DMP(min_samples=-1), "min_samples must be a whole number >= 0, got -1"),
+])
+def test_dmp_hyperparameters_that_would_give_nan_weights_are_refused(make, message):
+    t = np.linspace(0.0, 1.0, 30)
+    with pytest.raises(MotionError, match=message):
+        make().fit(np.c_[t, t**2], 0.1)
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda: WardClustering(2.5), "n_clusters must be a whole number in 1..12, got 2.5"),
+    (lambda: KMedoids(2.5), "n_clusters must be a whole number >= 1, got 2.5"),
+    (lambda: KMedoids(2, max_swaps=-1), "max_swaps must be a whole number >= 0, got -1"),
+])
+def test_cluster_counts_are_whole_numbers(make, message):
+    with pytest.raises(MotionError, match=message):
+        make().fit(np.random.default_rng(0).normal(size=(12, 2)))
