@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -20,8 +21,16 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
     less the process's umask), not ``mkstemp``'s private ``0o600``. Returns the path written.
     """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:  # a file (or a dangling link) has the folder's name
+        raise NotADirectoryError(errno.ENOTDIR, "not a folder (a file has its name)", str(target.parent)) from None
+    except OSError as exc:
+        raise type(exc)(exc.errno, exc.strerror, str(target.parent)) from None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as exc:  # name the file asked for, not the temporary one
+        raise type(exc)(exc.errno, exc.strerror, str(target)) from None
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)

@@ -36,3 +36,10 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path: Path) -> 
         write_bytes_atomic(target, "not bytes")  # type: ignore[arg-type]
     assert target.read_bytes() == b"old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["net.pnml"]
+
+
+def test_a_write_that_cannot_start_names_the_folder_not_a_temporary(tmp_path: Path) -> None:
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    with pytest.raises(NotADirectoryError, match=r"not a folder \(a file has its name\): '.*a_file'"):
+        write_text_atomic(blocker / "out.json", "{}")

@@ -83,7 +83,12 @@ def locked_out(folder: str | os.PathLike[str]) -> Iterator[Path]:
     ExperimentError naming the folder and the other run's pid.
     """
     path = Path(folder)
-    path.mkdir(parents=True, exist_ok=True)
+    if path.exists() and not path.is_dir():
+        raise ExperimentError(f"the output folder {path} is a file, not a folder; give another --out")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ExperimentError(f"cannot create the output folder {path}: {exc.strerror or exc}") from None
     lock = path / LOCK_NAME
     for _attempt in range(3):
         try:

@@ -58,3 +58,14 @@ def test_convert_to_pipe_warns_about_the_task_it_drops(tmp_path, capsys):
     assert "'motion' of 2 transitions" in err and "'state' of 4 places" in err
     assert main(["convert", str(source), "--to", "pnml", "-o", str(tmp_path / "same.pnml")]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_an_out_that_is_a_file_is_one_line(tmp_path, capsys):
+    blocker = tmp_path / "results"
+    blocker.write_text("not a folder")
+    assert main(["experiment", "recovery", "--world", "symbolic", "--trials", "2", "--out", str(blocker)]) == 1
+    err = capsys.readouterr().err
+    assert f"the output folder {blocker} is a file, not a folder; give another --out" in err and err.count("\n") == 1
+    assert main(["experiment", "recovery", "--world", "symbolic", "--trials", "2",
+                 "--out", str(blocker / "sub")]) == 1
+    assert f"cannot create the output folder {blocker / 'sub'}: Not a directory" in capsys.readouterr().err
