@@ -86,7 +86,8 @@ def write_atomic(path: str | os.PathLike, data: bytes) -> Path:
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        raise DrawingError(f"cannot write {target}: folder {folder} does not exist")
+        problem = "is a file, not a folder" if folder.exists() else "does not exist"
+        raise DrawingError(f"cannot write {target}: folder {folder} {problem}")
     return write_bytes_atomic(target, data)
 
 

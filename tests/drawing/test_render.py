@@ -126,6 +126,9 @@ def test_unknown_suffix_and_engine(tmp_path):
         render_net(thesis_example_net(), tmp_path / "net.svg", engine="neato")  # type: ignore[arg-type]
     with pytest.raises(DrawingError, match="does not exist"):
         render_net(thesis_example_net(), tmp_path / "missing" / "net.svg")
+    (tmp_path / "a_file").write_text("x")
+    with pytest.raises(DrawingError, match=r"folder .*a_file is a file, not a folder"):
+        render_net(thesis_example_net(), tmp_path / "a_file" / "net.svg")
 
 
 def test_atomic_overwrite_leaves_no_temp_files(tmp_path):
