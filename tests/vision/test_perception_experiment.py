@@ -62,7 +62,7 @@ def test_the_robot_found_the_blocks_and_positions_itself(result: dict) -> None:
 
 
 def test_bad_options_are_named(tmp_path: Path) -> None:
-    with pytest.raises(ExperimentError, match="perturb = 5"):
+    with pytest.raises(ExperimentError, match="--perturb must be at least 0 and at most 3, got 5.0"):
         experiments.run("perception", out=tmp_path, frames=4, perturb=5.0)
     with pytest.raises(ExperimentError, match="--learn-from must be one of all, train, online"):
         experiments.run("perception", out=tmp_path, frames=4, learn_from="test")
