@@ -22,12 +22,20 @@ from typing import Any
 from ..petrinet.errors import PetriNetError
 
 __all__ = ["Option", "Experiment", "ExperimentResult", "ExperimentError", "SEED_MAX", "check_seed", "CPU_CORES",
+           "CAMERA_MAX_FPS", "CAMERA_MAX_PERTURB", "MAX_COLOURED_BLOCKS", "CAMERA_HALF_SPAN_MM",
            "locked_out", "LOCK_NAME", "report_progress", "progress_to"]
 
 #: Largest seed every command accepts (numpy's legacy generators take 0 .. 2**32 - 1).
 SEED_MAX = 2**32 - 1
 #: CPU cores of this machine: the most worker processes an option allows.
 CPU_CORES = os.cpu_count() or 1
+#: The camera's limits (``world.camera.MAX_FPS`` and ``MAX_PERTURB``) and the colours a random task has
+#: (``len(world.layout.PALETTE)``), restated so that declaring options imports no world (a test keeps them equal).
+CAMERA_MAX_FPS = 240.0
+CAMERA_MAX_PERTURB = 3.0
+MAX_COLOURED_BLOCKS = 6
+#: Half the table's width the default camera sees (x = -240 .. +240 mm): the farthest a block can be put off-centre.
+CAMERA_HALF_SPAN_MM = 240.0
 
 
 class ExperimentError(PetriNetError):
@@ -75,7 +83,12 @@ def locked_out(folder: str | os.PathLike[str]) -> Iterator[Path]:
     ExperimentError naming the folder and the other run's pid.
     """
     path = Path(folder)
-    path.mkdir(parents=True, exist_ok=True)
+    if path.exists() and not path.is_dir():
+        raise ExperimentError(f"the output folder {path} is a file, not a folder; give another --out")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ExperimentError(f"cannot create the output folder {path}: {exc.strerror or exc}") from None
     lock = path / LOCK_NAME
     for _attempt in range(3):
         try:
