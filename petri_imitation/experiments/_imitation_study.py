@@ -64,13 +64,14 @@ def markdown_table(rows: list[dict[str, Any]], columns: list[str], headers: list
 
 
 def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, Any], *, seed: int,
-             jitter_mm: float, executor: str, world_kind: str = "physics", wrist: str = "hold") -> dict[str, Any]:
+             jitter_mm: float, executor: str, world_kind: str = "physics", wrist: str = "hold",
+             grip: str = "plane") -> dict[str, Any]:
     world: PhysicalWorld | MujocoWorld
     if world_kind == "mujoco":  # the 3D world (issue 24): the NAO in MuJoCo, seen by its fixed camera
         from ..embodiment.mujoco.world import mujoco_world
 
         world = mujoco_world(scene, scenario.home_x_mm, seed=seed, jitter_mm=jitter_mm, specs=scenario.specs,
-                             positions_mm=learned.task.positions_mm, wrist=wrist)
+                             positions_mm=learned.task.positions_mm, wrist=wrist, grip=grip)
         start_xy = {b: round(world.sim.pose_mm(b)[0], 2) for b in sorted(world.sim.block_names)}
     else:
         world = physical_world(scene, scenario.home_x_mm, seed=seed, executor=executor, jitter_mm=jitter_mm,
@@ -79,7 +80,8 @@ def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, A
     result, _ = run_task(learned.task, world, learned.perception)
     arm = [{"block": e["block"], "side": e["side"], "max_error_mm": round(e["max_error_mm"], 2),
             "final_error_mm": [round(v, 2) for v in e["final_error_mm"]],
-            **{k: e[k] for k in ("placed_error_mm", "placed_angle_deg") if k in e}} for e in world.executions]
+            **{k: e[k] for k in ("placed_error_mm", "placed_angle_deg", "placed_yaw_deg", "released_yaw_deg")
+               if k in e}} for e in world.executions]
     if isinstance(world, MujocoWorld):
         world.close()
     row = result.to_dict()
@@ -90,7 +92,8 @@ def _episode(kind: str, learned: Learned, scenario: Scenario, scene: dict[str, A
 
 def _imitation(learned: Learned, scenario: Scenario, *, runs: int, seed: int, jitter_mm: float,
                other_jitter_mm: float, executor: str, progress: Callable[[int, int], None] | None,
-               world: str = "physics", wrist: str = "hold") -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+               world: str = "physics", wrist: str = "hold",
+               grip: str = "plane") -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     task = learned.task
     intermediates = intermediate_scenes(task)
     initial = task.scene(task.net.initial_marking)
@@ -99,7 +102,7 @@ def _imitation(learned: Learned, scenario: Scenario, *, runs: int, seed: int, ji
     done = 0
     for r in range(runs):
         base = seed * 100_000 + r * 100
-        how = {"executor": executor, "world_kind": world, "wrist": wrist}
+        how = {"executor": executor, "world_kind": world, "wrist": wrist, "grip": grip}
         episodes.append(_episode("exact", learned, scenario, initial, seed=base, jitter_mm=jitter_mm, **how))
         for k, scene in enumerate(intermediates):
             episodes.append(_episode("subset", learned, scenario, scene, seed=base + 1 + k, jitter_mm=jitter_mm,
@@ -173,11 +176,12 @@ def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: in
                    jitter_mm: float = 3.0, other_jitter_mm: float = 8.0, executor: str = "nao",
                    perception: str = "vision", progress: Callable[[int, int], None] | None = None,
                    scenario: Scenario | None = None, world: str = "physics",
-                   wrist: str = "hold") -> tuple[dict[str, Any], list[Path]]:
+                   wrist: str = "hold", grip: str = "plane") -> tuple[dict[str, Any], list[Path]]:
     """Run the study (see the module docstring); returns the JSON data and the files written.
 
     ``scenario`` runs a task that is not in the catalogue (e.g. a random one) under ``task_name``; ``wrist``:
-    the 3D world's NAO wrist, ``"hold"`` or ``"free"`` (:class:`~petri_imitation.embodiment.mujoco.world.MujocoWorld`).
+    the 3D world's NAO wrist, ``"hold"`` or ``"free"``; ``grip``: what of the hand's rotation a held block follows
+    there, ``"plane"`` or ``"full"`` (:class:`~petri_imitation.embodiment.mujoco.world.MujocoWorld`).
     """
     if runs < 1 or demos < 1:
         raise TaskError(f"runs ({runs}) and demos ({demos}) must be at least 1")
@@ -200,7 +204,7 @@ def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: in
     t1 = time.perf_counter()
     episodes, others = _imitation(learned, scenario, runs=runs, seed=seed, jitter_mm=jitter_mm,
                                   other_jitter_mm=other_jitter_mm, executor=executor, progress=progress,
-                                  world=world, wrist=wrist)
+                                  world=world, wrist=wrist, grip=grip)
     imitate_s = time.perf_counter() - t1
     subset_rows = _subset_table(episodes + others)
     files.append(write_text_atomic(out / f"{task_name}_imitation.md", markdown_table(
@@ -212,7 +216,7 @@ def run_task_study(task_name: str, *, seed: int, out: Path, runs: int, demos: in
         "task": task_name, "seed": seed, "runs": runs, "demonstrations": demos, "fps": fps, "executor": executor,
         "world": ("mujoco: the NAO at a table in MuJoCo, seen through the fixed 3D camera" if world == "mujoco"
                   else "physical: pymunk block world seen through the camera"),
-        **({"wrist": wrist} if world == "mujoco" else {}),
+        **({"wrist": wrist, "grip": grip} if world == "mujoco" else {}),
         "perception": _perception_data(learned),
         "places": task.place_rows(), "transitions": task.structure_rows(),
         "n_places": task.net.n_places, "n_transitions": task.net.n_transitions,

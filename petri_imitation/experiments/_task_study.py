@@ -18,11 +18,12 @@ __all__ = ["task_study_experiment"]
 
 def _runner(name: str, task: str) -> Callable[..., ExperimentResult]:
     def run(*, seed: int, out: Path, runs: int, demos: int, fps: float, executor: str, perception: str,
-            world: str = "physics", wrist: str = "hold", **_: Any) -> ExperimentResult:
+            world: str = "physics", wrist: str = "hold", grip: str = "plane", **_: Any) -> ExperimentResult:
         from ._imitation_study import run_task_study, summary_line
 
         data, files = run_task_study(task, seed=seed, out=out, runs=runs, demos=demos, fps=fps,
-                                     executor=executor, perception=perception, world=world, wrist=wrist)
+                                     executor=executor, perception=perception, world=world, wrist=wrist,
+                                     grip=grip)
         return ExperimentResult(name, data, summary_line(data), files)
 
     run.__doc__ = f"Learn the {task} task net in the world and imitate it (see ``run_task_study``)."
@@ -46,6 +47,8 @@ def task_study_experiment(name: str, task: str, description: str, *, demos: int)
                    "extra)", ("physics", "mujoco")),
             Option("wrist", str, "hold", "3D world only: the NAO's wrist keeps a held block's turn, or is left "
                    "free (the fingertips aimed alone, the block turned by the arm's pose)", ("hold", "free")),
+            Option("grip", str, "plane", "3D world only: a held block follows the NAO hand's turn in the camera's "
+                   "plane, or its whole rotation (a rigid grip: turns about the vertical too)", ("plane", "full")),
             Option("perception", str, "vision", "how the robot sees: through the camera (the only way it knows "
                    "the world)", ("vision",)),
         ),

@@ -104,3 +104,48 @@ def test_the_person_turns_a_tilted_block_right_while_carrying_it(world: MujocoWo
         angle = math.degrees(sim.pose_mm("green")[2])
         assert abs(angle) < 2.0 if turn else abs(angle - 20.0) < 2.0
         person.hand.release()
+
+
+def _green_columns(image: np.ndarray) -> int:
+    """How many pixel columns of a clean frame show green."""
+    rgb = image.astype(int)
+    green = (rgb[..., 1] > rgb[..., 0] + 40) & (rgb[..., 1] > rgb[..., 2] + 40)
+    return int(green.any(axis=0).sum())
+
+
+@pytest.mark.parametrize("wrist", ["free", "hold"])
+def test_a_rigid_grip_sets_green_down_turned_about_the_vertical_where_the_camera_cannot_see_it(
+        gl: str, nao_urdf: Path, wrist: str) -> None:
+    """With the hand's whole rotation passed to the block (``grip="full"``), the NAO's left hand, taking green at
+    x = 165 mm to the centre of red and blue, lets it go turned about the vertical by the arm's pose (its wrist
+    controls the turn in the camera's plane at most): green rests flat on red and blue but turned, misaligned by
+    the world's rules. Let go from the free wrist (turned about 50 degrees) it looks, to the level camera, within a
+    few pixels as wide as green lying aligned; from the held wrist it is turned further (about 65 degrees) and
+    looks narrower."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                         wrist=wrist, grip="full")
+    sim = world.sim
+    sim.set_block("red", -22.0, 20.2)
+    sim.set_block("blue", 22.0, 20.2)
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path))
+    assert outcome.ok and outcome.detail["arm"] == "left", outcome.cause
+    record = world.executions[-1]
+    assert abs(record["released_yaw_deg"]) > 30.0  # the hand came down turned about the vertical
+    assert abs(record["placed_yaw_deg"]) > 30.0 and abs(record["placed_angle_deg"]) < 2.0  # green lies flat, turned
+    assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
+    turned = _green_columns(world.camera.render_clean())
+    sim.set_block("green", 0.0, 60.2)  # the same green lying aligned
+    sim.settle(1.0)
+    aligned = _green_columns(world.camera.render_clean())
+    if wrist == "free":
+        assert abs(turned - aligned) <= 4  # 1.5 mm a pixel: the camera can hardly tell
+    else:
+        assert abs(record["placed_yaw_deg"]) > 55.0 and turned < aligned - 4
+    world.close()

@@ -146,6 +146,13 @@ class ArmDrive:
         """The simulated hand's orientation in the world, shape (3, 3)."""
         return np.array(self.sim.data.site_xmat[self.site], dtype=float).reshape(3, 3)
 
+    def hand_motion(self) -> NDArray[np.float64]:
+        """The simulated hand's whole rotation since it closed, (3, 3) in the world (the identity while open): what a
+        block held rigidly in the fingers has turned by, about every axis."""
+        if self.grasped is None:
+            return np.eye(3)
+        return np.asarray(self.hand_rotation() @ self.grasped.T, dtype=float)
+
     def hand_turn(self) -> float:
         """How far the simulated hand has turned in the camera's plane since it closed, rad (0 while open):
         the in-plane angle of its rotation since then, where a block taken upright now points."""

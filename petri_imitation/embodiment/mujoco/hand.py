@@ -2,7 +2,8 @@
 
 Each hand has a grip body (a MuJoCo mocap body: the person's hand itself, or the point a NAO arm's
 simulated fingertips are at, moved there and turned as the simulated hand turns every control step,
-:mod:`.arm`); :meth:`Grip.turn_to` turns it in the camera's plane (a wrist), and a held block with it.
+:mod:`.arm`); :meth:`Grip.turn_to` turns it in the camera's plane (a wrist), and a held block with it;
+:meth:`Grip.orient` turns it about every axis (a NAO hand with ``grip="full"``, :mod:`.physics`).
 :meth:`Grip.grasp` closes the hand on a block whose centre lies within ``tolerance_mm`` of the grip point: the weld
 ``grip_<hand>_<block>`` is switched on with the block's *current* pose relative to the grip body
 (no snap), so the block keeps the pose it had when taken. The weld is soft (``solref`` 10 ms,
@@ -90,6 +91,13 @@ class Grip:
         """Turn the grip body to ``angle_rad`` in the camera's plane (counter-clockwise; the person's wrist)."""
         half = -angle_rad / 2  # a turn about -Y is counter-clockwise as the camera sees it
         self.sim.data.mocap_quat[self.mocap_id] = [np.cos(half), 0.0, np.sin(half), 0.0]
+
+    def orient(self, rotation: NDArray[np.float64]) -> None:
+        """Turn the grip body to the whole ``rotation`` (3, 3, world) for the next physics step: a held block
+        turns with it about every axis (a NAO hand's rotation since it closed, :meth:`.arm.ArmDrive.hand_motion`)."""
+        quat = np.empty(4)
+        self.sim.mj.mju_mat2Quat(quat, np.asarray(rotation, dtype=float).reshape(9))
+        self.sim.data.mocap_quat[self.mocap_id] = quat
 
     def move_to(self, x_mm: float, y_mm: float, depth_mm: float = 0.0) -> None:
         """Put the grip point at (x, y) in the plane ``depth_mm`` behind the blocks' plane (the person's hand)."""

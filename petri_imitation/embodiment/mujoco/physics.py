@@ -5,9 +5,10 @@ and the NAO's arm drives (:mod:`.arm`), and advances time in control steps of ``
 (1/120 s, the executor's path rate), each ``substeps`` MuJoCo steps. Every control step first calls
 the ``controllers`` (a person's script, say; one returning False is removed), then the arms' control,
 moves each NAO grip body to its arm's simulated fingertips (turned as its hand has turned since it
-closed), steps the physics, and calls the ``observers`` (a camera recorder). Blocks are read as the
-protocols want them: centre (x, y) mm, the tilt in the camera's plane (rad, counter-clockwise as the
-camera sees it), and the outline's corners projected onto the plane.
+closed: with :attr:`MujocoSim.grip` ``"plane"``, the default, only in the camera's plane; with ``"full"``,
+about every axis, :meth:`.arm.ArmDrive.hand_motion`), steps the physics, and calls the ``observers`` (a camera
+recorder). Blocks are read as the protocols want them: centre (x, y) mm, the tilt in the camera's plane (rad,
+counter-clockwise as the camera sees it), and the outline's corners projected onto the plane.
 """
 
 from __future__ import annotations
@@ -58,6 +59,7 @@ class MujocoSim:
         self.controllers: list[Callable[[MujocoSim], bool]] = []
         self.observers: list[Callable[[MujocoSim], None]] = []
         self.steps = 0
+        self.grip: str = "plane"  # what of a NAO hand's rotation its held block follows (see the module docstring)
         self.mj.mj_forward(self.model, self.data)
 
     # ---- time
@@ -71,7 +73,12 @@ class MujocoSim:
             self.controllers[:] = [c for c in list(self.controllers) if c(self)]
             for side, drive in self.arms.items():
                 drive.control(self.dt_s)
-                self.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_turn())
+                grip = self.hands[f"nao_{side}"]
+                if self.grip == "full":
+                    grip.place_m(drive.fingertip_m())
+                    grip.orient(drive.hand_motion())
+                else:
+                    grip.place_m(drive.fingertip_m(), drive.hand_turn())
             self.mj.mj_step(self.model, self.data, nstep=self.substeps)
             self.steps += 1
             for observer in self.observers:

@@ -151,6 +151,8 @@ class NaoBody:
         self._arrive(side, path[-1])
         final = drive.fingertip_mm() - path[-1]
         turned = float(np.degrees(drive.hand_turn()))  # how far the wrist really turned
+        motion = drive.hand_motion()  # and about the vertical (what a rigid grip gives the block: grip="full")
+        released_yaw = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         grip.release()
         drive.keep = drive.grasped = None
         end = drive.fingertip_mm()
@@ -161,9 +163,13 @@ class NaoBody:
                        "wrist_missed_deg": round(turned - float(turn_deg), 2)})
         sim.settle(self.owner.settle_s)
         x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
+        rotation = sim.rotation(block)
         self.owner.executions.append({"block": block, "side": side, **detail,
                                       "placed_error_mm": [round(x - path[-1, 0], 2), round(y - path[-1, 1], 2)],
-                                      "placed_angle_deg": round(float(np.degrees(angle)), 2)})
+                                      "placed_angle_deg": round(float(np.degrees(angle)), 2),
+                                      "placed_yaw_deg": round(float(np.degrees(np.arctan2(rotation[1, 0],
+                                                                                          rotation[0, 0]))), 2),
+                                      "released_yaw_deg": released_yaw})
         return Outcome(True, detail=detail)
 
 
@@ -175,7 +181,9 @@ class MujocoWorld:
     longest wait after each action; ``location_x_mm``: the named positions' x (the truth's names); ``wrist``:
     ``"hold"`` (a held block's turn is controlled: kept, or turned by the action's ``turn_deg``) or ``"free"``
     (the IK aims the fingertips only, and the hand, with the block, turns however the arm's pose turns it;
-    ``turn_deg`` is not honoured).
+    ``turn_deg`` is not honoured); ``grip``: what of the NAO hand's rotation a held block follows, ``"plane"`` (its
+    turn in the camera's plane only) or ``"full"`` (its whole rotation, as a block held rigidly in the fingers; the
+    wrist's control still acts on the in-plane turn alone).
     """
 
     kind = "mujoco"
@@ -183,11 +191,14 @@ class MujocoWorld:
     def __init__(self, sim: MujocoSim, *, camera: MujocoCamera | None = None,
                  offsets_mm: Mapping[int, float] | None = None, arrange: Mapping[int, Scene] | None = None,
                  random_state: int = 0, settle_s: float = 3.0, helps: bool = True,
-                 location_x_mm: Mapping[str, float] | None = None, wrist: str = "hold") -> None:
+                 location_x_mm: Mapping[str, float] | None = None, wrist: str = "hold", grip: str = "plane") -> None:
         if wrist not in ("hold", "free"):
             raise ValueError(f"wrist must be 'hold' or 'free', not {wrist!r}")
-        self.wrist = wrist
+        if grip not in ("plane", "full"):
+            raise ValueError(f"grip must be 'plane' or 'full', not {grip!r}")
+        self.wrist, self.grip = wrist, grip
         self.sim = sim
+        sim.grip = grip
         self.arrangements = dict(arrange or {})
         self.helps = helps
         self.corrections: list[dict[str, Any]] = []
