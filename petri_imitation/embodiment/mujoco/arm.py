@@ -79,6 +79,7 @@ class ArmDrive:
         self.lower, self.upper = self.arm.lower, self.arm.upper
         self.keep: float | None = None  # the held block's turn to hold (rad, from :attr:`grasped`), None: point only
         self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
+        self.hold_yaw = False  # while :attr:`keep` is set, also keep the hand's turn about the vertical (a rigid grip)
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -102,7 +103,7 @@ class ArmDrive:
         """Make (x, y) the arm's goal (and, while :attr:`keep` is set, that hand orientation as near as the
         joints allow); the IK's position error there, mm."""
         if self.keep is not None:
-            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal)
+            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal, yaw_rad=0.0 if self.hold_yaw else None)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
         else:
@@ -158,13 +159,25 @@ class ArmDrive:
         the in-plane angle of its rotation since then, where a block taken upright now points."""
         return self._turn(self.hand_rotation()) if self.grasped is not None else 0.0
 
+    def yaw_terms(self) -> tuple[float, NDArray[np.float64]]:
+        """After :meth:`kinematics`: the hand's turn about the vertical since it closed (rad, the turn of a block
+        taken along the row towards the back) and its Jacobian over the arm's joints (rad/rad, (5,))."""
+        rotation = np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        mx, my, mz = m[0, 0], m[1, 0], m[2, 0]
+        jr = self._jacr[:, self.dofs]
+        dmx, dmy = jr[1] * mz - jr[2] * my, jr[2] * mx - jr[0] * mz  # d(M e_x) = w x (M e_x)
+        return float(np.arctan2(my, mx)), (mx * dmy - my * dmx) / max(mx * mx + my * my, 1e-9)
+
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
-                   iterations: int = _POSE_ITERATIONS) -> tuple[NDArray[np.float64], float, float]:
+                   iterations: int = _POSE_ITERATIONS, *,
+                   yaw_rad: float | None = None) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
-        ``angle_rad`` in the camera's plane as near as the joint ranges allow; (q, position error mm, angle
-        error rad). Damped least squares on the point and the angle together (the angle weighted
-        ``_ANGLE_WEIGHT_MM`` mm a radian, so that where both cannot be had the point wins), then two steps on
-        the point alone; each iteration moves a joint at most 0.08 rad."""
+        ``angle_rad`` in the camera's plane (and, with ``yaw_rad``, to that turn about the vertical,
+        :meth:`yaw_terms`) as near as the joint ranges allow; (q, position error mm, in-plane angle error rad).
+        Damped least squares on the point and the angles together (each angle weighted ``_ANGLE_WEIGHT_MM`` mm a
+        radian, so that where all cannot be had the point wins), then two steps on the point alone; each
+        iteration moves a joint at most 0.08 rad."""
         target = np.array([x_mm, 0.0, y_mm])
         q = np.clip(np.asarray(seed, dtype=float), self.lower, self.upper)
         for k in range(iterations + 2):
@@ -172,6 +185,10 @@ class ArmDrive:
             e_p, e_a = target - point, _wrap(angle_rad - angle)
             if k < iterations:
                 jac, err = np.vstack([jp, _ANGLE_WEIGHT_MM * ja]), np.append(e_p, _ANGLE_WEIGHT_MM * e_a)
+                if yaw_rad is not None:
+                    yaw, jy = self.yaw_terms()
+                    jac = np.vstack([jac, _ANGLE_WEIGHT_MM * jy])
+                    err = np.append(err, _ANGLE_WEIGHT_MM * _wrap(yaw_rad - yaw))
             else:
                 jac, err = jp, e_p
             push = jac.T @ err

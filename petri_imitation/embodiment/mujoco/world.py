@@ -182,8 +182,9 @@ class MujocoWorld:
     ``"hold"`` (a held block's turn is controlled: kept, or turned by the action's ``turn_deg``) or ``"free"``
     (the IK aims the fingertips only, and the hand, with the block, turns however the arm's pose turns it;
     ``turn_deg`` is not honoured); ``grip``: what of the NAO hand's rotation a held block follows, ``"plane"`` (its
-    turn in the camera's plane only) or ``"full"`` (its whole rotation, as a block held rigidly in the fingers; the
-    wrist's control still acts on the in-plane turn alone).
+    turn in the camera's plane only) or ``"full"`` (its whole rotation, as a block held rigidly in the fingers; a held
+    wrist then keeps the block's turn about the vertical as well as in the camera's plane, as far as the joint
+    ranges allow; the turn towards the camera is left free: a block let go on a flat support lands flat on it).
     """
 
     kind = "mujoco"
@@ -211,6 +212,7 @@ class MujocoWorld:
         self.actions = 0
         self.executions: list[dict[str, Any]] = []
         for side, drive in sim.arms.items():
+            drive.hold_yaw = grip == "full" and wrist == "hold"  # a rigid grip's held wrist keeps both turns
             q, _ = drive.solve(*REST_MM[side], restarts=None)
             drive.hold(q)
             sim.hands[f"nao_{side}"].place_m(drive.fingertip_m(), drive.hand_turn())
