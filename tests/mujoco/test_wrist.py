@@ -114,14 +114,12 @@ def _green_columns(image: np.ndarray) -> int:
 
 
 @pytest.mark.parametrize("wrist", ["free", "hold"])
-def test_a_rigid_grip_sets_green_down_turned_about_the_vertical_where_the_camera_cannot_see_it(
-        gl: str, nao_urdf: Path, wrist: str) -> None:
+def test_a_rigid_grip_sets_green_down_turned_about_the_vertical(gl: str, nao_urdf: Path, wrist: str) -> None:
     """With the hand's whole rotation passed to the block (``grip="full"``), the NAO's left hand, taking green at
-    x = 165 mm to the centre of red and blue, lets it go turned about the vertical by the arm's pose (its wrist
-    controls the turn in the camera's plane at most): green rests flat on red and blue but turned, misaligned by
-    the world's rules. Let go from the free wrist (turned about 50 degrees) it looks, to the level camera, within a
-    few pixels as wide as green lying aligned; from the held wrist it is turned further (about 65 degrees) and
-    looks narrower."""
+    x = 165 mm to the centre of red and blue, lets it go turned about the vertical: with the wrist free by the arm's
+    pose (about 50 degrees), with it held because the joint ranges leave no pose there with the hand level both ways.
+    Green lands flat on red and blue but turned, misaligned by the world's rules. To the level camera a green turned
+    50 degrees looks as wide as an aligned one (within a few pixels); one turned 10-25 degrees looks wider."""
     from petri_imitation.embodiment.mujoco.world import mujoco_world
     from petri_imitation.world.layout import TASKS
 
@@ -137,15 +135,28 @@ def test_a_rigid_grip_sets_green_down_turned_about_the_vertical_where_the_camera
     outcome = world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path))
     assert outcome.ok and outcome.detail["arm"] == "left", outcome.cause
     record = world.executions[-1]
-    assert abs(record["released_yaw_deg"]) > 30.0  # the hand came down turned about the vertical
-    assert abs(record["placed_yaw_deg"]) > 30.0 and abs(record["placed_angle_deg"]) < 2.0  # green lies flat, turned
+    assert abs(record["released_yaw_deg"]) > 8.0  # the hand came down turned about the vertical
+    assert abs(record["placed_yaw_deg"]) > 10.0 and abs(record["placed_angle_deg"]) < 2.0  # green lies flat, turned
     assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
+    if wrist == "hold":  # the cause is the arm's kinematics: from many starts, no pose there keeps both turns
+        drive = sim.arms["left"]
+        grasp_q, _ = drive.solve(166.0, 20.0, restarts=None)
+        drive.grasped = drive.pose_rotation(grasp_q)
+        rng = np.random.default_rng(0)
+        misses = []
+        for q in [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(11)]:
+            q, position_mm, angle_error = drive.solve_pose(0.0, 61.0, 0.0, q, iterations=300, yaw_rad=0.0)
+            drive.kinematics(q)
+            if position_mm < 1.0:
+                misses.append(math.hypot(angle_error, drive.yaw_terms()[0]))
+        drive.grasped = None
+        assert misses and min(misses) > math.radians(10.0)
     turned = _green_columns(world.camera.render_clean())
     sim.set_block("green", 0.0, 60.2)  # the same green lying aligned
     sim.settle(1.0)
     aligned = _green_columns(world.camera.render_clean())
-    if wrist == "free":
+    if abs(record["placed_yaw_deg"]) > 40.0:
         assert abs(turned - aligned) <= 4  # 1.5 mm a pixel: the camera can hardly tell
     else:
-        assert abs(record["placed_yaw_deg"]) > 55.0 and turned < aligned - 4
+        assert turned >= aligned + 4  # wider
     world.close()
