@@ -11,7 +11,8 @@ world of true object states with faults set directly
 - ``recover``: during the robot's first action a person puts the block back where it was.
   The marking perceived is one the net knows, so the robot plans again from it, alone.
 - ``teach``: the last action's block is let go off-centre (physics: the release point shifted by
-  :data:`RELEASE_OFFSET_MM`; symbolic: set misaligned), a state the net has no place for. The
+  :data:`RELEASE_OFFSET_MM`, a scripted fault in 2D and 3D alike; symbolic: set misaligned), a state the net
+  has no place for. The
   robot asks; the person corrects it; the correction extends the net (a failure transition and
   a correction transition), which replaces the old net only once verified; the extended net is
   written as PNML beside the first. A second run with the same fault recovers with no help.
@@ -167,6 +168,10 @@ def run_teach(context: DemoContext) -> StageResult:
     extension = first.extensions[-1][0]
     fault = (f"the robot lets the last block go {RELEASE_OFFSET_MM:g} mm off-centre"
              if context.world in ("physics", "mujoco") else "the last action leaves its block misaligned")
+    if context.world == "mujoco":  # not the thesis's tilt by physics (docs/world3d.md, "The unknown error")
+        fault = (f"a scripted fault: the robot's release point is shifted {RELEASE_OFFSET_MM:g} mm off-centre "
+                 "(the thesis's tilt by the wrist does not reach the camera in 3D, see docs/world3d.md), so "
+                 "physics lets the last block rest misaligned")
     result.blocks += [
         Paragraph(f"Run {_where(context)}: {fault}, a state the net has no place for. First run: fired "
                   f"{' '.join(first.fired)}, asked {first.asked} time(s), {first.taught} extension(s) accepted "

@@ -18,9 +18,15 @@ While a block is held, :meth:`ArmDrive.aim` also asks for a hand turn (:attr:`Ar
 the angle is sought in the freedom the five joints have left (a task-priority damped least-squares
 step on the arm's own kinematics, the MJCF arm built from the URDF: :meth:`ArmDrive.solve_pose`),
 within the joint ranges. Near where it closed, the hand keeps its angle (within 0.1 degrees on the
-3-block task's short carries); where the arm must reach far (the NAO's left hand taking green at
-x = 165 mm to the centre), the joint ranges leave no pose with that angle, and the hand, with the block,
-comes down turned by 30-45 degrees. That is the thesis's wrist limit (section 6.2.2), by kinematics.
+3-block task's short carries); where the arm passes high and far from the shoulder (the NAO's left hand
+taking green from x = 165 mm to the centre, 80-115 mm along and 105-130 mm up) the joint ranges leave no
+pose with that angle and green swings to about 35 degrees, and back to level before the centre.
+
+With a rigid grip (:attr:`ArmDrive.hold_yaw`, the world's ``grip="full"``) the held wrist also keeps the
+hand's turn about the vertical (:meth:`ArmDrive.yaw_terms`): red and blue are let go within about 1 degree
+both ways, but at the centre the joint ranges leave green's carry no pose with the hand level both ways
+(at best 15-48 degrees off, searched from 41 starts), so green is set down turned about the vertical.
+That is the thesis's wrist limit (section 6.2.2), by kinematics (``docs/world3d.md``).
 """
 
 from __future__ import annotations

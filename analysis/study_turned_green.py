@@ -1,0 +1,146 @@
+"""Study: green set down turned about the vertical by the NAO's wrist (3D world, rigid grip), and what the robot sees.
+
+Usage::
+
+    python analysis/study_turned_green.py [--seeds 0 1 2] [--figure docs/images/world3d_turned_green.png] [--json OUT]
+
+For the free and the held wrist with ``grip="full"`` (a block follows the hand's whole rotation) and each seed: red
+and blue are set at CL and CR, and the NAO's left hand carries green from x = 165 mm to the centre of red and blue
+(a seeded human-like stroke). Reported: green's turn about the vertical when let go (the hand's) and at rest, its
+tilt in the camera's plane at rest, its true state (scoring code), and what a camera perceiver, fitted on a filmed
+person's 3-block demonstration, perceives of it in the robot's camera frames (state, centre, size as seen). The
+figure shows each end scene from the robot's level camera and from a view above the table (not the robot's).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from petri_imitation.embodiment.mujoco.film import Recorder  # noqa: E402
+from petri_imitation.embodiment.mujoco.world import MujocoWorld, mujoco_world  # noqa: E402
+from petri_imitation.embodiment.protocols import Action, Frame  # noqa: E402
+from petri_imitation.states import ObjectState  # noqa: E402
+from petri_imitation.vision.perceiver import CameraPerceiver  # noqa: E402
+from petri_imitation.world.hand_motion import carry_trajectory  # noqa: E402
+from petri_imitation.world.layout import TASKS, Placement  # noqa: E402
+
+DEFINITION = TASKS["three_blocks"]
+
+
+def fitted_perceiver(seed: int = 4) -> CameraPerceiver:
+    """A perceiver fitted on the robot's camera filming a person doing the 3-block task."""
+    world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=seed)
+    with Recorder(world.sim, world.camera) as recorder:
+        for placement in (Placement("red", "CL"), Placement("blue", "CR"), Placement("green", "C", ("blue", "red"))):
+            world.person.place(placement)
+        world.wait(2.0)
+    world.close()
+    return CameraPerceiver(random_state=0).fit(recorder.film.frames)
+
+
+def carry_green(wrist: str, seed: int) -> MujocoWorld:
+    """A world in which the NAO has just put green onto red and blue (see the module docstring)."""
+    world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=seed, wrist=wrist, grip="full")
+    sim = world.sim
+    sim.set_block("red", -22.0, 20.2)
+    sim.set_block("blue", 22.0, 20.2)
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=seed).positions_mm
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path))
+    if not outcome.ok:
+        raise RuntimeError(outcome.cause)
+    return world
+
+
+def perceived(world: MujocoWorld, perceiver: CameraPerceiver) -> dict[str, Any]:
+    """What the perceiver reads of green in the robot's camera frames over 1.5 s of the resting scene."""
+    perceiver.reset()
+    percept = None
+    for _ in range(9):
+        world.wait(1.0 / world.camera.fps)
+        shot = world.camera.render()
+        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
+    assert percept is not None
+    view = percept.blocks.get("green")
+    if view is None:
+        return {"seen": False}
+    return {"seen": True, "still": percept.still, "state": asdict(view.state) if view.state else None,
+            "centre_mm": [round(float(v), 1) for v in view.centre_mm or ()],
+            "size_mm": [round(float(v), 1) for v in view.size_mm or ()], "tilt_deg": view.tilt_deg,
+            "scene": {b: asdict(s) for b, s in percept.scene.items()}}
+
+
+def above(world: MujocoWorld) -> np.ndarray:
+    """The scene from above the table, in front of the NAO (for the figure; not the robot's view)."""
+    sim = world.sim
+    renderer = sim.mj.Renderer(sim.model, 240, 320)
+    camera = sim.mj.MjvCamera()
+    camera.lookat[:] = [0.0, 0.0, 0.05]
+    camera.distance, camera.azimuth, camera.elevation = 0.42, 90.0, -55.0
+    renderer.update_scene(sim.data, camera=camera)
+    image = np.asarray(renderer.render(), dtype=np.uint8).copy()
+    renderer.close()
+    return image
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--figure", type=Path, default=None, help="write the figure (PNG) here")
+    parser.add_argument("--json", type=Path, default=None)
+    args = parser.parse_args()
+    perceiver = fitted_perceiver()
+    rows, panels = [], []
+    for wrist in ("free", "hold"):
+        for seed in args.seeds:
+            world = carry_green(wrist, seed)
+            record = world.executions[-1]
+            seen = perceived(world, perceiver)
+            row = {"wrist": wrist, "seed": seed, "released_yaw_deg": record["released_yaw_deg"],
+                   "placed_yaw_deg": record["placed_yaw_deg"], "placed_angle_deg": record["placed_angle_deg"],
+                   "wrist_turn_deg": record["wrist_turn_deg"], "truth": asdict(world.truth()["green"]),
+                   "perceived": seen}
+            rows.append(row)
+            state = seen.get("state") or {}
+            print(f"{wrist} seed {seed}: let go turned {record['released_yaw_deg']:+.1f} deg about the vertical "
+                  f"(in the plane {record['wrist_turn_deg']:+.1f}), at rest {record['placed_yaw_deg']:+.1f} "
+                  f"(in the plane {record['placed_angle_deg']:+.1f}); truly aligned: {row['truth']['aligned']}; "
+                  f"perceived {state.get('location')} on {state.get('support')}, aligned {state.get('aligned')}, "
+                  f"seen {seen.get('size_mm')} mm wide x high, centre {seen.get('centre_mm')}")
+            if seed == args.seeds[0]:
+                panels.append((f"{wrist} wrist, seed {seed}: green at rest turned "
+                               f"{record['placed_yaw_deg']:+.0f} deg", world.camera.render_clean(), above(world)))
+            world.close()
+    if args.figure is not None:
+        from PIL import Image, ImageDraw
+
+        sheet = Image.new("RGB", (640, 270 * len(panels)), "white")
+        for k, (title, front, top) in enumerate(panels):
+            sheet.paste(Image.fromarray(front), (0, 270 * k + 26))
+            sheet.paste(Image.fromarray(top), (320, 270 * k + 26))
+            ImageDraw.Draw(sheet).text((6, 270 * k + 6), f"{title}: the robot's camera | from above (not seen)",
+                                       fill="black")
+        args.figure.parent.mkdir(parents=True, exist_ok=True)
+        sheet.save(args.figure)
+    if args.json is not None:
+        args.json.write_text(json.dumps(rows, indent=1))
+    turned = sum(abs(r["placed_yaw_deg"]) > 5.0 for r in rows)
+    read_aligned = sum(bool((r["perceived"].get("state") or {}).get("aligned")) for r in rows)
+    print(f"{turned} of {len(rows)} greens at rest turned about the vertical by over 5 degrees; "
+          f"{read_aligned} of {len(rows)} perceived aligned on red and blue; mean |turn| "
+          f"{math.fsum(abs(r['placed_yaw_deg']) for r in rows) / len(rows):.1f} deg")
+
+
+if __name__ == "__main__":
+    main()
