@@ -160,3 +160,41 @@ def test_a_rigid_grip_sets_green_down_turned_about_the_vertical(gl: str, nao_urd
     else:
         assert turned >= aligned + 4  # wider
     world.close()
+
+
+def test_the_robot_does_not_perceive_the_green_its_wrist_set_down_turned(gl: str, nao_urdf: Path) -> None:
+    """The thesis's error as it arises here (rigid grip, held wrist): green rests turned about the vertical on red
+    and blue, misaligned by the world's rules, but the robot's camera perceiver, fitted on a filmed person's
+    stacking, reads it on red and blue, aligned: the error never reaches the recovery path."""
+    from petri_imitation.embodiment.mujoco.film import Recorder
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.embodiment.protocols import Frame
+    from petri_imitation.vision.perceiver import CameraPerceiver
+    from petri_imitation.world.layout import TASKS, Placement
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=4, urdf=nao_urdf, wrist="hold",
+                         grip="full")
+    sim = world.sim
+    with Recorder(sim, world.camera) as recorder:  # the robot watches a person stack the three blocks
+        for placement in (Placement("red", "CL"), Placement("blue", "CR"), Placement("green", "C", ("blue", "red"))):
+            world.person.place(placement)
+        world.wait(2.0)
+    perceiver = CameraPerceiver(random_state=0).fit(recorder.film.frames)
+    sim.set_block("green", 165.0, 20.2)  # green back beside blue; the NAO's left hand puts it on red and blue
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    goal = (float(np.mean([sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
+    path = carry_trajectory((x, y), goal, dt_s=sim.dt_s, random_state=4).positions_mm
+    assert world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path)).ok
+    assert abs(world.executions[-1]["placed_yaw_deg"]) > 10.0
+    assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
+    percept = None
+    for _ in range(9):
+        world.wait(1.0 / world.camera.fps)
+        shot = world.camera.render()
+        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
+    assert percept is not None and percept.still
+    seen = percept.blocks["green"].state
+    assert seen is not None and seen.support == "blue+red" and seen.aligned  # what the robot believes
+    world.close()
