@@ -3,6 +3,7 @@
 Usage::
 
     python analysis/study_turned_green.py [--seeds 0 1 2] [--figure docs/images/world3d_turned_green.png] [--json OUT]
+    python analysis/study_turned_green.py --reach
 
 For the free and the held wrist with ``grip="full"`` (a block follows the hand's whole rotation) and each seed: red
 and blue are set at CL and CR, and the NAO's left hand carries green from x = 165 mm to the centre of red and blue
@@ -10,6 +11,11 @@ and blue are set at CL and CR, and the NAO's left hand carries green from x = 16
 tilt in the camera's plane at rest, its true state (scoring code), and what a camera perceiver, fitted on a filmed
 person's 3-block demonstration, perceives of it in the robot's camera frames (state, centre, size as seen). The
 figure shows each end scene from the robot's level camera and from a view above the table (not the robot's).
+
+``--reach`` asks the arm's kinematics instead (no physics): how near each NAO arm, having closed on a block at the
+centre of red and blue (0, 61) mm, can come to turning it about the vertical by -30 to +30 degrees while keeping it
+level in the camera's plane and there (the held wrist's damped least squares, 300 iterations from 21 starts):
+whether a correction that turns a turned green back is within the joint ranges.
 """
 
 from __future__ import annotations
@@ -94,12 +100,47 @@ def above(world: MujocoWorld) -> np.ndarray:
     return image
 
 
+def turn_back_reach(turns_deg: tuple[float, ...] = (-30.0, -17.0, -10.0, 10.0, 17.0, 30.0)) -> list[dict[str, Any]]:
+    """See ``--reach`` in the module docstring: per arm and turn, the best (in-plane error, turn reached), degrees."""
+    world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=0, perturb=0.0, grip="full")
+    rows = []
+    for side, drive in world.sim.arms.items():
+        grasp_q, _ = drive.solve(0.0, 61.0, restarts=None)
+        drive.grasped = drive.pose_rotation(grasp_q)
+        rng = np.random.default_rng(0)
+        starts = [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(20)]
+        for turn in turns_deg:
+            best: tuple[float, float, float] | None = None
+            for q in starts:
+                q, position_mm, angle_error = drive.solve_pose(0.0, 61.0, 0.0, q, iterations=300,
+                                                               yaw_rad=math.radians(turn))
+                drive.kinematics(q)
+                reached = drive.yaw_terms()[0]
+                miss = math.hypot(angle_error, reached - math.radians(turn))
+                if position_mm < 1.0 and (best is None or miss < best[0]):
+                    best = (miss, math.degrees(angle_error), math.degrees(reached))
+            rows.append({"arm": side, "turn_deg": turn,
+                         "in_plane_error_deg": None if best is None else round(best[1], 1),
+                         "turn_reached_deg": None if best is None else round(best[2], 1)})
+            print(f"{side} arm, closed at the centre, asked to turn {turn:+.0f} deg about the vertical: reaches "
+                  f"{rows[-1]['turn_reached_deg']} deg, {rows[-1]['in_plane_error_deg']} deg off level in the plane")
+        drive.grasped = None
+    world.close()
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--figure", type=Path, default=None, help="write the figure (PNG) here")
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument("--reach", action="store_true", help="the kinematic question instead (see the docstring)")
     args = parser.parse_args()
+    if args.reach:
+        reach = turn_back_reach()
+        if args.json is not None:
+            args.json.write_text(json.dumps(reach, indent=1))
+        return
     perceiver = fitted_perceiver()
     rows, panels = [], []
     for wrist in ("free", "hold"):
