@@ -84,6 +84,7 @@ def perceived(world: MujocoWorld, perceiver: CameraPerceiver) -> dict[str, Any]:
     return {"seen": True, "still": percept.still, "state": asdict(view.state) if view.state else None,
             "centre_mm": [round(float(v), 1) for v in view.centre_mm or ()],
             "size_mm": [round(float(v), 1) for v in view.size_mm or ()], "tilt_deg": view.tilt_deg,
+            "turn_deg": view.turn_deg,
             "scene": {b: asdict(s) for b, s in percept.scene.items()}}
 
 

@@ -69,6 +69,8 @@ class BlockView:
     ``top_mm``: highest point; ``visible``: fraction of its usual area seen (1 = fully);
     ``tilt_deg``: the angle of its long side from the horizontal, counter-clockwise, degrees
     (a bar in [-90, 90), a square in [-45, 45)). The geometry is None in a symbolic world.
+    ``turn_deg``: its turn about the vertical (positive: its right end turned away from the camera), read by the
+    3D-specific step :mod:`petri_imitation.vision.faces`; None where it is not read (the 2D world).
     """
 
     block: str
@@ -78,6 +80,7 @@ class BlockView:
     top_mm: float | None = None
     visible: float = 1.0
     tilt_deg: float | None = None
+    turn_deg: float | None = None
 
 
 @dataclass(frozen=True)
@@ -123,7 +126,8 @@ class Action:
     shape (T, 2) mm, one point per world step, planned from *perceived* positions (None in a
     symbolic world); ``kind``: see :data:`ActionKind`; ``transition``: the net transition;
     ``turn_deg``: how far the hand turns the carried block over the path (counter-clockwise,
-    degrees; a learned correction that sets a tilted block right).
+    degrees; a learned correction that sets a tilted block right); ``turn_vertical_deg``: how far it turns it
+    about the vertical (the sign of :attr:`BlockView.turn_deg`; a block seen turned set square, 3D world only).
     """
 
     block: str
@@ -132,6 +136,7 @@ class Action:
     kind: ActionKind = "carry"
     transition: str = ""
     turn_deg: float = 0.0
+    turn_vertical_deg: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -48,7 +48,15 @@ from .calibrate import CalibrationSettings, calibrate_from_ruler
 from .calibration import LinearCalibration
 from .discovery import DiscoverySettings, discover_colours
 from .errors import VisionError
-from .features import BlockFeatures, ColourModel, SegmentationParams, extract_features, normalise_illumination
+from .faces import turn_about_vertical_deg
+from .features import (
+    BlockFeatures,
+    ColourModel,
+    SegmentationParams,
+    block_masks,
+    extract_features,
+    normalise_illumination,
+)
 from .learned_states import StateMap, StateScales, is_resting, state_vector, support_of
 from .positions import PositionSettings, add_position, learn_positions, nearest_position
 from .stillness import still_frames
@@ -124,6 +132,7 @@ class CameraPerceiver:
         learn_online: bool = True,
         max_discovery_frames: int = 40,
         random_state: int = 0,
+        read_turn: bool = False,
     ) -> None:
         self.ruler = ruler
         self.calibration_settings = calibration_settings
@@ -143,7 +152,9 @@ class CameraPerceiver:
         self.learn_online = learn_online
         self.max_discovery_frames = max_discovery_frames
         self.random_state = random_state
+        self.read_turn = read_turn
         self._history: deque[Observation] = deque()
+        self._flat: Image | None = None
 
     # ---- settings with defaults ----------------------------------------------------------
 
@@ -284,7 +295,8 @@ class CameraPerceiver:
     def observe(self, image: Image) -> Observation:
         """What one image (or Frame) shows: the features of every known block seen, and its motion image."""
         self._check_fitted("observe")
-        return self._measure(normalise_illumination(_as_image(image)))
+        self._flat = normalise_illumination(_as_image(image))
+        return self._measure(self._flat)
 
     def _quiet(self, window: Sequence[Observation]) -> bool:
         """Nothing moved over ``window``: the image (``motion``) and the blocks (:func:`.stillness.still_frames`)."""
@@ -345,14 +357,19 @@ class CameraPerceiver:
             if block is None or visible < self.hidden_below:
                 hidden.append(name)
                 continue
+            state = self._state(name, block, observation.features, visible, still)
+            turn = self._turn(name, block) if self.read_turn and state is not None else None
+            if turn is not None and abs(turn) > self.angle_tolerance_deg and state is not None:
+                state = ObjectState(state.block, state.location, state.support, aligned=False)
             views[name] = BlockView(
                 name,
-                self._state(name, block, observation.features, visible, still),
+                state,
                 (block.x_mm, block.y_mm),
                 self._size(name, block),
                 block.top_mm,
                 visible,
                 float(block.angle_deg),
+                turn,
             )
         return Percept(
             views, tuple(hidden), still, float(getattr(frame, "time_s", 0.0)), int(getattr(frame, "index", 0))
@@ -383,6 +400,20 @@ class CameraPerceiver:
             return None
         self._units[name] = int(unit)
         return self.states_.state_of(unit, self.hues_, self.positions_, settings)
+
+    def _turn(self, name: str, block: BlockFeatures) -> float | None:
+        """The 3D-specific step (``read_turn``, :mod:`.faces`): the block's turn about the vertical, degrees; None
+        when it is tilted in the camera's plane (the faces' step is then not a turn's)."""
+        if self._flat is None or abs(block.angle_deg) > self.angle_tolerance_deg:
+            return None
+        colour = next(c for c in self.colours_ if c.name == name)
+        mask = block_masks(self._flat, [colour], self._segmentation)[name]
+        (u0, v0), (u1, v1) = self.calibration_.to_px([[block.left_mm, block.top_mm], [block.right_mm, block.bottom_mm]])
+        box = np.zeros_like(mask)
+        box[max(0, int(round(v0))): int(round(v1)) + 1, max(0, int(round(u0))): int(round(u1)) + 1] = 1
+        width, height = self.usual_size_mm_[name]
+        return round(turn_about_vertical_deg(self._flat, mask * box, mm_per_px=self.calibration_.mm_per_px_x,
+                                             width_mm=width, depth_mm=height), 1)
 
     def _size(self, name: str, block: BlockFeatures) -> tuple[float, float]:
         """(width, height) in mm as if upright: the bounding box turned back by the tilt."""
