@@ -8,6 +8,8 @@ it *perceives* only:
 - the goal is where the new state puts the block: on the table at the x the task net learned
   for the state's position (``TaskNet.positions_mm``), its perceived height above the table;
   on other blocks, centred on the supports' perceived centres, on the highest perceived top;
+- a block perceived turned about the vertical (:attr:`BlockView.turn_deg`, the 3D world's step) that the state
+  wants aligned is turned back square on the way (:attr:`Action.turn_vertical_deg`);
 - the path is the transition's exemplar motion rolled out from start to goal
   (:func:`~.motions.rollout`); when it would sweep the carried block through another perceived
   block (a low motion replayed past a tall tower), the block is lifted straight up clear of the
@@ -203,8 +205,9 @@ def plan_actions(task: TaskNet, transition: str, percept: Percept, *, dt_s: floa
                                   transition))
             continue
         goal = place_target_mm(task, percept, state)
+        square = -float(view.turn_deg) if state.aligned and view.turn_deg else 0.0  # set a turned block square
         actions.append(Action(block, state, _carry_path(model, percept, block, goal, dt_s), "carry", transition,
-                              turn_deg=righting_turn_deg(model, view.tilt_deg)))
+                              turn_deg=righting_turn_deg(model, view.tilt_deg), turn_vertical_deg=square))
     return actions
 
 

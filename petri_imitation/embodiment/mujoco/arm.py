@@ -48,6 +48,12 @@ __all__ = ["ArmDrive", "in_plane_rad"]
 _POSE_ITERATIONS = 6
 _POINT_DAMPING_MM = 0.5
 _ANGLE_WEIGHT_MM = 10.0
+#: With a turn about the vertical asked, the weight (mm a radian) of the block's tips (in the camera's plane and towards
+#: it): a block let go a little tipped lands flat on a flat support, one let go turned stays turned.
+_TIP_WEIGHT_MM = 3.0
+#: How far a block may be let go tipped (rad, in the camera's plane and towards it together) before it counts against
+#: a posture (:meth:`ArmDrive.squaring_grasp`).
+_TIP_FREE_RAD = float(np.radians(20.0))
 #: A held pose's solution is used only when it reaches the point this well (mm) and moves no joint further
 #: than this from the last goal (rad); else the point alone is solved for (the hand's angle goes where it may).
 _POSE_TOLERANCE_MM = 1.0
@@ -86,6 +92,7 @@ class ArmDrive:
         self.keep: float | None = None  # the held block's turn to hold (rad, from :attr:`grasped`), None: point only
         self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
         self.hold_yaw = False  # while :attr:`keep` is set, also keep the hand's turn about the vertical (a rigid grip)
+        self.keep_yaw = 0.0  # that turn since the hand closed (rad, :meth:`yaw_terms`): 0 keeps it, else turns it
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -109,7 +116,8 @@ class ArmDrive:
         """Make (x, y) the arm's goal (and, while :attr:`keep` is set, that hand orientation as near as the
         joints allow); the IK's position error there, mm."""
         if self.keep is not None:
-            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal, yaw_rad=0.0 if self.hold_yaw else None)
+            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal,
+                                          yaw_rad=self.keep_yaw if self.hold_yaw else None)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
         else:
@@ -175,12 +183,60 @@ class ArmDrive:
         dmx, dmy = jr[1] * mz - jr[2] * my, jr[2] * mx - jr[0] * mz  # d(M e_x) = w x (M e_x)
         return float(np.arctan2(my, mx)), (mx * dmy - my * dmx) / max(mx * mx + my * my, 1e-9)
 
+    def roll_terms(self) -> tuple[float, NDArray[np.float64]]:
+        """After :meth:`kinematics`: how far the hand has tipped a block taken upright towards or away from the
+        camera since it closed (rad: its up axis leaning away from the camera) and its Jacobian over the joints."""
+        rotation = np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        uy, uz = m[1, 2], m[2, 2]
+        jr = self._jacr[:, self.dofs]
+        ux = m[0, 2]
+        duy, duz = jr[2] * ux - jr[0] * uz, jr[0] * uy - jr[1] * ux  # d(M e_z) = w x (M e_z)
+        return float(np.arctan2(uy, uz)), (uz * duy - uy * duz) / max(uy * uy + uz * uz, 1e-9)
+
+    def squaring_grasp(self, path: NDArray[np.float64], yaw_rad: NDArray[np.float64],
+                       candidates: int = 12) -> tuple[float, NDArray[np.float64] | None]:
+        """A posture to close the hand in at the start of ``path`` ((T, 2) mm) from which the arm, following the path
+        with the held wrist, best turns the block by ``yaw_rad`` ((T,) rad, the turn asked at each point) about the
+        vertical, keeping it level and upright; and how far it would miss at the end (rad: the turn's miss, plus any
+        tip beyond 20 degrees; inf with no posture). The arm's five joints reach a point in many postures, and a
+        wrist closed near one end of its range cannot turn on that way (a person turns their hand the other way
+        first). Postures are sought from the current goal and ``candidates`` seeded starts (the package's IK on the
+        point), and each is followed along every fourth path point by the arm's own kinematics (nothing is moved)."""
+        target = self.torso_point(float(path[0, 0]), float(path[0, 1]))
+        rng = np.random.default_rng(0)
+        seeds = [self.goal] + [self.lower + rng.random(len(self.lower)) * (self.upper - self.lower)
+                               for _ in range(candidates)]
+        best: tuple[float, NDArray[np.float64] | None] = (float("inf"), None)
+        grasped, points = self.grasped, list(range(0, len(path), 4)) + [len(path) - 1]
+        try:
+            for seed in seeds:
+                result = self.solver.solve(target, seed, restarts=0)
+                if result.error_mm > _POSE_TOLERANCE_MM:
+                    continue
+                q_grasp = np.asarray(result.q, dtype=float)
+                self.grasped = self.pose_rotation(q_grasp)
+                q = q_grasp
+                for k in points:
+                    q = self.solve_pose(float(path[k, 0]), float(path[k, 1]), 0.0, q, yaw_rad=float(yaw_rad[k]))[0]
+                q, _, angle_error = self.solve_pose(float(path[-1, 0]), float(path[-1, 1]), 0.0, q, iterations=60,
+                                                    yaw_rad=float(yaw_rad[-1]))
+                self.kinematics(q)
+                tips = float(np.hypot(angle_error, self.roll_terms()[0]))
+                miss = abs(_wrap(float(yaw_rad[-1]) - self.yaw_terms()[0])) + max(0.0, tips - _TIP_FREE_RAD)
+                if miss < best[0]:
+                    best = (miss, q_grasp)
+        finally:
+            self.grasped = grasped
+        return best
+
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
                    iterations: int = _POSE_ITERATIONS, *,
                    yaw_rad: float | None = None) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
         ``angle_rad`` in the camera's plane (and, with ``yaw_rad``, to that turn about the vertical,
-        :meth:`yaw_terms`) as near as the joint ranges allow; (q, position error mm, in-plane angle error rad).
+        :meth:`yaw_terms`, the block kept from tipping towards the camera, :meth:`roll_terms`) as near as the joint
+        ranges allow; (q, position error mm, in-plane angle error rad).
         Damped least squares on the point and the angles together (each angle weighted ``_ANGLE_WEIGHT_MM`` mm a
         radian, so that where all cannot be had the point wins), then two steps on the point alone; each
         iteration moves a joint at most 0.08 rad."""
@@ -190,11 +246,12 @@ class ArmDrive:
             point, angle, jp, ja = self.kinematics(q)
             e_p, e_a = target - point, _wrap(angle_rad - angle)
             if k < iterations:
-                jac, err = np.vstack([jp, _ANGLE_WEIGHT_MM * ja]), np.append(e_p, _ANGLE_WEIGHT_MM * e_a)
-                if yaw_rad is not None:
-                    yaw, jy = self.yaw_terms()
-                    jac = np.vstack([jac, _ANGLE_WEIGHT_MM * jy])
-                    err = np.append(err, _ANGLE_WEIGHT_MM * _wrap(yaw_rad - yaw))
+                tip = _ANGLE_WEIGHT_MM if yaw_rad is None else _TIP_WEIGHT_MM
+                jac, err = np.vstack([jp, tip * ja]), np.append(e_p, tip * e_a)
+                if yaw_rad is not None:  # the turn about the vertical, the block kept upright (no tip to the camera)
+                    (yaw, jy), (roll, jroll) = self.yaw_terms(), self.roll_terms()
+                    jac = np.vstack([jac, _ANGLE_WEIGHT_MM * jy, tip * jroll])
+                    err = np.append(err, [_ANGLE_WEIGHT_MM * _wrap(yaw_rad - yaw), -tip * roll])
             else:
                 jac, err = jp, e_p
             push = jac.T @ err

@@ -87,10 +87,14 @@ class Grip:
         w, _, y, _ = (float(v) for v in self.sim.data.mocap_quat[self.mocap_id])
         return -2.0 * math.atan2(y, w)
 
-    def turn_to(self, angle_rad: float) -> None:
-        """Turn the grip body to ``angle_rad`` in the camera's plane (counter-clockwise; the person's wrist)."""
+    def turn_to(self, angle_rad: float, vertical_rad: float = 0.0) -> None:
+        """Turn the grip body to ``angle_rad`` in the camera's plane (counter-clockwise; the person's wrist), then by
+        ``vertical_rad`` about the vertical (positive: its right side away from the camera)."""
         half = -angle_rad / 2  # a turn about -Y is counter-clockwise as the camera sees it
-        self.sim.data.mocap_quat[self.mocap_id] = [np.cos(half), 0.0, np.sin(half), 0.0]
+        quat = np.array([np.cos(half), 0.0, np.sin(half), 0.0])
+        if vertical_rad:
+            quat = _quat_mul(np.array([np.cos(vertical_rad / 2), 0.0, 0.0, np.sin(vertical_rad / 2)]), quat)
+        self.sim.data.mocap_quat[self.mocap_id] = quat
 
     def orient(self, rotation: NDArray[np.float64]) -> None:
         """Turn the grip body to the whole ``rotation`` (3, 3, world) for the next physics step: a held block

@@ -7,7 +7,8 @@ closes the hand, carries the block above the others to its target (a named posit
 or centred on its supports, let go 1 mm above them, with a seeded aiming error of ``placement_sd_mm``),
 opens, withdraws to rest and waits for the scene to come to rest. A block taken tilted is turned as it
 rises (:func:`~petri_imitation.world.hand_motion.turn_shares`) so that it is set down the way it should rest,
-as the 2D person does. It reads the scene itself (the person sees the world; the robot does not).
+as the 2D person does, and a block taken turned about the vertical is set square again
+(:meth:`Person.squaring_turn_rad`). It reads the scene itself (the person sees the world; the robot does not).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 from ...states import ObjectState
 from ...world.errors import WorldError
 from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory, turn_shares
-from ...world.layout import LOCATION_X_MM, BlockSpec, Placement, TaskDefinition
+from ...world.layout import BLOCK_DEPTH_MM, LOCATION_X_MM, BlockSpec, Placement, TaskDefinition
 from .film import Film
 from .physics import MujocoSim
 
@@ -48,17 +49,27 @@ class Person:
         self.location_x_mm = dict(location_x_mm)
         self.hand.move_to(*REST_MM)
 
-    def follow(self, trajectory: HandTrajectory, turn_rad: float = 0.0) -> None:
-        """Move the hand along ``trajectory``, turning the wrist by ``turn_rad`` in all as it rises."""
-        if not turn_rad:
+    def follow(self, trajectory: HandTrajectory, turn_rad: float = 0.0, vertical_rad: float = 0.0) -> None:
+        """Move the hand along ``trajectory``, turning the wrist by ``turn_rad`` in all as it rises (and by
+        ``vertical_rad`` about the vertical)."""
+        if not turn_rad and not vertical_rad:
             self.sim.run_hand(trajectory.positions_mm[1:])
             return
         start = self.hand.angle_rad
         shares = turn_shares(trajectory.positions_mm)
         for (x, y), share in zip(trajectory.positions_mm[1:], shares[1:], strict=True):
             self.hand.move_to(float(x), float(y))
-            self.hand.turn_to(start + turn_rad * float(share))
+            self.hand.turn_to(start + turn_rad * float(share), vertical_rad * float(share))
             self.sim.step()
+
+    def squaring_turn_rad(self, block: str) -> float:
+        """The turn about the vertical (rad) that sets ``block`` square to the row again (its footprint's symmetry:
+        a bar's half turn, a square's quarter); 0 when it is turned under 1 degree."""
+        spec, rotation = self.sim.block(block), self.sim.rotation(block)
+        period = math.pi / 2 if spec.width_mm == BLOCK_DEPTH_MM else math.pi
+        turned = math.atan2(rotation[1, 0], rotation[0, 0])
+        turn = round(turned / period) * period - turned
+        return turn if abs(turn) > math.radians(1.0) else 0.0
 
     def righting_turn_rad(self, block: str) -> float:
         """The turn (rad) that sets ``block`` down the way it should rest (a bar on its long side, a square on
@@ -113,7 +124,7 @@ class Person:
         style = dataclasses.replace(self.style)
         stroke = carry_trajectory(start, target, dt_s=sim.dt_s, random_state=self.rng, style=style,
                                   clearance_mm=self._clearance(name, start, target))
-        self.follow(stroke, self.righting_turn_rad(name))
+        self.follow(stroke, self.righting_turn_rad(name), self.squaring_turn_rad(name))
         sim.step(2)
         self.hand.release()
         self.hand.turn_to(0.0)

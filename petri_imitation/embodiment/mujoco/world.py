@@ -89,7 +89,8 @@ class NaoBody:
             outcome = Outcome(False, "the 3D body cannot push yet (only carry)", {"arm": "none"})
         else:
             path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
-            outcome = self.carry_along(action.block, path, turn_deg=action.turn_deg)
+            outcome = self.carry_along(action.block, path, turn_deg=action.turn_deg,
+                                       turn_vertical_deg=action.turn_vertical_deg)
         if k in owner.arrangements:
             owner.arrange(owner.arrangements[k])
         owner.sim.settle(owner.settle_s)
@@ -102,35 +103,76 @@ class NaoBody:
         side = min(scores, key=lambda s: scores[s])
         return side, scores[side]
 
-    def _track(self, side: ArmSide, points: NDArray[np.float64], keep: list[float] | None = None) -> list[float]:
+    def choose_squaring_arm(self, path: NDArray[np.float64], vertical: NDArray[np.float64]) -> \
+            tuple[ArmSide, float, NDArray[np.float64] | None]:
+        """For a carry that turns its block by ``vertical`` ((T,) rad) about the vertical: of the arms that reach
+        both ends of ``path``, the one that comes nearest the turn (:meth:`.arm.ArmDrive.squaring_grasp`); (the arm,
+        its reach error mm, the posture to close the hand in)."""
+        arms = self.owner.sim.arms
+        scores = {side: max(d.reach_error_mm(*path[0]), d.reach_error_mm(*path[-1])) for side, d in arms.items()}
+        reaching = [s for s in scores if scores[s] <= self.REACH_MM] or [min(scores, key=lambda s: scores[s])]
+        found = {s: arms[s].squaring_grasp(path, vertical) for s in reaching}
+        side = min(found, key=lambda s: found[s][0])
+        return side, scores[side], found[side][1]
+
+    def _turns_vertically(self) -> bool:
+        """The held wrist of a rigid grip: it can turn a block about the vertical."""
+        return self.owner.wrist == "hold" and self.owner.grip == "full"
+
+    def _track(self, side: ArmSide, points: NDArray[np.float64], keep: list[float] | None = None,
+               vertical: list[float] | None = None) -> list[float]:
         sim, drive = self.owner.sim, self.owner.sim.arms[side]
         errors = []
         for k, (x, y) in enumerate(points):
             if keep is not None:
                 drive.keep = keep[k]
+            if vertical is not None:
+                drive.keep_yaw = vertical[k]
             drive.aim(float(x), float(y))
             sim.step()
             errors.append(float(np.hypot(*(drive.fingertip_mm() - (x, y)))))
         return errors
 
-    def _arrive(self, side: ArmSide, point: NDArray[np.float64], max_s: float = 1.0) -> float:
+    def _arrive(self, side: ArmSide, point: NDArray[np.float64], max_s: float = 1.0, *,
+                turning: bool = False) -> float:
+        """Wait (at most ``max_s``) for the fingertips to come within ``ARRIVE_MM`` of ``point``; ``turning``: also for
+        the hand's turn about the vertical to come within a degree of the one asked (the pose solved again every
+        step, as the held wrist turns on)."""
         sim, drive = self.owner.sim, self.owner.sim.arms[side]
         drive.aim(float(point[0]), float(point[1]))
-        for _ in range(int(max_s / sim.dt_s)):
-            if np.hypot(*(drive.fingertip_mm() - point)) <= self.ARRIVE_MM:
+        last = np.inf
+        for k in range(int(max_s / sim.dt_s)):
+            near = np.hypot(*(drive.fingertip_mm() - point)) <= self.ARRIVE_MM
+            if turning:
+                motion = drive.hand_motion()
+                miss = abs(float(np.arctan2(motion[1, 0], motion[0, 0])) - drive.keep_yaw)
+                if near and (miss < np.radians(1.0) or (k % 12 == 11 and miss > last - np.radians(0.2))):
+                    break  # turned as asked, or no longer turning on
+                last = miss if k % 12 == 11 else last
+                drive.aim(float(point[0]), float(point[1]))
+            elif near:
                 break
             sim.step()
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
-    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0) -> Outcome:
+    def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
+                    turn_vertical_deg: float = 0.0) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
         orientation (turned by ``turn_deg`` in the camera's plane as the block rises,
-        :func:`~petri_imitation.world.hand_motion.turn_shares`) as far as the wrist allows, release, withdraw."""
+        :func:`~petri_imitation.world.hand_motion.turn_shares`, and, with a rigid grip and the held wrist, by
+        ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw."""
         sim = self.owner.sim
         if block not in sim.block_names:
             return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
                            {"arm": "none"})
-        side, reach_error = self.choose_arm(path[0], path[-1])
+        squaring = bool(turn_vertical_deg) and self._turns_vertically()
+        shares = turn_shares(path) if turn_deg or turn_vertical_deg else np.zeros(len(path))
+        vertical = np.radians(turn_vertical_deg) * shares
+        posture: NDArray[np.float64] | None = None
+        if squaring:
+            side, reach_error, posture = self.choose_squaring_arm(path, vertical)
+        else:
+            side, reach_error = self.choose_arm(path[0], path[-1])
         detail: dict[str, Any] = {"arm": side, "reach_error_mm": round(reach_error, 2)}
         if reach_error > self.REACH_MM:
             return Outcome(False, f"neither NAO arm reaches both ends of the carry of {block!r} "
@@ -138,6 +180,9 @@ class NaoBody:
         drive, grip = sim.arms[side], sim.hands[f"nao_{side}"]
         reach = reach_trajectory(drive.fingertip_mm(), path[0], dt_s=sim.dt_s, random_state=0)
         self._track(side, reach.positions_mm[1:])
+        if posture is not None:  # close the hand in a posture that leaves the turn room
+            drive.goal = posture
+            sim.step(int(1.0 / sim.dt_s))
         self._arrive(side, path[0])
         drive.grasped = drive.hand_rotation()  # the robot's own wrist, as its joints say
         if not grip.grasp(block):
@@ -145,22 +190,27 @@ class NaoBody:
             self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
-        shares = turn_shares(path) if turn_deg else np.zeros(len(path))
         keep = [float(np.radians(turn_deg) * share) for share in shares]
-        errors = self._track(side, path, keep if self.owner.wrist == "hold" else None)
-        self._arrive(side, path[-1])
+        errors = self._track(side, path, keep if self.owner.wrist == "hold" else None,
+                             [float(v) for v in vertical] if squaring else None)
+        self._arrive(side, path[-1], 2.0 if squaring else 1.0, turning=squaring)
         final = drive.fingertip_mm() - path[-1]
         turned = float(np.degrees(drive.hand_turn()))  # how far the wrist really turned
         motion = drive.hand_motion()  # and about the vertical (what a rigid grip gives the block: grip="full")
         released_yaw = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
+        turned_vertical = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         grip.release()
         drive.keep = drive.grasped = None
+        drive.keep_yaw = 0.0
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
                        "final_error_mm": [float(v) for v in final], "grasp_failed": False,
                        "wrist_turn_deg": round(turned, 2), "wrist_turn_asked_deg": round(float(turn_deg), 2),
-                       "wrist_missed_deg": round(turned - float(turn_deg), 2)})
+                       "wrist_missed_deg": round(turned - float(turn_deg), 2),
+                       **({"wrist_turn_vertical_deg": turned_vertical,
+                           "wrist_turn_vertical_asked_deg": round(float(turn_vertical_deg), 2)}
+                          if turn_vertical_deg else {})})
         sim.settle(self.owner.settle_s)
         x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
         rotation = sim.rotation(block)
