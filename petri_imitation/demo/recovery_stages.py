@@ -11,8 +11,9 @@ world of true object states with faults set directly
 - ``recover``: during the robot's first action a person puts the block back where it was.
   The marking perceived is one the net knows, so the robot plans again from it, alone.
 - ``teach``: the last action's block is let go off-centre (physics: the release point shifted by
-  :data:`RELEASE_OFFSET_MM`, a scripted fault in 2D and 3D alike; symbolic: set misaligned), a state the net
-  has no place for. The
+  :data:`RELEASE_OFFSET_MM`, a scripted fault; symbolic: set misaligned), or, in the 3D world, set down
+  turned about the vertical by the NAO's own wrist limits (no scripted fault: a rigid grip, the held wrist,
+  the camera reading the turn), a state the net has no place for. The
   robot asks; the person corrects it; the correction extends the net (a failure transition and
   a correction transition), which replaces the old net only once verified; the extended net is
   written as PNML beside the first. A second run with the same fault recovers with no help.
@@ -20,6 +21,7 @@ world of true object states with faults set directly
 
 from __future__ import annotations
 
+import copy
 from dataclasses import replace
 from typing import Any
 
@@ -53,15 +55,18 @@ def _run(context: DemoContext, task: Any, faults: dict[str, Any], attempt: int) 
     from ..recovery import person_help
 
     definition = context.definition
-    if context.world == "mujoco":  # the 3D world, its faults the physical ones
+    if context.world == "mujoco":  # the 3D world, its faults its own or the physical ones
         from ..embodiment.mujoco.world import mujoco_world
 
+        options = dict(faults.get("mujoco", faults.get("physics", {})))
+        seeing = context.require("perception", "recover")
+        if options.pop("read_turn", False):  # the 3D-specific step that reads a block's turn about the vertical
+            seeing = copy.deepcopy(seeing)
+            seeing.learn_turn([f for film in context.require("episodes", "teach") for f in film.frames])
         world3d = mujoco_world(definition.initial_scene(), definition.initial_x_mm,
                                seed=int(context.seed) * 100 + 50 + attempt, jitter_mm=STAGING_JITTER_MM,
-                               camera_fault=context.camera_fault, positions_mm=task.positions_mm,
-                               **faults.get("physics", {}))
-        return run_task(task, world3d, context.require("perception", "recover"), helper=person_help(world3d),
-                        film=True)
+                               camera_fault=context.camera_fault, positions_mm=task.positions_mm, **options)
+        return run_task(task, world3d, seeing, helper=person_help(world3d), film=True)
     if context.world == "physics":
         world: PhysicalWorld | SymbolicWorld = physical_world(definition.initial_scene(), definition.initial_x_mm,
                                     seed=int(context.seed) * 100 + 50 + attempt, executor="nao",
@@ -119,7 +124,8 @@ def _last_action_faults(task: Any) -> dict[str, Any]:
         return {**after, **{b: replace(after[b], aligned=False) for b in moved}}
 
     index = len(plan) - 1
-    return {"physics": {"offsets_mm": {index: RELEASE_OFFSET_MM}}, "symbolic": {index: misalign}}
+    return {"physics": {"offsets_mm": {index: RELEASE_OFFSET_MM}}, "symbolic": {index: misalign},
+            "mujoco": {"grip": "full", "wrist": "hold", "read_turn": True}}
 
 
 def _verification(run: Any) -> Summary:
@@ -168,10 +174,11 @@ def run_teach(context: DemoContext) -> StageResult:
     extension = first.extensions[-1][0]
     fault = (f"the robot lets the last block go {RELEASE_OFFSET_MM:g} mm off-centre"
              if context.world in ("physics", "mujoco") else "the last action leaves its block misaligned")
-    if context.world == "mujoco":  # not the thesis's tilt by physics (docs/world3d.md, "The unknown error")
-        fault = (f"a scripted fault: the robot's release point is shifted {RELEASE_OFFSET_MM:g} mm off-centre "
-                 "(the thesis's tilt by the wrist does not reach the camera in 3D, see docs/world3d.md), so "
-                 "physics lets the last block rest misaligned")
+    if context.world == "mujoco":  # the thesis's error by the NAO's kinematics and physics (docs/world3d.md)
+        fault = ("no fault is scripted: the NAO holds the blocks rigidly (grip full) with its wrist held level and "
+                 "square, and where its joint ranges allow no such pose (green let go at the centre of red and "
+                 "blue) it sets the block down turned about the vertical; the camera reads the turn from the two "
+                 "faces it then sees (vision.faces)")
     result.blocks += [
         Paragraph(f"Run {_where(context)}: {fault}, a state the net has no place for. First run: fired "
                   f"{' '.join(first.fired)}, asked {first.asked} time(s), {first.taught} extension(s) accepted "

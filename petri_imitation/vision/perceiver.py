@@ -401,9 +401,34 @@ class CameraPerceiver:
         self._units[name] = int(unit)
         return self.states_.state_of(unit, self.hues_, self.positions_, settings)
 
-    def _turn(self, name: str, block: BlockFeatures) -> float | None:
-        """The 3D-specific step (``read_turn``, :mod:`.faces`): the block's turn about the vertical, degrees; None
-        when it is tilted in the camera's plane (the faces' step is then not a turn's)."""
+    def learn_turn(self, frames: Sequence[Image] | Sequence[Frame], every: int = 3) -> CameraPerceiver:
+        """Switch the 3D-specific step on (``read_turn``) and learn what square blocks look like to it: off the
+        camera's axis a level camera sees a little of a square block's end face (the one towards the axis), which
+        :mod:`.faces` reads as a turn. From every ``every``-th of ``frames`` (demonstrations, in which the person
+        sets blocks down square), the turn read for each resting block seen with two faces against its x is fitted
+        by a line
+        (``turn_offsets_``: degrees, degrees a mm), which :meth:`perceive` then takes off. Learns nothing else."""
+        self._check_fitted("learn_turn")
+        self.read_turn = True
+        xs, turns = [], []
+        for item in list(frames)[::max(1, int(every))]:
+            observation = self.observe(_as_image(item))
+            for name, block in observation.features.items():
+                if name in self.usual_size_mm_ and is_resting(block):
+                    raw = self._turn(name, block, raw=True)
+                    if raw and abs(raw) < 15.0:  # two faces seen
+                        xs.append(block.x_mm)
+                        turns.append(raw)
+        if len(xs) >= 3 and np.ptp(xs) > 20.0:
+            slope, intercept = np.polyfit(np.asarray(xs), np.asarray(turns), 1)
+            self.turn_offsets_ = (float(intercept), float(slope))
+        self._flat = None
+        return self
+
+    def _turn(self, name: str, block: BlockFeatures, raw: bool = False) -> float | None:
+        """The 3D-specific step (``read_turn``, :mod:`.faces`): the block's turn about the vertical, degrees, less the
+        turn square blocks seem to have where it is (:meth:`learn_turn`; not with ``raw``); None when it is tilted in
+        the camera's plane (the faces' step is then not a turn's)."""
         if self._flat is None or abs(block.angle_deg) > self.angle_tolerance_deg:
             return None
         colour = next(c for c in self.colours_ if c.name == name)
@@ -412,8 +437,12 @@ class CameraPerceiver:
         box = np.zeros_like(mask)
         box[max(0, int(round(v0))): int(round(v1)) + 1, max(0, int(round(u0))): int(round(u1)) + 1] = 1
         width, height = self.usual_size_mm_[name]
-        return round(turn_about_vertical_deg(self._flat, mask * box, mm_per_px=self.calibration_.mm_per_px_x,
-                                             width_mm=width, depth_mm=height), 1)
+        turn = turn_about_vertical_deg(self._flat, mask * box, mm_per_px=self.calibration_.mm_per_px_x,
+                                       width_mm=width, depth_mm=height)
+        if not raw:
+            intercept, slope = getattr(self, "turn_offsets_", (0.0, 0.0))
+            turn -= intercept + slope * block.x_mm if turn else 0.0
+        return round(turn, 1)
 
     def _size(self, name: str, block: BlockFeatures) -> tuple[float, float]:
         """(width, height) in mm as if upright: the bounding box turned back by the tilt."""

@@ -183,10 +183,11 @@ class NaoBody:
         if posture is not None:  # close the hand in a posture that leaves the turn room
             drive.goal = posture
             sim.step(int(1.0 / sim.dt_s))
+        drive.squaring = squaring
         self._arrive(side, path[0])
         drive.grasped = drive.hand_rotation()  # the robot's own wrist, as its joints say
         if not grip.grasp(block):
-            drive.grasped = None
+            drive.grasped, drive.squaring = None, False
             self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
@@ -201,7 +202,7 @@ class NaoBody:
         turned_vertical = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         grip.release()
         drive.keep = drive.grasped = None
-        drive.keep_yaw = 0.0
+        drive.keep_yaw, drive.squaring = 0.0, False
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
