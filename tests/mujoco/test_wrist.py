@@ -4,6 +4,7 @@ rights a tilted block while carrying it."""
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -13,7 +14,7 @@ import pytest
 
 from petri_imitation.embodiment.mujoco.physics import MujocoSim
 from petri_imitation.embodiment.mujoco.world import MujocoWorld
-from petri_imitation.embodiment.protocols import Action
+from petri_imitation.embodiment.protocols import Action, BlockView
 from petri_imitation.states import ObjectState
 from petri_imitation.world.hand_motion import carry_trajectory
 
@@ -162,10 +163,12 @@ def test_a_rigid_grip_sets_green_down_turned_about_the_vertical(gl: str, nao_urd
     world.close()
 
 
-def test_the_robot_does_not_perceive_the_green_its_wrist_set_down_turned(gl: str, nao_urdf: Path) -> None:
+def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_faces_step(gl: str,
+                                                                                      nao_urdf: Path) -> None:
     """The thesis's error as it arises here (rigid grip, held wrist): green rests turned about the vertical on red
-    and blue, misaligned by the world's rules, but the robot's camera perceiver, fitted on a filmed person's
-    stacking, reads it on red and blue, aligned: the error never reaches the recovery path."""
+    and blue, misaligned by the world's rules. The robot's camera perceiver, fitted on a filmed person's stacking,
+    reads it on red and blue, aligned; with the 3D-specific step (``learn_turn`` on the same film) it reads it
+    misaligned and turned by about as much, and the person then sets it square."""
     from petri_imitation.embodiment.mujoco.film import Recorder
     from petri_imitation.embodiment.mujoco.world import mujoco_world
     from petri_imitation.embodiment.protocols import Frame
@@ -187,14 +190,51 @@ def test_the_robot_does_not_perceive_the_green_its_wrist_set_down_turned(gl: str
     goal = (float(np.mean([sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
     path = carry_trajectory((x, y), goal, dt_s=sim.dt_s, random_state=4).positions_mm
     assert world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path)).ok
-    assert abs(world.executions[-1]["placed_yaw_deg"]) > 10.0
+    turned = world.executions[-1]["placed_yaw_deg"]
+    assert abs(turned) > 10.0
     assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
-    percept = None
-    for _ in range(9):
-        world.wait(1.0 / world.camera.fps)
-        shot = world.camera.render()
-        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
-    assert percept is not None and percept.still
-    seen = percept.blocks["green"].state
-    assert seen is not None and seen.support == "blue+red" and seen.aligned  # what the robot believes
+
+    def look(seeing: CameraPerceiver) -> BlockView:
+        seeing.reset()
+        percept = None
+        for _ in range(9):
+            world.wait(1.0 / world.camera.fps)
+            shot = world.camera.render()
+            percept = seeing.perceive(Frame(shot.index, shot.time_s, image=shot.image))
+        assert percept is not None and percept.still
+        return percept.blocks["green"]
+
+    plain = look(copy.deepcopy(perceiver))
+    assert plain.state is not None and plain.state.support == "blue+red" and plain.state.aligned  # not seen
+    faces = look(copy.deepcopy(perceiver).learn_turn(recorder.film.frames))
+    assert faces.state is not None and faces.state.support == "blue+red" and not faces.state.aligned
+    assert faces.turn_deg == pytest.approx(turned, abs=4.0)
+    world.correct(definition.goal_scene())  # the person sets it square
+    assert world.truth() == definition.goal_scene()
+    world.close()
+
+
+def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> None:
+    """A carry asked to turn green about the vertical (``Action.turn_vertical_deg``, the robot's correction of the
+    turn it perceived) closes the hand in a posture that leaves the wrist room and sets green square on red and blue."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.goal_scene(), definition.initial_x_mm, seed=1, perturb=0.0, urdf=nao_urdf,
+                         wrist="hold", grip="full")
+    sim = world.sim
+    adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body["green"]]])
+    x, _, _ = sim.pose_mm("green")
+    half = math.radians(-18.0) / 2  # green turned 18 degrees about the vertical, its right end towards the camera
+    sim.data.qpos[adr: adr + 7] = [x / 1000, 0.0, 0.0602, math.cos(half), 0.0, 0.0, math.sin(half)]
+    sim.settle(1.0)
+    assert world.truth()["green"].aligned is False
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (x, 61.0), dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
+    outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=18.0))
+    assert outcome.ok, outcome.cause
+    assert outcome.detail["wrist_turn_vertical_deg"] == pytest.approx(18.0, abs=3.0)
+    assert abs(world.executions[-1]["placed_yaw_deg"]) < 5.0
+    assert world.truth() == definition.goal_scene()
     world.close()
