@@ -4,7 +4,10 @@ In the 2D world and in 3D with a block square to the camera, the camera sees one
 A block turned about the vertical by ``psi`` shows two: its long face, ``W cos(psi)`` wide, and an end face,
 ``D sin(psi)`` wide, at the end that turned towards the camera, lit differently (the 3D camera's light comes from
 the camera: a face is the brighter the more it faces it). :func:`turn_about_vertical_deg` finds the two faces as
-the strongest step in the block's column brightness and reads the turn from their widths: ``W`` is the width the
+the best two-level fit of the block's column brightness, kept only when both are at least ``MIN_FACE_PX`` columns
+wide and the brightness jumps sharply between them (a gradient across one face is not an edge; the sliver of an end
+face that perspective shows of a square block off the camera's axis is too narrow), and reads the turn from their
+widths: ``W`` is the width the
 perceiver learned for the block, and ``D``, which a camera level with the table cannot see, is taken to be the
 block's learned height (true of the toy blocks, each 40 mm deep; an assumption, named here). Of the two readings
 (the long face on the left or on the right) the one whose lighting agrees (the long face is the brighter while
@@ -27,6 +30,9 @@ __all__ = ["turn_about_vertical_deg"]
 
 #: The least brightness step (V levels of the flattened frame) between a block's two faces that counts as two faces.
 MIN_CONTRAST = 12.0
+#: The fewest pixel columns (rims left out) a face must span to count: an end face turned under about 5 degrees
+#: (a 40 mm deep block, 1.5 mm a pixel) spans fewer.
+MIN_FACE_PX = 3
 
 
 def turn_about_vertical_deg(flat: NDArray[np.uint8], mask: NDArray[np.uint8], *, mm_per_px: float, width_mm: float,
@@ -42,7 +48,7 @@ def turn_about_vertical_deg(flat: NDArray[np.uint8], mask: NDArray[np.uint8], *,
     profile = np.array([value[on[:, c], c].mean() for c in range(columns[0], columns[-1] + 1)])[1:-1]  # no rims
     n = len(profile)
     best, split = math.inf, 0
-    for k in range(2, n - 1):  # the two-level fit with the least squared error
+    for k in range(MIN_FACE_PX, n - MIN_FACE_PX + 1):  # the two-level fit with the least squared error
         left, right = profile[:k], profile[k:]
         error = float(((left - left.mean()) ** 2).sum() + ((right - right.mean()) ** 2).sum())
         if error < best:
@@ -50,8 +56,9 @@ def turn_about_vertical_deg(flat: NDArray[np.uint8], mask: NDArray[np.uint8], *,
     if split == 0:
         return 0.0
     bright_left = profile[:split].mean() > profile[split:].mean()
-    if abs(profile[:split].mean() - profile[split:].mean()) < min_contrast:
-        return 0.0
+    edge = abs(float(profile[split - 1]) - float(profile[min(split + 1, n - 1)]))  # across two columns
+    if abs(profile[:split].mean() - profile[split:].mean()) < min_contrast or edge < min_contrast:
+        return 0.0  # one face (evenly lit, or lit in a gradient: no sharp edge between two faces)
     left_mm, right_mm = (split + 1) * mm_per_px, (n - split + 1) * mm_per_px  # the rims back on
     readings = []
     for long_mm, end_mm, end_on_right in ((left_mm, right_mm, True), (right_mm, left_mm, False)):
