@@ -52,6 +52,8 @@ _ANGLE_WEIGHT_MM = 10.0
 #: camera's plane and towards it): a block let go a little tipped lands flat on a flat support, one let go turned
 #: stays turned.
 _TIP_WEIGHT_MM = 3.0
+#: In a squaring carry, the weight (mm a radian) of the turn about the vertical.
+_SQUARING_WEIGHT_MM = 40.0
 #: How far a block may be let go tipped (rad, in the camera's plane and towards it together) before it counts against
 #: a posture (:meth:`ArmDrive.squaring_grasp`).
 _TIP_FREE_RAD = float(np.radians(20.0))
@@ -94,7 +96,8 @@ class ArmDrive:
         self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
         self.hold_yaw = False  # while :attr:`keep` is set, also keep the hand's turn about the vertical (a rigid grip)
         self.keep_yaw = 0.0  # that turn since the hand closed (rad, :meth:`yaw_terms`): 0 keeps it, else turns it
-        self.squaring = False  # turning a block about the vertical: its tips weigh less (_TIP_WEIGHT_MM)
+        self.squaring = False  # a carry that turns its block about the vertical: the turn weighs more
+        self.turning = False  # while it turns: the block's tips weigh less (_TIP_WEIGHT_MM)
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -120,7 +123,8 @@ class ArmDrive:
         if self.keep is not None:
             q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal,
                                           yaw_rad=self.keep_yaw if self.hold_yaw else None,
-                                          tip_weight_mm=_TIP_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM)
+                                          tip_weight_mm=_TIP_WEIGHT_MM if self.turning else _ANGLE_WEIGHT_MM,
+                                          yaw_weight_mm=_SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
         else:
@@ -222,9 +226,10 @@ class ArmDrive:
                 q = q_grasp
                 for k in points:
                     q = self.solve_pose(float(path[k, 0]), float(path[k, 1]), 0.0, q, yaw_rad=float(yaw_rad[k]),
-                                        tip_weight_mm=_TIP_WEIGHT_MM)[0]
+                                        tip_weight_mm=_TIP_WEIGHT_MM if yaw_rad[k] != yaw_rad[-1] else _ANGLE_WEIGHT_MM,
+                                        yaw_weight_mm=_SQUARING_WEIGHT_MM)[0]
                 q, _, angle_error = self.solve_pose(float(path[-1, 0]), float(path[-1, 1]), 0.0, q, iterations=60,
-                                                    yaw_rad=float(yaw_rad[-1]), tip_weight_mm=_TIP_WEIGHT_MM)
+                                                    yaw_rad=float(yaw_rad[-1]), yaw_weight_mm=_SQUARING_WEIGHT_MM)
                 self.kinematics(q)
                 tips = float(np.hypot(angle_error, self.roll_terms()[0]))
                 miss = abs(_wrap(float(yaw_rad[-1]) - self.yaw_terms()[0])) + max(0.0, tips - _TIP_FREE_RAD)
@@ -236,7 +241,8 @@ class ArmDrive:
 
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
                    iterations: int = _POSE_ITERATIONS, *, yaw_rad: float | None = None,
-                   tip_weight_mm: float = _ANGLE_WEIGHT_MM) -> tuple[NDArray[np.float64], float, float]:
+                   tip_weight_mm: float = _ANGLE_WEIGHT_MM,
+                   yaw_weight_mm: float = _ANGLE_WEIGHT_MM) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
         ``angle_rad`` in the camera's plane (and, with ``yaw_rad``, to that turn about the vertical,
         :meth:`yaw_terms`, the block kept from tipping towards the camera, :meth:`roll_terms`) as near as the joint
@@ -254,8 +260,8 @@ class ArmDrive:
                 jac, err = np.vstack([jp, tip * ja]), np.append(e_p, tip * e_a)
                 if yaw_rad is not None:  # the turn about the vertical, the block kept upright (no tip to the camera)
                     (yaw, jy), (roll, jroll) = self.yaw_terms(), self.roll_terms()
-                    jac = np.vstack([jac, _ANGLE_WEIGHT_MM * jy, _TIP_WEIGHT_MM * jroll])
-                    err = np.append(err, [_ANGLE_WEIGHT_MM * _wrap(yaw_rad - yaw), -_TIP_WEIGHT_MM * roll])
+                    jac = np.vstack([jac, yaw_weight_mm * jy, _TIP_WEIGHT_MM * jroll])
+                    err = np.append(err, [yaw_weight_mm * _wrap(yaw_rad - yaw), -_TIP_WEIGHT_MM * roll])
             else:
                 jac, err = jp, e_p
             push = jac.T @ err

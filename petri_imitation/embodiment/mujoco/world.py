@@ -48,6 +48,8 @@ from .truth import true_scene_3d
 
 __all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world"]
 
+#: How high a block is lifted before a turn about the vertical begins, mm.
+CLEAR_MM = 10.0
 #: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
 REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
 
@@ -70,6 +72,16 @@ def _shifted(path: NDArray[np.float64], offset_mm: float) -> NDArray[np.float64]
     out = np.array(path, dtype=float)
     out[:, 0] += offset_mm * np.linspace(0.0, 1.0, len(path)) ** 2
     return out
+
+
+def _clear_shares(path: NDArray[np.float64], clear_mm: float = CLEAR_MM) -> NDArray[np.float64]:
+    """How much of a turn about the vertical is done at each point of a carry, from 0 to 1: none until the block has
+    risen ``clear_mm`` (so that it does not drag what it rested on round with it), then as it rises on (never going
+    back); as :func:`~petri_imitation.world.hand_motion.turn_shares` when the carry rises no higher."""
+    gained = np.maximum.accumulate(np.asarray(path, dtype=float)[:, 1] - float(path[0, 1]))
+    if gained[-1] <= clear_mm * 1.5:
+        return turn_shares(path)
+    return np.asarray(np.clip((gained - clear_mm) / (gained.max() - clear_mm), 0.0, 1.0), dtype=float)
 
 
 class NaoBody:
@@ -128,6 +140,7 @@ class NaoBody:
                 drive.keep = keep[k]
             if vertical is not None:
                 drive.keep_yaw = vertical[k]
+                drive.turning = vertical[k] != vertical[-1]  # once turned, level again before it comes down
             drive.aim(float(x), float(y))
             sim.step()
             errors.append(float(np.hypot(*(drive.fingertip_mm() - (x, y)))))
@@ -167,7 +180,7 @@ class NaoBody:
                            {"arm": "none"})
         squaring = bool(turn_vertical_deg) and self._turns_vertically()
         shares = turn_shares(path) if turn_deg or turn_vertical_deg else np.zeros(len(path))
-        vertical = np.radians(turn_vertical_deg) * shares
+        vertical = np.radians(turn_vertical_deg) * _clear_shares(path)
         posture: NDArray[np.float64] | None = None
         if squaring:
             side, reach_error, posture = self.choose_squaring_arm(path, vertical)
@@ -183,11 +196,11 @@ class NaoBody:
         if posture is not None:  # close the hand in a posture that leaves the turn room
             drive.goal = posture
             sim.step(int(1.0 / sim.dt_s))
-        drive.squaring = squaring
+        drive.squaring = drive.turning = squaring
         self._arrive(side, path[0])
         drive.grasped = drive.hand_rotation()  # the robot's own wrist, as its joints say
         if not grip.grasp(block):
-            drive.grasped, drive.squaring = None, False
+            drive.grasped, drive.squaring, drive.turning = None, False, False
             self.owner.executions.append({"block": block, "side": side, **detail, "grasp_failed": True})
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
@@ -202,7 +215,7 @@ class NaoBody:
         turned_vertical = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         grip.release()
         drive.keep = drive.grasped = None
-        drive.keep_yaw, drive.squaring = 0.0, False
+        drive.keep_yaw, drive.squaring, drive.turning = 0.0, False, False
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
