@@ -9,7 +9,8 @@ For the free and the held wrist with ``grip="full"`` (a block follows the hand's
 and blue are set at CL and CR, and the NAO's left hand carries green from x = 165 mm to the centre of red and blue
 (a seeded human-like stroke). Reported: green's turn about the vertical when let go (the hand's) and at rest, its
 tilt in the camera's plane at rest, its true state (scoring code), and what a camera perceiver, fitted on a filmed
-person's 3-block demonstration, perceives of it in the robot's camera frames (state, centre, size as seen). The
+person's 3-block demonstration, perceives of it in the robot's camera frames (state, centre, size as seen), without
+and with the 3D-specific faces step (``read_turn``, :mod:`petri_imitation.vision.faces`: the turn it reads). The
 figure shows each end scene from the robot's level camera and from a view above the table (not the robot's).
 
 ``--reach`` asks the arm's kinematics instead (no physics): how near each NAO arm, having closed on a block at the
@@ -21,6 +22,7 @@ whether a correction that turns a turned green back is within the joint ranges.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import math
 import sys
@@ -143,23 +145,27 @@ def main() -> None:
             args.json.write_text(json.dumps(reach, indent=1))
         return
     perceiver = fitted_perceiver()
+    faces = copy.deepcopy(perceiver)
+    faces.read_turn = True
     rows, panels = [], []
     for wrist in ("free", "hold"):
         for seed in args.seeds:
             world = carry_green(wrist, seed)
             record = world.executions[-1]
             seen = perceived(world, perceiver)
+            with_faces = perceived(world, faces)
             row = {"wrist": wrist, "seed": seed, "released_yaw_deg": record["released_yaw_deg"],
                    "placed_yaw_deg": record["placed_yaw_deg"], "placed_angle_deg": record["placed_angle_deg"],
                    "wrist_turn_deg": record["wrist_turn_deg"], "truth": asdict(world.truth()["green"]),
-                   "perceived": seen}
+                   "perceived": seen, "perceived_with_faces": with_faces}
             rows.append(row)
             state = seen.get("state") or {}
             print(f"{wrist} seed {seed}: let go turned {record['released_yaw_deg']:+.1f} deg about the vertical "
                   f"(in the plane {record['wrist_turn_deg']:+.1f}), at rest {record['placed_yaw_deg']:+.1f} "
                   f"(in the plane {record['placed_angle_deg']:+.1f}); truly aligned: {row['truth']['aligned']}; "
                   f"perceived {state.get('location')} on {state.get('support')}, aligned {state.get('aligned')}, "
-                  f"seen {seen.get('size_mm')} mm wide x high, centre {seen.get('centre_mm')}")
+                  f"seen {seen.get('size_mm')} mm wide x high, centre {seen.get('centre_mm')}; with the faces step: "
+                  f"aligned {(with_faces.get('state') or {}).get('aligned')}, turned {with_faces.get('turn_deg')} deg")
             if seed == args.seeds[0]:
                 panels.append((f"{wrist} wrist, seed {seed}: green at rest turned "
                                f"{record['placed_yaw_deg']:+.0f} deg", world.camera.render_clean(), above(world)))
@@ -179,8 +185,10 @@ def main() -> None:
         args.json.write_text(json.dumps(rows, indent=1))
     turned = sum(abs(r["placed_yaw_deg"]) > 5.0 for r in rows)
     read_aligned = sum(bool((r["perceived"].get("state") or {}).get("aligned")) for r in rows)
+    faces_aligned = sum(bool((r["perceived_with_faces"].get("state") or {}).get("aligned")) for r in rows)
     print(f"{turned} of {len(rows)} greens at rest turned about the vertical by over 5 degrees; "
-          f"{read_aligned} of {len(rows)} perceived aligned on red and blue; mean |turn| "
+          f"{read_aligned} of {len(rows)} perceived aligned on red and blue ({faces_aligned} with the faces step); "
+          f"mean |turn| "
           f"{math.fsum(abs(r['placed_yaw_deg']) for r in rows) / len(rows):.1f} deg")
 
 
