@@ -55,8 +55,8 @@ _TIP_WEIGHT_MM = 3.0
 #: In a squaring carry, the weight (mm a radian) of the turn about the vertical.
 _SQUARING_WEIGHT_MM = 40.0
 #: How far a block may be let go tipped (rad, in the camera's plane and towards it together) before it counts against
-#: a posture (:meth:`ArmDrive.squaring_grasp`).
-_TIP_FREE_RAD = float(np.radians(20.0))
+#: a posture (:meth:`ArmDrive.squaring_grasp`): a block landing tipped twists as it lands.
+_TIP_FREE_RAD = float(np.radians(5.0))
 #: A held pose's solution is used only when it reaches the point this well (mm) and moves no joint further
 #: than this from the last goal (rad); else the point alone is solved for (the hand's angle goes where it may).
 _POSE_TOLERANCE_MM = 1.0
@@ -123,7 +123,8 @@ class ArmDrive:
         if self.keep is not None:
             q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal,
                                           yaw_rad=self.keep_yaw if self.hold_yaw else None,
-                                          tip_weight_mm=_TIP_WEIGHT_MM if self.turning else _ANGLE_WEIGHT_MM,
+                                          tip_weight_mm=_TIP_WEIGHT_MM if self.turning else
+                                          _SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM,
                                           yaw_weight_mm=_SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
@@ -206,7 +207,7 @@ class ArmDrive:
         """A posture to close the hand in at the start of ``path`` ((T, 2) mm) from which the arm, following the path
         with the held wrist, best turns the block by ``yaw_rad`` ((T,) rad, the turn asked at each point) about the
         vertical, keeping it level and upright; and how far it would miss at the end (rad: the turn's miss, plus any
-        tip beyond 20 degrees; inf with no posture). The arm's five joints reach a point in many postures, and a
+        tip beyond 5 degrees; inf with no posture). The arm's five joints reach a point in many postures, and a
         wrist closed near one end of its range cannot turn on that way (a person turns their hand the other way
         first). Postures are sought from the current goal and ``candidates`` seeded starts (the package's IK on the
         point), and each is followed along every fourth path point by the arm's own kinematics (nothing is moved)."""
@@ -225,11 +226,13 @@ class ArmDrive:
                 self.grasped = self.pose_rotation(q_grasp)
                 q = q_grasp
                 for k in points:
+                    turning = yaw_rad[k] != yaw_rad[-1]
                     q = self.solve_pose(float(path[k, 0]), float(path[k, 1]), 0.0, q, yaw_rad=float(yaw_rad[k]),
-                                        tip_weight_mm=_TIP_WEIGHT_MM if yaw_rad[k] != yaw_rad[-1] else _ANGLE_WEIGHT_MM,
+                                        tip_weight_mm=_TIP_WEIGHT_MM if turning else _SQUARING_WEIGHT_MM,
                                         yaw_weight_mm=_SQUARING_WEIGHT_MM)[0]
                 q, _, angle_error = self.solve_pose(float(path[-1, 0]), float(path[-1, 1]), 0.0, q, iterations=60,
-                                                    yaw_rad=float(yaw_rad[-1]), yaw_weight_mm=_SQUARING_WEIGHT_MM)
+                                                    yaw_rad=float(yaw_rad[-1]), tip_weight_mm=_SQUARING_WEIGHT_MM,
+                                                    yaw_weight_mm=_SQUARING_WEIGHT_MM)
                 self.kinematics(q)
                 tips = float(np.hypot(angle_error, self.roll_terms()[0]))
                 miss = abs(_wrap(float(yaw_rad[-1]) - self.yaw_terms()[0])) + max(0.0, tips - _TIP_FREE_RAD)
