@@ -23,10 +23,12 @@ taking green from x = 165 mm to the centre, 80-115 mm along and 105-130 mm up) t
 pose with that angle and green swings to about 35 degrees, and back to level before the centre.
 
 With a rigid grip (:attr:`ArmDrive.hold_yaw`, the world's ``grip="full"``) the held wrist also keeps the
-hand's turn about the vertical (:meth:`ArmDrive.yaw_terms`): red and blue are let go within about 1 degree
-both ways, but at the centre the joint ranges leave green's carry no pose with the hand level both ways
-(at best 15-48 degrees off, searched from 41 starts), so green is set down turned about the vertical.
-That is the thesis's wrist limit (section 6.2.2), by kinematics (``docs/world3d.md``).
+block square: its turn about the vertical (:meth:`ArmDrive.yaw_terms`) and its tip towards the camera
+(:meth:`ArmDrive.roll_terms`). Red and blue are let go within about 1 degree of square, but at the centre
+the joint ranges leave green's carry no pose with the hand level and square, so green is set down turned
+about the vertical: the thesis's wrist limit (section 6.2.2), by kinematics (``docs/world3d.md``). A carry
+that turns a block about the vertical on purpose (:attr:`ArmDrive.keep_yaw`, :attr:`ArmDrive.squaring`)
+closes the hand in a posture that leaves the wrist room to turn (:meth:`ArmDrive.squaring_grasp`).
 """
 
 from __future__ import annotations

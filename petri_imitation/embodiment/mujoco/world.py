@@ -13,7 +13,10 @@
   Every point goes through the IK and the joints' velocity limits (:mod:`.arm`), so the block goes where
   the simulated arm really puts it, turned as the simulated wrist turns it; with ``wrist="hold"`` the IK
   also keeps the held block's turn, or turns it by the action's ``turn_deg`` (a learned correction that
-  sets a tilted block right), as far as the joint ranges allow;
+  sets a tilted block right), as far as the joint ranges allow; with ``grip="full"`` (the block follows the hand's
+  whole rotation) it keeps the block square too, or turns it about the vertical by ``turn_vertical_deg`` (a
+  block perceived turned set square), choosing the arm and the posture to close the hand in that leave the wrist
+  room for it, the turn begun once the block is 10 mm clear;
 - its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
 
 ``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
