@@ -215,26 +215,35 @@ def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_fac
 
 
 def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> None:
-    """A carry asked to turn green about the vertical (``Action.turn_vertical_deg``, the robot's correction of the
-    turn it perceived) closes the hand in a posture that leaves the wrist room and sets green square on red and blue."""
+    """Green set down turned by the NAO's own carry (rigid grip, held wrist), then carried again with the turn back
+    asked (``Action.turn_vertical_deg``, the robot's correction of the turn it perceived): the arm closes its hand
+    in a posture that leaves the wrist room and turns green once it is clear; where the joint ranges let it turn
+    only part of the way, a second such carry (the monitor's, while green is still seen turned) sets it square."""
     from petri_imitation.embodiment.mujoco.world import mujoco_world
     from petri_imitation.world.layout import TASKS
 
     definition = TASKS["three_blocks"]
-    world = mujoco_world(definition.goal_scene(), definition.initial_x_mm, seed=1, perturb=0.0, urdf=nao_urdf,
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
                          wrist="hold", grip="full")
     sim = world.sim
-    adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body["green"]]])
-    x, _, _ = sim.pose_mm("green")
-    half = math.radians(-18.0) / 2  # green turned 18 degrees about the vertical, its right end towards the camera
-    sim.data.qpos[adr: adr + 7] = [x / 1000, 0.0, 0.0602, math.cos(half), 0.0, 0.0, math.sin(half)]
+    sim.set_block("red", -22.0, 20.2)
+    sim.set_block("blue", 22.0, 20.2)
     sim.settle(1.0)
-    assert world.truth()["green"].aligned is False
     x, y, _ = sim.pose_mm("green")
-    path = carry_trajectory((x, y), (x, 61.0), dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
-    outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=18.0))
-    assert outcome.ok, outcome.cause
-    assert outcome.detail["wrist_turn_vertical_deg"] == pytest.approx(18.0, abs=3.0)
-    assert abs(world.executions[-1]["placed_yaw_deg"]) < 5.0
+    path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    assert world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path)).ok
+    turned = world.executions[-1]["placed_yaw_deg"]
+    assert turned < -10.0 and world.truth()["green"].aligned is False
+    for _ in range(2):  # as the robot's monitor does: carried again while it is still seen turned
+        x, y, _ = sim.pose_mm("green")
+        goal = (float(np.mean([sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
+        path = carry_trajectory((x, y), goal, dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
+        outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=-turned))
+        assert outcome.ok, outcome.cause
+        assert outcome.detail["wrist_turn_vertical_deg"] > 0.3 * -turned  # the wrist turned it back
+        turned = world.executions[-1]["placed_yaw_deg"]
+        if abs(turned) < 5.0:
+            break
+    assert abs(turned) < 5.0
     assert world.truth() == definition.goal_scene()
     world.close()
