@@ -24,7 +24,7 @@ pose with that angle and green swings to about 35 degrees, and back to level bef
 
 With a rigid grip (:attr:`ArmDrive.hold_yaw`, the world's ``grip="full"``) the held wrist also keeps the
 block square: its turn about the vertical (:meth:`ArmDrive.yaw_terms`) and its tip towards the camera
-(:meth:`ArmDrive.roll_terms`). Red and blue are let go within about 1 degree of square, but at the centre
+(:meth:`ArmDrive.roll_terms`). Red and blue rest within about 2 degrees of square, but at the centre
 the joint ranges leave green's carry no pose with the hand level and square, so green is set down turned
 about the vertical: the thesis's wrist limit (section 6.2.2), by kinematics (``docs/world3d.md``). A carry
 that turns a block about the vertical on purpose (:attr:`ArmDrive.keep_yaw`, :attr:`ArmDrive.squaring`)
