@@ -4,6 +4,7 @@ rights a tilted block while carrying it."""
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -13,7 +14,7 @@ import pytest
 
 from petri_imitation.embodiment.mujoco.physics import MujocoSim
 from petri_imitation.embodiment.mujoco.world import MujocoWorld
-from petri_imitation.embodiment.protocols import Action
+from petri_imitation.embodiment.protocols import Action, BlockView
 from petri_imitation.states import ObjectState
 from petri_imitation.world.hand_motion import carry_trajectory
 
@@ -104,3 +105,145 @@ def test_the_person_turns_a_tilted_block_right_while_carrying_it(world: MujocoWo
         angle = math.degrees(sim.pose_mm("green")[2])
         assert abs(angle) < 2.0 if turn else abs(angle - 20.0) < 2.0
         person.hand.release()
+
+
+def _green_columns(image: np.ndarray) -> int:
+    """How many pixel columns of a clean frame show green."""
+    rgb = image.astype(int)
+    green = (rgb[..., 1] > rgb[..., 0] + 40) & (rgb[..., 1] > rgb[..., 2] + 40)
+    return int(green.any(axis=0).sum())
+
+
+@pytest.mark.parametrize("wrist", ["free", "hold"])
+def test_a_rigid_grip_sets_green_down_turned_about_the_vertical(gl: str, nao_urdf: Path, wrist: str) -> None:
+    """With the hand's whole rotation passed to the block (``grip="full"``), the NAO's left hand, taking green at
+    x = 165 mm to the centre of red and blue, lets it go turned about the vertical: with the wrist free by the arm's
+    pose (about 50 degrees), with it held because the joint ranges leave no pose there with the hand level both ways.
+    Green lands flat on red and blue but turned, misaligned by the world's rules. To the level camera a green turned
+    50 degrees looks as wide as an aligned one (within a few pixels); one turned 10-25 degrees looks wider."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                         wrist=wrist, grip="full")
+    sim = world.sim
+    sim.set_block("red", -22.0, 20.2)
+    sim.set_block("blue", 22.0, 20.2)
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    outcome = world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path))
+    assert outcome.ok and outcome.detail["arm"] == "left", outcome.cause
+    record = world.executions[-1]
+    assert abs(record["released_yaw_deg"]) > 8.0  # the hand came down turned about the vertical
+    assert abs(record["placed_yaw_deg"]) > 10.0 and abs(record["placed_angle_deg"]) < 2.0  # green lies flat, turned
+    assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
+    if wrist == "hold":  # the cause is the arm's kinematics: from many starts, no pose there keeps both turns
+        drive = sim.arms["left"]
+        grasp_q, _ = drive.solve(166.0, 20.0, restarts=None)
+        drive.grasped = drive.pose_rotation(grasp_q)
+        rng = np.random.default_rng(0)
+        misses = []
+        for q in [grasp_q] + [drive.lower + rng.random(5) * (drive.upper - drive.lower) for _ in range(11)]:
+            q, position_mm, angle_error = drive.solve_pose(0.0, 61.0, 0.0, q, iterations=300, yaw_rad=0.0)
+            drive.kinematics(q)
+            if position_mm < 1.0:
+                misses.append(math.hypot(angle_error, drive.yaw_terms()[0]))
+        drive.grasped = None
+        assert misses and min(misses) > math.radians(10.0)
+    turned = _green_columns(world.camera.render_clean())
+    sim.set_block("green", 0.0, 60.2)  # the same green lying aligned
+    sim.settle(1.0)
+    aligned = _green_columns(world.camera.render_clean())
+    if abs(record["placed_yaw_deg"]) > 40.0:
+        assert abs(turned - aligned) <= 4  # 1.5 mm a pixel: the camera can hardly tell
+    else:
+        assert turned >= aligned + 4  # wider
+    world.close()
+
+
+def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_faces_step(gl: str,
+                                                                                      nao_urdf: Path) -> None:
+    """The thesis's error as it arises here (rigid grip, held wrist): green rests turned about the vertical on red
+    and blue, misaligned by the world's rules. The robot's camera perceiver, fitted on a filmed person's stacking,
+    reads it on red and blue, aligned; with the 3D-specific step (``learn_turn`` on the same film) it reads it
+    misaligned and turned by about as much, and the person then sets it square."""
+    from petri_imitation.embodiment.mujoco.film import Recorder
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.embodiment.protocols import Frame
+    from petri_imitation.vision.perceiver import CameraPerceiver
+    from petri_imitation.world.layout import TASKS, Placement
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=4, urdf=nao_urdf, wrist="hold",
+                         grip="full")
+    sim = world.sim
+    with Recorder(sim, world.camera) as recorder:  # the robot watches a person stack the three blocks
+        for placement in (Placement("red", "CL"), Placement("blue", "CR"), Placement("green", "C", ("blue", "red"))):
+            world.person.place(placement)
+        world.wait(2.0)
+    perceiver = CameraPerceiver(random_state=0).fit(recorder.film.frames)
+    sim.set_block("green", 165.0, 20.2)  # green back beside blue; the NAO's left hand puts it on red and blue
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    goal = (float(np.mean([sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
+    path = carry_trajectory((x, y), goal, dt_s=sim.dt_s, random_state=4).positions_mm
+    assert world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path)).ok
+    turned = world.executions[-1]["placed_yaw_deg"]
+    assert abs(turned) > 10.0
+    assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
+
+    def look(seeing: CameraPerceiver) -> BlockView:
+        seeing.reset()
+        percept = None
+        for _ in range(9):
+            world.wait(1.0 / world.camera.fps)
+            shot = world.camera.render()
+            percept = seeing.perceive(Frame(shot.index, shot.time_s, image=shot.image))
+        assert percept is not None and percept.still
+        return percept.blocks["green"]
+
+    plain = look(copy.deepcopy(perceiver))
+    assert plain.state is not None and plain.state.support == "blue+red" and plain.state.aligned  # not seen
+    faces = look(copy.deepcopy(perceiver).learn_turn(recorder.film.frames))
+    assert faces.state is not None and faces.state.support == "blue+red" and not faces.state.aligned
+    assert faces.turn_deg == pytest.approx(turned, abs=4.0)
+    world.correct(definition.goal_scene())  # the person sets it square
+    assert world.truth() == definition.goal_scene()
+    world.close()
+
+
+def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> None:
+    """Green set down turned by the NAO's own carry (rigid grip, held wrist), then carried again with the turn back
+    asked (``Action.turn_vertical_deg``, the robot's correction of the turn it perceived): the arm closes its hand
+    in a posture that leaves the wrist room and turns green once it is clear; where the joint ranges let it turn
+    only part of the way, a second such carry (the monitor's, while green is still seen turned) sets it square."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                         wrist="hold", grip="full")
+    sim = world.sim
+    sim.set_block("red", -22.0, 20.2)
+    sim.set_block("blue", 22.0, 20.2)
+    sim.settle(1.0)
+    x, y, _ = sim.pose_mm("green")
+    path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=0).positions_mm
+    assert world.body.carry(Action("green", ObjectState("green", "C", "blue+red"), path)).ok
+    turned = world.executions[-1]["placed_yaw_deg"]
+    assert turned < -10.0 and world.truth()["green"].aligned is False
+    for _ in range(2):  # as the robot's monitor does: carried again while it is still seen turned
+        x, y, _ = sim.pose_mm("green")
+        goal = (float(np.mean([sim.pose_mm(b)[0] for b in ("red", "blue")])), 61.0)
+        path = carry_trajectory((x, y), goal, dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
+        outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=-turned))
+        assert outcome.ok, outcome.cause
+        assert outcome.detail["wrist_turn_vertical_deg"] > 0.3 * -turned  # the wrist turned it back
+        turned = world.executions[-1]["placed_yaw_deg"]
+        if abs(turned) < 5.0:
+            break
+    assert abs(turned) < 5.0
+    assert world.truth() == definition.goal_scene()
+    world.close()

@@ -18,9 +18,17 @@ While a block is held, :meth:`ArmDrive.aim` also asks for a hand turn (:attr:`Ar
 the angle is sought in the freedom the five joints have left (a task-priority damped least-squares
 step on the arm's own kinematics, the MJCF arm built from the URDF: :meth:`ArmDrive.solve_pose`),
 within the joint ranges. Near where it closed, the hand keeps its angle (within 0.1 degrees on the
-3-block task's short carries); where the arm must reach far (the NAO's left hand taking green at
-x = 165 mm to the centre), the joint ranges leave no pose with that angle, and the hand, with the block,
-comes down turned by 30-45 degrees. That is the thesis's wrist limit (section 6.2.2), by kinematics.
+3-block task's short carries); where the arm passes high and far from the shoulder (the NAO's left hand
+taking green from x = 165 mm to the centre, 80-115 mm along and 105-130 mm up) the joint ranges leave no
+pose with that angle and green swings to about 35 degrees, and back to level before the centre.
+
+With a rigid grip (:attr:`ArmDrive.hold_yaw`, the world's ``grip="full"``) the held wrist also keeps the
+block square: its turn about the vertical (:meth:`ArmDrive.yaw_terms`) and its tip towards the camera
+(:meth:`ArmDrive.roll_terms`). Red and blue rest within about 2 degrees of square, but at the centre
+the joint ranges leave green's carry no pose with the hand level and square, so green is set down turned
+about the vertical: the thesis's wrist limit (section 6.2.2), by kinematics (``docs/world3d.md``). A carry
+that turns a block about the vertical on purpose (:attr:`ArmDrive.keep_yaw`, :attr:`ArmDrive.squaring`)
+closes the hand in a posture that leaves the wrist room to turn (:meth:`ArmDrive.squaring_grasp`).
 """
 
 from __future__ import annotations
@@ -42,6 +50,15 @@ __all__ = ["ArmDrive", "in_plane_rad"]
 _POSE_ITERATIONS = 6
 _POINT_DAMPING_MM = 0.5
 _ANGLE_WEIGHT_MM = 10.0
+#: While a block is turned about the vertical (a squaring carry), the weight (mm a radian) of its tips (in the
+#: camera's plane and towards it): a block let go a little tipped lands flat on a flat support, one let go turned
+#: stays turned.
+_TIP_WEIGHT_MM = 3.0
+#: In a squaring carry, the weight (mm a radian) of the turn about the vertical.
+_SQUARING_WEIGHT_MM = 40.0
+#: How far a block may be let go tipped (rad, in the camera's plane and towards it together) before it counts against
+#: a posture (:meth:`ArmDrive.squaring_grasp`): a block landing tipped twists as it lands.
+_TIP_FREE_RAD = float(np.radians(5.0))
 #: A held pose's solution is used only when it reaches the point this well (mm) and moves no joint further
 #: than this from the last goal (rad); else the point alone is solved for (the hand's angle goes where it may).
 _POSE_TOLERANCE_MM = 1.0
@@ -79,6 +96,10 @@ class ArmDrive:
         self.lower, self.upper = self.arm.lower, self.arm.upper
         self.keep: float | None = None  # the held block's turn to hold (rad, from :attr:`grasped`), None: point only
         self.grasped: NDArray[np.float64] | None = None  # the hand's rotation (3, 3) when it closed, None: open
+        self.hold_yaw = False  # while :attr:`keep` is set, also keep the hand's turn about the vertical (a rigid grip)
+        self.keep_yaw = 0.0  # that turn since the hand closed (rad, :meth:`yaw_terms`): 0 keeps it, else turns it
+        self.squaring = False  # a carry that turns its block about the vertical: the turn weighs more
+        self.turning = False  # while it turns: the block's tips weigh less (_TIP_WEIGHT_MM)
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -102,7 +123,11 @@ class ArmDrive:
         """Make (x, y) the arm's goal (and, while :attr:`keep` is set, that hand orientation as near as the
         joints allow); the IK's position error there, mm."""
         if self.keep is not None:
-            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal)
+            q, error, _ = self.solve_pose(x_mm, y_mm, self.keep, self.goal,
+                                          yaw_rad=self.keep_yaw if self.hold_yaw else None,
+                                          tip_weight_mm=_TIP_WEIGHT_MM if self.turning else
+                                          _SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM,
+                                          yaw_weight_mm=_SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
         else:
@@ -146,25 +171,102 @@ class ArmDrive:
         """The simulated hand's orientation in the world, shape (3, 3)."""
         return np.array(self.sim.data.site_xmat[self.site], dtype=float).reshape(3, 3)
 
+    def hand_motion(self) -> NDArray[np.float64]:
+        """The simulated hand's whole rotation since it closed, (3, 3) in the world (the identity while open): what a
+        block held rigidly in the fingers has turned by, about every axis."""
+        if self.grasped is None:
+            return np.eye(3)
+        return np.asarray(self.hand_rotation() @ self.grasped.T, dtype=float)
+
     def hand_turn(self) -> float:
         """How far the simulated hand has turned in the camera's plane since it closed, rad (0 while open):
         the in-plane angle of its rotation since then, where a block taken upright now points."""
         return self._turn(self.hand_rotation()) if self.grasped is not None else 0.0
 
+    def yaw_terms(self) -> tuple[float, NDArray[np.float64]]:
+        """After :meth:`kinematics`: the hand's turn about the vertical since it closed (rad, the turn of a block
+        taken along the row towards the back) and its Jacobian over the arm's joints (rad/rad, (5,))."""
+        rotation = np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        mx, my, mz = m[0, 0], m[1, 0], m[2, 0]
+        jr = self._jacr[:, self.dofs]
+        dmx, dmy = jr[1] * mz - jr[2] * my, jr[2] * mx - jr[0] * mz  # d(M e_x) = w x (M e_x)
+        return float(np.arctan2(my, mx)), (mx * dmy - my * dmx) / max(mx * mx + my * my, 1e-9)
+
+    def roll_terms(self) -> tuple[float, NDArray[np.float64]]:
+        """After :meth:`kinematics`: how far the hand has tipped a block taken upright towards or away from the
+        camera since it closed (rad: its up axis leaning away from the camera) and its Jacobian over the joints."""
+        rotation = np.array(self._plan.site_xmat[self.site], dtype=float).reshape(3, 3)
+        m = rotation @ self.grasped.T if self.grasped is not None else rotation
+        uy, uz = m[1, 2], m[2, 2]
+        jr = self._jacr[:, self.dofs]
+        ux = m[0, 2]
+        duy, duz = jr[2] * ux - jr[0] * uz, jr[0] * uy - jr[1] * ux  # d(M e_z) = w x (M e_z)
+        return float(np.arctan2(uy, uz)), (uz * duy - uy * duz) / max(uy * uy + uz * uz, 1e-9)
+
+    def squaring_grasp(self, path: NDArray[np.float64], yaw_rad: NDArray[np.float64],
+                       candidates: int = 12) -> tuple[float, NDArray[np.float64] | None]:
+        """A posture to close the hand in at the start of ``path`` ((T, 2) mm) from which the arm, following the path
+        with the held wrist, best turns the block by ``yaw_rad`` ((T,) rad, the turn asked at each point) about the
+        vertical, keeping it level and upright; and how far it would miss at the end (rad: the turn's miss, plus any
+        tip beyond 5 degrees; inf with no posture). The arm's five joints reach a point in many postures, and a
+        wrist closed near one end of its range cannot turn on that way (a person turns their hand the other way
+        first). Postures are sought from the current goal and ``candidates`` seeded starts (the package's IK on the
+        point), and each is followed along every fourth path point by the arm's own kinematics (nothing is moved)."""
+        target = self.torso_point(float(path[0, 0]), float(path[0, 1]))
+        rng = np.random.default_rng(0)
+        seeds = [self.goal] + [self.lower + rng.random(len(self.lower)) * (self.upper - self.lower)
+                               for _ in range(candidates)]
+        best: tuple[float, NDArray[np.float64] | None] = (float("inf"), None)
+        grasped, points = self.grasped, list(range(0, len(path), 4)) + [len(path) - 1]
+        try:
+            for seed in seeds:
+                result = self.solver.solve(target, seed, restarts=0)
+                if result.error_mm > _POSE_TOLERANCE_MM:
+                    continue
+                q_grasp = np.asarray(result.q, dtype=float)
+                self.grasped = self.pose_rotation(q_grasp)
+                q = q_grasp
+                for k in points:
+                    turning = yaw_rad[k] != yaw_rad[-1]
+                    q = self.solve_pose(float(path[k, 0]), float(path[k, 1]), 0.0, q, yaw_rad=float(yaw_rad[k]),
+                                        tip_weight_mm=_TIP_WEIGHT_MM if turning else _SQUARING_WEIGHT_MM,
+                                        yaw_weight_mm=_SQUARING_WEIGHT_MM)[0]
+                q, _, angle_error = self.solve_pose(float(path[-1, 0]), float(path[-1, 1]), 0.0, q, iterations=60,
+                                                    yaw_rad=float(yaw_rad[-1]), tip_weight_mm=_SQUARING_WEIGHT_MM,
+                                                    yaw_weight_mm=_SQUARING_WEIGHT_MM)
+                self.kinematics(q)
+                tips = float(np.hypot(angle_error, self.roll_terms()[0]))
+                miss = abs(_wrap(float(yaw_rad[-1]) - self.yaw_terms()[0])) + max(0.0, tips - _TIP_FREE_RAD)
+                if miss < best[0]:
+                    best = (miss, q_grasp)
+        finally:
+            self.grasped = grasped
+        return best
+
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
-                   iterations: int = _POSE_ITERATIONS) -> tuple[NDArray[np.float64], float, float]:
+                   iterations: int = _POSE_ITERATIONS, *, yaw_rad: float | None = None,
+                   tip_weight_mm: float = _ANGLE_WEIGHT_MM,
+                   yaw_weight_mm: float = _ANGLE_WEIGHT_MM) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
-        ``angle_rad`` in the camera's plane as near as the joint ranges allow; (q, position error mm, angle
-        error rad). Damped least squares on the point and the angle together (the angle weighted
-        ``_ANGLE_WEIGHT_MM`` mm a radian, so that where both cannot be had the point wins), then two steps on
-        the point alone; each iteration moves a joint at most 0.08 rad."""
+        ``angle_rad`` in the camera's plane (and, with ``yaw_rad``, to that turn about the vertical,
+        :meth:`yaw_terms`, the block kept from tipping towards the camera, :meth:`roll_terms`) as near as the joint
+        ranges allow; (q, position error mm, in-plane angle error rad).
+        Damped least squares on the point and the angles together (each angle weighted ``_ANGLE_WEIGHT_MM`` mm a
+        radian, so that where all cannot be had the point wins), then two steps on the point alone; each
+        iteration moves a joint at most 0.08 rad."""
         target = np.array([x_mm, 0.0, y_mm])
         q = np.clip(np.asarray(seed, dtype=float), self.lower, self.upper)
         for k in range(iterations + 2):
             point, angle, jp, ja = self.kinematics(q)
             e_p, e_a = target - point, _wrap(angle_rad - angle)
             if k < iterations:
-                jac, err = np.vstack([jp, _ANGLE_WEIGHT_MM * ja]), np.append(e_p, _ANGLE_WEIGHT_MM * e_a)
+                tip = _ANGLE_WEIGHT_MM if yaw_rad is None else tip_weight_mm
+                jac, err = np.vstack([jp, tip * ja]), np.append(e_p, tip * e_a)
+                if yaw_rad is not None:  # the turn about the vertical, the block kept upright (no tip to the camera)
+                    (yaw, jy), (roll, jroll) = self.yaw_terms(), self.roll_terms()
+                    jac = np.vstack([jac, yaw_weight_mm * jy, _TIP_WEIGHT_MM * jroll])
+                    err = np.append(err, [yaw_weight_mm * _wrap(yaw_rad - yaw), -_TIP_WEIGHT_MM * roll])
             else:
                 jac, err = jp, e_p
             push = jac.T @ err
