@@ -8,6 +8,7 @@ import random
 import pytest
 
 from petri_imitation.analysis import reachability_graph
+from petri_imitation.analysis.properties import is_live, is_reversible
 from petri_imitation.analysis.symbolic import symbolic_state_space
 from petri_imitation.analysis.symbolic._walk import exact_count, level_values, max_true
 from petri_imitation.analysis.symbolic.order import _flatten, force_order, hyperedges, total_span
@@ -101,6 +102,8 @@ def test_random_nets_same_marking_sets(seed):
         figures = symbolic_figures(space)
         assert figures["deadlock_reachable"] == bool(g.dead_states().size)
         assert figures["edges"] == g.n_edges
+        assert figures["live"] == is_live(g)
+        assert figures["reversible"] == is_reversible(g)
         if figures["deadlock_witness"] is not None:
             end = net.fire_sequence(None, figures["deadlock_witness"])[-1]
             assert not net.enabled_transitions(end)

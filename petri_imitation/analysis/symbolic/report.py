@@ -102,7 +102,14 @@ def _backward(space: SymbolicStateSpace, limits: _Limits) -> _Saturator:
 
 def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, dead_transitions: list[str],
               deadline: float | None) -> tuple[bool | None, bool | None, str | None]:
-    """(live, reversible, reason when one is None) by backward saturation within ``deadline``."""
+    """(live, reversible, reason when one is None) by backward saturation within the reachable set.
+
+    Each backward fixpoint is constrained to the reachable markings (it never builds the
+    markings that reach a set from outside them). A reversible net (the start reachable
+    from every reachable marking) is live exactly when it is quasi-live: from any marking
+    the start comes back, and from there each transition fires; only a net that is not
+    reversible takes one fixpoint per transition.
+    """
     reach = space.reachable
     left = LIVENESS_SECONDS if deadline is None else max(0.0, min(LIVENESS_SECONDS, deadline - time.perf_counter()))
     limits = _Limits(left, None)
@@ -113,9 +120,11 @@ def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, d
     try:
         start = space.encoding.marking_cube(space.net.initial_marking.tokens)
         # a dead marking other than the start never returns to it
-        reversible = False if dead_found and space.n_states > 1 else (sat.run(start) & reach) == reach
+        reversible = False if dead_found and space.n_states > 1 else sat.run(start, within=reach) == reach
+        if live is None and reversible:
+            live = True
         if live is None:
-            live = all((sat.run(e & reach) & reach) == reach for e in enabled)
+            live = all(sat.run(e, within=reach) == reach for e in enabled)
     except Stopped:
         reason = "the time limit stopped the backward fixpoints of liveness and reversibility"
     return live, reversible, reason

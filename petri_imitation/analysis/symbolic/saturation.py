@@ -51,7 +51,7 @@ class _Saturator:
         self.next = [n] * (n + 1)  # the first level >= k that has transitions
         for k in range(n - 1, -1, -1):
             self.next[k] = k if self.at[k] else self.next[k + 1]
-        self.memo: dict[tuple[int, int], tuple[Any, Any]] = {}
+        self.memo: dict[tuple[int, int, int], tuple[Any, Any, Any]] = {}
         self.false = self.bdd.false
         self.fired: set[int] = set()  # transitions some saturated sub-diagram enables
 
@@ -60,21 +60,30 @@ class _Saturator:
             return event.preimage(self.bdd, g)
         return event.image(self.bdd, g, self.check)
 
-    def frame(self, k: int, f: Any) -> _Frame:
+    def _split(self, f: Any, level: int) -> tuple[Any, Any]:
+        """The cofactors of ``f`` on the variable of ``level`` (``f`` twice when it does not test it)."""
+        if int(f) in (int(self.bdd.true), int(self.false)) or f.level != level:
+            return f, f
+        return (~f.low, ~f.high) if f.negated else (f.low, f.high)
+
+    def _level(self, f: Any) -> int:
+        return f.level if int(f) not in (int(self.bdd.true), int(self.false)) else self.n
+
+    def frame(self, k: int, f: Any, c: Any) -> _Frame:
+        """Saturate ``f`` from level ``k`` down; within ``c`` (the constraint's sub-diagram there) unless None."""
         bdd = self.bdd
         j = self.next[k]
-        level = f.level if int(f) not in (int(bdd.true), int(self.false)) else self.n
+        level = self._level(f) if c is None else min(self._level(f), self._level(c))
         if level < j:  # a level without transitions of its own: only the children
-            low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
-            g0 = yield (level + 1, low)
-            g1 = yield (level + 1, high)
+            low, high = self._split(f, level)
+            c0, c1 = (None, None) if c is None else self._split(c, level)
+            g0 = yield (level + 1, low, c0)
+            g1 = yield (level + 1, high, c1)
             return bdd.ite(self.vars[level], g1, g0)
-        if level == j:
-            low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
-        else:
-            low = high = f
-        g0 = yield (j + 1, low)
-        g1 = g0 if high == low else (yield (j + 1, high))
+        low, high = self._split(f, j)
+        c0, c1 = (None, None) if c is None else self._split(c, j)
+        g0 = yield (j + 1, low, c0)
+        g1 = g0 if (high == low and c0 == c1) else (yield (j + 1, high, c1))
         g = bdd.ite(self.vars[j], g1, g0) if g0 != g1 else g0
         if self.dead:
             for event in self.at[j]:
@@ -84,6 +93,8 @@ class _Saturator:
         grown = g
         for event in self.at[j]:
             new = self._fire(event, grown)
+            if c is not None and new != self.false:
+                new = new & c
             if new != self.false:
                 self.fired.add(event.index)
                 grown = grown | new
@@ -92,36 +103,43 @@ class _Saturator:
                 raise Stopped(reason)
         if grown == g:
             return g
-        return (yield (j, grown))
+        return (yield (j, grown, c))
 
-    def run(self, root: Any) -> Any:
-        """``root`` saturated: every marking reachable from one of its markings."""
-        stack: list[tuple[tuple[int, int], Any, _Frame]] = []
+    def run(self, root: Any, within: Any = None) -> Any:
+        """``root`` saturated: every marking reachable from one of its markings (``backward``: reaching one).
+
+        ``within`` (constrained saturation, Zhao and Ciardo 2009): only through markings of
+        that set, each image cut to it at the level its transition starts, so that the
+        fixpoint never leaves it (``root`` is cut to it first).
+        """
+        stack: list[tuple[tuple[int, int, int], Any, Any, _Frame]] = []
         result: Any = None
-        request: tuple[int, Any] | None = (0, root)
+        if within is not None:
+            root = root & within
+        request: tuple[int, Any, Any] | None = (0, root, within)
         while True:
             if request is not None:
-                k, f = request
+                k, f, c = request
                 request = None
-                key = (self.next[k], int(f))
+                key = (self.next[k], int(f), -1 if c is None else int(c))
                 if key[0] >= self.n or int(f) == int(self.false):
                     result = f
                 else:
                     hit = self.memo.get(key)
                     if hit is not None:
-                        result = hit[1]
+                        result = hit[2]
                     else:
-                        stack.append((key, f, self.frame(k, f)))
+                        stack.append((key, f, c, self.frame(k, f, c)))
                         result = None
             if not stack:
                 return result
-            key, f, gen = stack[-1]
+            key, f, c, gen = stack[-1]
             try:
                 request = gen.send(result)
             except StopIteration as done:
                 stack.pop()
                 result = done.value
-                self.memo[key] = (f, result)  # f kept alive: its node id stays its own
+                self.memo[key] = (f, c, result)  # f and c kept alive: their node ids stay their own
 
 
 def dead_markings(encoding: SafeEncoding | BoundedEncoding, markings: Any, poll: Callable[[], str | None]) -> Any:
