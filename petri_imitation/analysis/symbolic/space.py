@@ -29,11 +29,32 @@ __all__ = ["SymbolicStateSpace", "symbolic_state_space", "UnsafeWitness", "new_m
            "SymbolicExplorer"]
 
 
+def _cudd() -> Any:
+    """The module ``dd.cudd``, imported without ``networkx``.
+
+    ``dd`` imports ``networkx`` (0.3 s, a third of a small net's whole report) only to
+    export diagrams as graphs, which this package never does; when ``networkx`` is not
+    loaded yet, it is hidden while ``dd`` loads (``dd`` then keeps its graph export
+    disabled) and importable again afterwards.
+    """
+    import sys
+
+    if "dd.cudd" in sys.modules:
+        return sys.modules["dd.cudd"]
+    hide = "networkx" not in sys.modules
+    if hide:
+        sys.modules["networkx"] = None  # type: ignore[assignment]  # an import of it raises ImportError
+    try:
+        import dd.cudd
+    finally:
+        if hide and sys.modules.get("networkx", 0) is None:
+            del sys.modules["networkx"]
+    return dd.cudd
+
+
 def new_manager(max_bytes: int | None = None) -> Any:
     """A CUDD manager without dynamic reordering (the static order is chosen for the net)."""
-    import dd.cudd
-
-    bdd = dd.cudd.BDD(memory_estimate=min(max_bytes or 2**30, 2**30))
+    bdd = _cudd().BDD(memory_estimate=min(max_bytes or 2**30, 2**30))
     bdd.configure(reordering=False)
     if max_bytes is not None:
         bdd.configure(max_memory=int(max_bytes))
@@ -265,5 +286,5 @@ def _replay_paths(space: SymbolicStateSpace, targets: dict[str, Any],
     from .witness import chain_until, trace_back
 
     chain = _chain_order(space.encoding)
-    rounds = chain_until(space, targets, chain, poll or (lambda: None))
-    return trace_back(space, rounds, targets, chain)
+    rounds, last = chain_until(space, targets, chain, poll or (lambda: None))
+    return trace_back(space, rounds, targets, chain, last)

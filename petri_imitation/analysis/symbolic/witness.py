@@ -72,34 +72,59 @@ def _walk_round(space: SymbolicStateSpace, values: list[bool], sets: list[Any], 
     return values
 
 
+#: Transitions up to which :func:`chain_until` keeps the sets of the round in progress (the last
+#: round then needs no replay); past it a round's sets could hold too many diagrams.
+KEEP_ROUND_TRANSITIONS = 5_000
+
+#: The sets of one round after each transition that grew it, and those transitions (as :func:`_replay` gives).
+Round = tuple[list[Any], list[Event]]
+
+
 def chain_until(space: SymbolicStateSpace, targets: dict[str, Any], chain: list[Event],
-                poll: Callable[[], str | None]) -> list[Any]:
+                poll: Callable[[], str | None]) -> tuple[list[Any], Round | None]:
     """Chained rounds from the start (each the set after a round; the last may be cut short) until every
-    non-empty target holds a marking of the last, no round adds anything, or ``poll()`` names a limit."""
+    non-empty target holds a marking of the last, no round adds anything, or ``poll()`` names a limit.
+
+    Also the last round's sets and transitions (None when the chain is too long to keep them),
+    so that :func:`trace_back` does not replay it.
+    """
     bdd = space.bdd
     current = space.encoding.marking_cube(space.net.initial_marking.tokens)
     rounds = [current]
+    keep = len(chain) <= KEEP_ROUND_TRANSITIONS
+    last: Round | None = None
     open_targets = [t for t in targets.values() if t != bdd.false and (t & current) == bdd.false]
     while open_targets:
         before = current
+        sets, makers = [current], []
         for event in chain:
             new = event.image(bdd, current, False)
             if new == bdd.false:
                 continue
-            current = current | new
+            grown = current | new
+            if grown == current:
+                continue
+            current = grown
+            if keep:
+                sets.append(current)
+                makers.append(event)
             open_targets = [t for t in open_targets if (t & new) == bdd.false]
             if not open_targets or poll() is not None:
                 rounds.append(current)
-                return rounds
+                return rounds, ((sets, makers) if keep else None)
         if current == before:
             break
         rounds.append(current)
-    return rounds
+        last = (sets, makers) if keep else None
+    return rounds, (last if len(rounds) > 1 else None)
 
 
 def trace_back(space: SymbolicStateSpace, rounds: list[Any], targets: dict[str, Any],
-               chain: list[Event]) -> dict[str, list[str] | None]:
-    """A firing sequence from the start to one marking of each target (None when no round holds one)."""
+               chain: list[Event], last_round: Round | None = None) -> dict[str, list[str] | None]:
+    """A firing sequence from the start to one marking of each target (None when no round holds one).
+
+    ``last_round``: the sets of the last round as :func:`chain_until` kept them (else it is replayed).
+    """
     bdd = space.bdd
     last = len(rounds) - 1
     out: dict[str, list[str] | None] = dict.fromkeys(targets)
@@ -113,7 +138,7 @@ def trace_back(space: SymbolicStateSpace, rounds: list[Any], targets: dict[str, 
         items = pending.pop(j, [])
         if not items:
             continue
-        sets, makers = _replay(space, rounds, j, chain)
+        sets, makers = last_round if (j == last and last_round is not None) else _replay(space, rounds, j, chain)
         for name, values, suffix in items:
             before = _walk_round(space, values, sets, makers, suffix)
             pending.setdefault(_first_round(space, rounds, before, j - 1), []).append((name, before, suffix))
