@@ -30,7 +30,7 @@ class Stopped(Exception):
         self.reason = reason
 
 
-_Frame = Generator[tuple[int, Any], Any, Any]
+_Frame = Generator[tuple[int, Any, Any], Any, Any]
 
 
 class _Saturator:
