@@ -1,7 +1,7 @@
 """Benchmark: the explicit engine, the symbolic engine and ``auto`` side by side (``analyze`` figures).
 
 Each run is a fresh process (``analysis_report(net, engine=...)``), timed around the report
-only (loading the net excluded), with its peak RSS (``ru_maxrss``) and a timeout. Nets: the
+only (loading the net excluded; wall and CPU seconds), with its peak RSS (``ru_maxrss``) and a timeout. Nets: the
 shipped ``../shared/models/symbolic`` ones, a few MCC nets, and Philosophers-PT-N built by
 ``analysis/philosophers.py`` for the growth with N. Output: a Markdown table on stdout.
 
@@ -38,10 +38,10 @@ elif spec.startswith("family:"):
 else:
     from petri_imitation.pnml import load
     net = load(spec)
-t = time.perf_counter()
+t, c = time.perf_counter(), time.process_time()
 r = analysis_report(net, engine=engine, max_seconds={seconds})
-seconds = time.perf_counter() - t
-print(json.dumps({{"seconds": seconds, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+seconds, cpu = time.perf_counter() - t, time.process_time() - c
+print(json.dumps({{"seconds": seconds, "cpu": cpu, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "states": r["states"], "engine": r["engine"], "complete": r["complete"],
                   "deadlock": r["deadlock_reachable"], "symbolic_mb": (r.get("symbolic_peak_bytes") or 0) / 2**20}}))
 """
@@ -78,7 +78,7 @@ def _cell(r: dict | None) -> str:
         return "error"
     state = "" if r["complete"] else " (incomplete)"
     diagram = f" (diagrams {r['symbolic_mb']:.0f} MB)" if r.get("symbolic_mb") else ""
-    return f"{r['seconds']:.2f} s, {r['peak_mb']:.0f} MB{diagram}{state}"
+    return f"{r['seconds']:.2f} s ({r['cpu']:.2f} s CPU), {r['peak_mb']:.0f} MB{diagram}{state}"
 
 
 def _median(runs: list[dict | None]) -> dict | None:

@@ -35,3 +35,26 @@ def test_built_net_is_the_shipped_one(shared_dir, family, n, model, rename):
     shipped = load(shared_dir / "models" / "mcc" / model / "model.pnml")
     built = families.FAMILIES[family](n)
     assert _structure(built) == _structure(shipped, rename)
+
+
+_PHIL = importlib.util.spec_from_file_location(
+    "philosophers", Path(__file__).resolve().parents[2] / "analysis" / "philosophers.py")
+assert _PHIL is not None and _PHIL.loader is not None
+philosophers = importlib.util.module_from_spec(_PHIL)
+_PHIL.loader.exec_module(philosophers)
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize(("n", "folder"), [(5, "mcc/Philosophers-PT-000005"), (10, "mcc/Philosophers-PT-000010"),
+                                           (100, "symbolic/Philosophers-PT-000100")])
+def test_built_philosophers_are_the_shipped_ones(shared_dir, n, folder):
+    """analysis/philosophers.py builds the sizes the benchmarks use past the shipped ones (1,000; 5,000)."""
+    shipped = load(shared_dir / "models" / folder / "model.pnml")
+    assert _structure(philosophers.philosophers_net(n)) == _structure(shipped)
+
+
+@pytest.mark.shared
+def test_built_dekker_20_is_the_shipped_one(shared_dir):
+    shipped = load(shared_dir / "models" / "symbolic" / "Dekker-PT-020" / "model.pnml")
+    built = families.FAMILIES["dekker"](20)
+    assert _structure(built) == _structure(shipped)
