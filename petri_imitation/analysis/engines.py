@@ -96,7 +96,8 @@ def _binary_retry(net: PetriNet, space: SymbolicStateSpace, max_bytes: int | Non
     bounds = proven_bounds(net)
     if bounds is None:
         return None, f"{_unsafe_reason(space)}, and not every place bound is proven"
-    retry = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds).explore(_left(deadline))
+    retry = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds, max_seconds=_left(deadline)).explore(
+        _left(deadline))
     return retry, (f"{_unsafe_reason(space).split(':')[0]}: binary-encoded within its proven bounds "
                    f"(at most {max(bounds)} tokens a place)")
 
@@ -212,8 +213,8 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
         return None, refusal
 
     def make() -> SymbolicExplorer:
-        explorer = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds)
-        clock.done("symbolic order")
+        explorer = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds, max_seconds=_left(deadline))
+        clock.done("symbolic order", stopped=explorer.build_stop == "max_seconds")
         return explorer
 
     space: SymbolicStateSpace | None
@@ -291,7 +292,9 @@ def query_engine(net: PetriNet, engine: str, *, max_states: int | None, max_seco
         why, seconds = trial, _cap(deadline, TRIAL_SECONDS)
     else:
         why = "asked for (--engine symbolic)"
-    space = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds).explore(seconds)
+    end = None if seconds is None else time.perf_counter() + seconds
+    explorer = SymbolicExplorer(net, max_bytes=max_bytes, bounds=bounds, max_seconds=seconds)
+    space = explorer.explore(_left(end))
     if space.stop_reason == "not_safe":
         retry, unsafe = _binary_retry(net, space, max_bytes, deadline)
         if retry is None:

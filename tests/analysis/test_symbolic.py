@@ -154,3 +154,35 @@ def test_mcc_nets_both_engines(model, shared_dir):
     got = {k: figures[k] for k in KEYS if figures[k] is not None}
     assert got == {k: expected[k] for k in got}
     assert "states" in got and "deadlock_reachable" in got and "quasi_live" in got
+
+
+def _ring(n: int) -> PetriNet:
+    net = PetriNet(f"ring-{n}")
+    for i in range(n):
+        net.add_place(f"p{i}", tokens=int(i == 0))
+    for i in range(n):
+        net.add_transition(f"t{i}")
+        net.add_arc(f"p{i}", f"t{i}")
+        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
+    return net
+
+
+def test_a_limit_stops_the_encoding_build_and_explore_builds_it_later():
+    """The build of the encoding is cut by the time limit (seconds on 20,000 transitions); explore resumes it."""
+    from petri_imitation.analysis.symbolic.space import SymbolicExplorer
+
+    explorer = SymbolicExplorer(_ring(600), max_seconds=0.0)
+    assert explorer.build_stop == "max_seconds"
+    with pytest.raises(ValueError, match="not built"):
+        explorer.encoding  # noqa: B018
+    stopped = explorer.explore(0.0)
+    assert (stopped.complete, stopped.stop_reason) == (False, "max_seconds")
+    space = explorer.explore()
+    assert space.complete and space.n_states == 600
+
+
+def test_report_stopped_in_the_encoding_build_is_incomplete():
+    from petri_imitation.analysis.properties import analysis_report
+
+    r = analysis_report(_ring(600), engine="symbolic", max_seconds=0.0)
+    assert (r["complete"], r["stop_reason"], r["states"], r["engine"]) == (False, "max_seconds", None, "symbolic")

@@ -14,12 +14,12 @@ the saturation, the witnesses and the report work on either.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from ...petrinet.net import PetriNet
-from .encoding import _cofactor
+from .encoding import _cofactor, build_events
 
 __all__ = ["BoundedEncoding", "BoundedEvent", "bits_for"]
 
@@ -105,7 +105,8 @@ class BoundedEncoding:
     ``bounds`` are proven place bounds (every reachable marking stays within them).
     """
 
-    def __init__(self, net: PetriNet, bdd: Any, order: list[int], bounds: list[int]) -> None:
+    def __init__(self, net: PetriNet, bdd: Any, order: list[int], bounds: list[int],
+                 poll: Callable[[], str | None] | None = None) -> None:
         if len(bounds) != net.n_places or any(b is None or b < 0 for b in bounds):
             raise ValueError("the binary encoding needs a proven bound >= 0 for every place")
         self.net = net
@@ -127,7 +128,7 @@ class BoundedEncoding:
         self._vars = [bdd.var(name) for name in self.var_names]
         caps = net.capacities
         table = net.firing_table()
-        self.events = [self._event(t, table[t], caps) for t in range(net.n_transitions)]
+        self.events = build_events(net.n_transitions, lambda t: self._event(t, table[t], caps), poll)
 
     def _event(self, t: int, row: Any, caps: Sequence[int | None]) -> BoundedEvent:
         inputs, changes = row

@@ -11,12 +11,37 @@ beforehand (every place bound <= 1) that check is skipped.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from ...petrinet.net import PetriNet
 
-__all__ = ["Event", "UnsafeFiring", "SafeEncoding"]
+__all__ = ["Event", "UnsafeFiring", "SafeEncoding", "Stopped", "build_events"]
+
+#: Transitions built between two polls of the limits while an encoding is built.
+POLL_EVERY = 256
+
+
+class Stopped(Exception):
+    """A limit (``reason``: ``"max_seconds"`` or ``"max_memory"``) stopped the saturation or the encoding's build."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+def build_events(n: int, make: Callable[[int], Any], poll: Callable[[], str | None] | None) -> list[Any]:
+    """``[make(t) for t in range(n)]``, polling ``poll`` every :data:`POLL_EVERY` (Stopped when it names a limit):
+    on a net of 20,000 transitions the build takes seconds, which a time limit must cut too."""
+    events = []
+    for t in range(n):
+        if poll is not None and t % POLL_EVERY == 0:
+            reason = poll()
+            if reason is not None:
+                raise Stopped(reason)
+        events.append(make(t))
+    return events
 
 
 def _cofactor(bdd: Any, f: Any, substitutions: tuple[dict[str, Any], ...]) -> Any:
@@ -112,7 +137,7 @@ def _place_values(a: int, b: int, cap: int | None) -> tuple[list[int], list[int]
 class SafeEncoding:
     """Variables ``x<place index>`` declared in ``order`` (top level first) and one :class:`Event` per transition."""
 
-    def __init__(self, net: PetriNet, bdd: Any, order: list[int]) -> None:
+    def __init__(self, net: PetriNet, bdd: Any, order: list[int], poll: Callable[[], str | None] | None = None) -> None:
         self.net = net
         self.bdd = bdd
         self.order = order
@@ -123,13 +148,14 @@ class SafeEncoding:
         for level, place in enumerate(order):
             self.level[place] = level
         self._vars = [bdd.var(name) for name in self.var_names]
+        self._true, self._false = bdd.true, bdd.false
         self.n_vars = net.n_places
         self.place_vars = [[i] for i in range(net.n_places)]  # the variables of each place, lowest bit first
         self.bounds = [1] * net.n_places
         self._caps = net.capacities
         self._table = net.firing_table()
         self._names = net.transition_ids
-        self.events = [self._event(t) for t in range(net.n_transitions)]
+        self.events = build_events(net.n_transitions, self._event, poll)
 
     def _event(self, t: int) -> Event:
         inputs, changes = self._table[t]
@@ -164,8 +190,8 @@ class SafeEncoding:
                      self._subs(after))
 
     def _subs(self, literals: dict[str, bool]) -> tuple[dict[str, Any], ...]:
-        b = self.bdd
-        return tuple({var: (b.true if value else b.false)} for var, value in literals.items())
+        true, false = self._true, self._false
+        return tuple({var: (true if value else false)} for var, value in literals.items())
 
     def cube(self, literals: dict[str, bool]) -> Any:
         """The conjunction of ``{var: value}`` literals, built bottom level first (time: the literals)."""

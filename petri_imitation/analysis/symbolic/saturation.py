@@ -14,20 +14,12 @@ from __future__ import annotations
 from collections.abc import Callable, Generator
 from typing import TYPE_CHECKING, Any
 
-from .encoding import Event, SafeEncoding
+from .encoding import Event, SafeEncoding, Stopped
 
 if TYPE_CHECKING:
     from .bounded import BoundedEncoding
 
 __all__ = ["saturate", "dead_markings", "Stopped"]
-
-
-class Stopped(Exception):
-    """A limit (``reason``: ``"max_seconds"`` or ``"max_memory"``) stopped the saturation."""
-
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
 
 
 _Frame = Generator[tuple[int, Any, Any], Any, Any]

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Union
 
 from ...petrinet.net import PetriNet
 from . import _walk
-from .encoding import SafeEncoding, UnsafeFiring
+from .encoding import SafeEncoding, Stopped, UnsafeFiring
 from .order import force_order
 
 if TYPE_CHECKING:
@@ -185,36 +185,71 @@ class SymbolicExplorer:
     """
 
     def __init__(self, net: PetriNet, *, max_bytes: int | None = None, proven_safe: bool = False,
-                 order: list[int] | None = None, bdd: Any = None, bounds: Sequence[int] | None = None) -> None:
-        from .saturation import _Saturator
-
-        start_tokens = net.initial_marking.tokens
-        manager = bdd if bdd is not None else new_manager(max_bytes)
+                 order: list[int] | None = None, bdd: Any = None, bounds: Sequence[int] | None = None,
+                 max_seconds: float | None = None) -> None:
+        """``max_seconds``: the time the encoding's build may take (seconds on 20,000 transitions); past it
+        the build is left to :meth:`explore`, which answers ``"max_seconds"`` when its own limit stops it too."""
         self.net = net
         self.max_bytes = max_bytes
-        self.encoding: Encoding
-        if bounds is not None and max(bounds, default=0) > 1:  # proven bounds: the binary encoding, no check
-            from .bounded import BoundedEncoding
-
-            self.check = False
-            self.encoding = BoundedEncoding(net, manager, order or force_order(net), list(bounds))
-        else:
-            if any(v > 1 for v in start_tokens):
-                raise ValueError(f"net {net.id!r} starts with more than one token in a place: not a safe net "
-                                 f"(give its proven place bounds for the binary encoding)")
-            self.check = not (proven_safe or bounds is not None)
-            self.encoding = SafeEncoding(net, manager, order or force_order(net))
-        self.start = self.encoding.marking_cube(start_tokens)
-        self._limits = _Limits(None, max_bytes)
-        self._saturator = _Saturator(self.encoding, self.check, lambda: self._limits.exceeded())
+        self._manager = bdd if bdd is not None else new_manager(max_bytes)
+        self._order = order
+        self._bounds = list(bounds) if bounds is not None and max(bounds, default=0) > 1 else None
+        if self._bounds is None and any(v > 1 for v in net.initial_marking.tokens):
+            raise ValueError(f"net {net.id!r} starts with more than one token in a place: not a safe net "
+                             f"(give its proven place bounds for the binary encoding)")
+        # proven bounds: the binary encoding, no check
+        self.check = self._bounds is None and not (proven_safe or bounds is not None)
+        self._encoding: Encoding | None = None
         self.seconds = 0.0
         self.peak = 0
+        limits = _Limits(max_seconds, max_bytes)
+        self.build_stop = self._build(limits)
+        self.seconds += time.perf_counter() - limits.start
+
+    @property
+    def encoding(self) -> Encoding:
+        """The net's encoding (ValueError while a limit has kept it from being built)."""
+        if self._encoding is None:
+            raise ValueError(f"the encoding of {self.net.id!r} is not built: {self.build_stop}")
+        return self._encoding
+
+    def _build(self, limits: _Limits) -> str | None:
+        """Build the encoding and the saturator within ``limits``; the limit that stopped it, or None."""
+        from .saturation import _Saturator
+
+        order = self._order or force_order(self.net)
+        try:
+            if self._bounds is not None:
+                from .bounded import BoundedEncoding
+
+                encoding: Encoding = BoundedEncoding(self.net, self._manager, order, self._bounds, limits.exceeded)
+            else:
+                encoding = SafeEncoding(self.net, self._manager, order, limits.exceeded)
+        except Stopped as stopped:
+            return stopped.reason
+        self._encoding = encoding
+        self.start = encoding.marking_cube(self.net.initial_marking.tokens)
+        self._limits = _Limits(None, self.max_bytes)
+        self._saturator = _Saturator(encoding, self.check, lambda: self._limits.exceeded())
+        return None
 
     def explore(self, max_seconds: float | None = None) -> SymbolicStateSpace:
-        """Saturate for at most ``max_seconds`` more; the state space, complete or stopped."""
-        from .saturation import Stopped
+        """Saturate for at most ``max_seconds`` more; the state space, complete or stopped.
 
+        An encoding the constructor's limit left unbuilt is built first, within this limit; when
+        it stops there too, the space has no encoding (``encoding`` and ``reachable`` None:
+        only ``complete``, ``stop_reason``, ``seconds`` and ``peak_bytes`` are read).
+        """
         self._limits = limits = _Limits(max_seconds, self.max_bytes)
+        if self._encoding is None:
+            self.build_stop = self._build(limits)
+            if self._encoding is None:
+                self.seconds += time.perf_counter() - limits.start
+                self.peak = max(self.peak, limits.peak, process_memory())
+                unbuilt: Any = None
+                return SymbolicStateSpace(self.net, unbuilt, None, False, self.build_stop, self.check,
+                                          self.seconds, None, self.peak)
+            self._limits = limits
         stop: str | None = None
         unsafe: UnsafeWitness | None = None
         reach = self.start
