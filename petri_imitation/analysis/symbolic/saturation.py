@@ -22,6 +22,9 @@ if TYPE_CHECKING:
 __all__ = ["saturate", "dead_markings", "Stopped"]
 
 
+#: Sub-diagrams entered between two polls of the limits besides those after each firing.
+POLL_FRAMES = 512
+
 _Frame = Generator[tuple[int, Any, Any], Any, Any]
 
 
@@ -109,6 +112,7 @@ class _Saturator:
         if within is not None:
             root = root & within
         request: tuple[int, Any, Any] | None = (0, root, within)
+        pushed = 0
         while True:
             if request is not None:
                 k, f, c = request
@@ -123,6 +127,11 @@ class _Saturator:
                     else:
                         stack.append((key, f, c, self.frame(k, f, c)))
                         result = None
+                        pushed += 1
+                        if pushed % POLL_FRAMES == 0:  # a descent through thousands of levels fires nothing
+                            reason = self.poll()
+                            if reason is not None:
+                                raise Stopped(reason)
             if not stack:
                 return result
             key, f, c, gen = stack[-1]
