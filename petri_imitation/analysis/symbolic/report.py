@@ -124,7 +124,7 @@ def _liveness(space: SymbolicStateSpace, enabled: list[Any], dead_found: bool, d
         if live is None and reversible:
             live = True
         if live is None:
-            live = all(sat.run(e, within=reach) == reach for e in enabled)
+            live = all(sat.run(e & reach, within=reach) == reach for e in enabled)
     except Stopped:
         reason = "the time limit stopped the backward fixpoints of liveness and reversibility"
     return live, reversible, reason

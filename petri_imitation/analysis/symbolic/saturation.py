@@ -105,12 +105,11 @@ class _Saturator:
 
         ``within`` (constrained saturation, Zhao and Ciardo 2009): only through markings of
         that set, each image cut to it at the level its transition starts, so that the
-        fixpoint never leaves it (``root`` is cut to it first).
+        fixpoint never leaves it: ``root`` and the markings of ``within`` that it reaches (or
+        that reach it, ``backward``) through markings of ``within``; ``root`` is kept whole.
         """
         stack: list[tuple[tuple[int, int, int], Any, Any, _Frame]] = []
         result: Any = None
-        if within is not None:
-            root = root & within
         request: tuple[int, Any, Any] | None = (0, root, within)
         pushed = 0
         while True:
