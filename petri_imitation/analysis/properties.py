@@ -602,7 +602,10 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     from ._packing import known_bounds
 
     t0 = time.perf_counter()
-    deadline = None if max_seconds is None else t0 + max_seconds
+    # the stages stop a little before the limit: unwinding a stopped engine and assembling the
+    # report take a tenth of a second on a big net under load, and the answer must come within it
+    deadline = None if max_seconds is None else t0 + max_seconds - min(LIMIT_RESERVE_SECONDS,
+                                                                     LIMIT_RESERVE_FRACTION * max_seconds)
     from .engines import ENGINES, symbolic_first
 
     if engine not in ENGINES:
@@ -827,6 +830,12 @@ def _unbounded_figures(net: PetriNet, max_states: int | None, deadline: float | 
             "the places listed are unbounded, others may be too")
     return out
 
+
+#: Seconds before ``max_seconds`` at which :func:`analysis_report`'s stages stop (at most), to return within it.
+LIMIT_RESERVE_SECONDS = 0.25
+
+#: Fraction of ``max_seconds`` kept for the same purpose on short limits.
+LIMIT_RESERVE_FRACTION = 0.02
 
 #: Largest ``n_places * n_transitions`` :func:`analysis_report` takes (its matrices are dense int64).
 MAX_DENSE_CELLS = 60_000_000
