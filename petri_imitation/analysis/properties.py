@@ -601,7 +601,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
 
     from ._packing import known_bounds
 
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     # the stages stop a little before the limit: unwinding a stopped engine and assembling the
     # report take a tenth of a second on a big net under load, and the answer must come within it
     deadline = None if max_seconds is None else t0 + max_seconds - min(LIMIT_RESERVE_SECONDS,
@@ -629,6 +629,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
             _structural_deadlock(net, report)
             report.update(clock.figures())
             report["seconds"] = round(time.perf_counter() - t0, 6)
+            report["cpu_seconds"] = round(time.process_time() - cpu0, 6)
             return report
     else:
         engine_reason = "asked for (--engine explicit)"
@@ -676,6 +677,7 @@ def analysis_report(net: PetriNet, *, max_states: int | None = DEFAULT_MAX_STATE
     _structural_deadlock(net, report)
     report.update(clock.figures())
     report["seconds"] = round(time.perf_counter() - t0, 6)
+    report["cpu_seconds"] = round(time.process_time() - cpu0, 6)
     return report
 
 
