@@ -168,6 +168,6 @@ def test_report_on_a_packed_graph_matches_the_scalar_one():
         ref = analysis_report(net)
     finally:
         scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER = old
-    drop = {"seconds", "stage_seconds"}
+    drop = {"seconds", "cpu_seconds", "stage_seconds"}
     assert {k: v for k, v in got.items() if k not in drop} == {k: v for k, v in ref.items() if k not in drop}
     assert got["states"] == ref["states"] == 2 * 3 ** 8 and got["dead_markings"] == 1
