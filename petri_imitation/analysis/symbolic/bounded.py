@@ -57,28 +57,22 @@ class BoundedEvent:
 
     def image(self, bdd: Any, markings: Any, check: bool) -> Any:
         """Successors of ``markings`` by this transition (``check`` is moot: bounds are proven)."""
-        if self.after is None:
-            return bdd.false
-        current = markings
-        for step in self.steps:
-            out = bdd.false
-            for subs, cube in zip(step.before, step.after_cubes, strict=True):
-                part = _cofactor(bdd, current, subs)
-                if part != bdd.false:
-                    out = out | (part & cube)
-            current = out
-            if current == bdd.false:
-                break
-        return current
+        return self._through(bdd, markings, forward=True)
 
     def preimage(self, bdd: Any, markings: Any) -> Any:
         """Predecessors of ``markings`` by this transition."""
+        return self._through(bdd, markings, forward=False)
+
+    def _through(self, bdd: Any, markings: Any, *, forward: bool) -> Any:
+        """``markings`` carried step by step (place by place) forwards or backwards through the transition."""
         if self.after is None:
             return bdd.false
         current = markings
         for step in self.steps:
+            pairs = (zip(step.before, step.after_cubes, strict=True) if forward
+                     else zip(step.after_subs, step.before_cubes, strict=True))
             out = bdd.false
-            for subs, cube in zip(step.after_subs, step.before_cubes, strict=True):
+            for subs, cube in pairs:
                 part = _cofactor(bdd, current, subs)
                 if part != bdd.false:
                     out = out | (part & cube)
