@@ -353,7 +353,7 @@ class PhysicalWorld:
         """A person puts the blocks into ``target``: to the table first (blocks on top first), then the stacked."""
         truth = self.truth()
         world_target = self.in_world_terms(target)
-        wrong = [b for b in target if truth.get(b) != world_target[b]]
+        wrong = [b for b in target if truth.get(b) != world_target[b] or self._off_its_spot(b, target[b])]
         for block in sorted(wrong, key=lambda b: (target[b].support != TABLE, truth[b].support == TABLE, b)):
             state, there = target[block], world_target[block]
             onto = () if state.support == TABLE else tuple(state.support.split("+"))
@@ -362,6 +362,17 @@ class PhysicalWorld:
             if there == self.home.get(block):  # back to where it started (two blocks may start "at R")
                 offset = self.home_x_mm[block] - LOCATION_X_MM[there.location]
             self.person.place(Placement(block, there.location, onto), offset_mm=offset)
+
+    #: A person sees a block on the table as off its spot this far from it, mm (a learned position's radius).
+    SPOT_TOLERANCE_MM = 11.0
+
+    def _off_its_spot(self, block: str, state: ObjectState) -> bool:
+        """A block ``state`` puts on the table stands farther than :attr:`SPOT_TOLERANCE_MM` from that
+        spot (the world's coarse position names can call both places the same)."""
+        x = self.location_x_mm.get(state.location)
+        if state.support != TABLE or x is None or block not in self.world.blocks:
+            return False
+        return abs(self.world.block(block).pose().x_mm - x) > self.SPOT_TOLERANCE_MM
 
     def correct(self, target: Mapping[str, ObjectState]) -> dict[str, Any]:
         """The person corrects the error towards ``target``: taps misaligned blocks, places the others.
@@ -372,10 +383,11 @@ class PhysicalWorld:
         truth = self.truth()
         if not self.helps or set(truth) != set(target) or any(self.world.block(b).pose().y_mm < 0 for b in truth):
             raise LookupError("no correction: the person cannot help with this")
+        off_spot = {b for b in target if self._off_its_spot(b, target[b])}
         target = self.in_world_terms(target)
         if self.person_blunders > 0:
             self.person_blunders -= 1
-            wrong = sorted(b for b in target if truth[b] != target[b])
+            wrong = sorted(b for b in target if truth[b] != target[b] or b in off_spot)
             self.person.place(Placement(wrong[0], "L"))
             record: dict[str, Any] = {"kind": "place", "blocks": wrong[:1], "blunder": True}
             self.corrections.append(record)
@@ -388,7 +400,8 @@ class PhysicalWorld:
             for _ in range(4):  # a few still frames after the correction
                 self.wait(1.0 / self.camera.fps)
         now = self.truth()
-        placed = sorted(b for b in target if now[b] == target[b] and truth[b] != target[b] and b not in tapped)
+        placed = sorted(b for b in target if now[b] == target[b] and (truth[b] != target[b] or b in off_spot)
+                        and b not in tapped)
         record = {"kind": "tap", "blocks": tapped} if tapped and not placed else {"kind": "place", "blocks": placed}
         self.corrections.append(dict(record))
         record["frames"] = frames_of(film.episode)  # what the robot's camera saw of it

@@ -132,3 +132,19 @@ def test_the_nao_arms_imitate_the_three_block_task_through_the_camera() -> None:
     assert sorted(e["block"] for e in world.executions) == ["blue", "green", "red"]
     sides = {e["block"]: e["side"] for e in world.executions}
     assert sides["red"] == "left" and sides["blue"] == "right"  # each arm reaches both ends of its block's move
+
+
+def test_the_person_sets_a_block_back_on_its_spot_when_the_coarse_names_call_both_the_same() -> None:
+    """Red stands 30 mm from L, still nearest L in the world's names: the person's correction towards
+    'red on the table at L' moves it back (a robot that learned positions sees a new spot there)."""
+    from petri_imitation.world.layout import Placement
+
+    td = TASKS["two_blocks"]
+    scene = td.initial_scene()
+    world = physical_world(scene, td.initial_x_mm, seed=0, executor="hand")
+    world.person.place(Placement("red", "L"), offset_mm=30.0)
+    world.world.settle()
+    assert world.truth()["red"] == scene["red"]  # the same state in the world's names
+    record = world.correct(scene)
+    assert record["kind"] == "place" and record["blocks"] == ["red"]
+    assert abs(world.world.block("red").pose().x_mm - (-100.0)) <= world.SPOT_TOLERANCE_MM
