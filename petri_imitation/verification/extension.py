@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import ReachabilityGraph, is_bounded, is_safe, reachability_graph
+from ..analysis import ReachabilityGraph, Semiflow, is_bounded, is_safe, reachability_graph
 from ..petrinet.errors import PetriNetError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
@@ -310,13 +310,9 @@ def _check_semiflows(old: PetriNet, new: PetriNet) -> Check:
     blocks-world plans have more minimal semiflows than an enumeration can keep."""
     verdict = semiflows_extend(old, new)
     if verdict.held is False and verdict.witness is not None:
-        return Check("semiflows", False, f"{verdict.detail}: {_flow_text(verdict.witness)}; transitions that "
+        return Check("semiflows", False, f"{verdict.detail}: {Semiflow(verdict.witness, 'P')}; transitions that "
                      "change its weighted sum: " + ", ".join(_breaking(new, verdict.witness)), verdict.witness)
     return Check("semiflows", verdict.held, verdict.detail)
-
-
-def _flow_text(flow: dict[str, int]) -> str:
-    return " + ".join(p if w == 1 else f"{w} {p}" for p, w in flow.items())
 
 
 def _undecided(report: VerificationReport, detail: str) -> VerificationReport:
