@@ -159,8 +159,7 @@ def semiflows_extend(old: PetriNet, new: PetriNet, *, max_rows: int = 20_000) ->
         return Extends(None, f"eliminating the {len(new.place_ids) - len(old.place_ids)} new places' weights "
                        f"would keep more than {max_rows:,} constraints")
     c_old = np.asarray(old.incidence_matrix, dtype=np.int64)
-    todo = [(r, 1) for r, done in zip(eqs, _implied(eqs, c_old), strict=True) if not done]
-    todo = [(r, s) for r, _ in todo for s in (1, -1)]
+    todo = [(r, s) for r, done in zip(eqs, _implied(eqs, c_old), strict=True) if not done for s in (1, -1)]
     todo += [(r, 1) for r in ges if any(v < 0 for v in r)]  # a row without a negative weight holds on y >= 0
     for row, sign in todo:
         try:
