@@ -50,7 +50,8 @@ def in_robot_words(task: TaskNet, blocks: Mapping[str, str], spots: Mapping[str,
     if missing:
         raise PlanningError(f"the robot's positions {missing} have no x in positions_mm")
     net = task.net
-    ids = {pid: renamed_state(task.state_of(pid), blocks, spots).place_id() for pid in net.place_ids}
+    states = {pid: renamed_state(task.state_of(pid), blocks, spots) for pid in net.place_ids}
+    ids = {pid: state.place_id() for pid, state in states.items()}
     used = {task.state_of(pid).location for pid in net.place_ids}
     merged = sorted(s for s in used if [spots[o] for o in used].count(spots[s]) > 1)
     if merged:
@@ -59,7 +60,7 @@ def in_robot_words(task: TaskNet, blocks: Mapping[str, str], spots: Mapping[str,
     new = PetriNet(net.name, id=net.id)
     new.meta = dict(net.meta)
     for pid, place in net.places.items():
-        meta = dict(place.meta) | state_meta(renamed_state(task.state_of(pid), blocks, spots))
+        meta = dict(place.meta) | state_meta(states[pid])
         new.add_place(ids[pid], place.tokens, name=place.name, meta=meta)
     for tid, transition in net.transitions.items():
         meta = dict(transition.meta)
