@@ -28,7 +28,7 @@ or in PNP's prefix form (``(and a (not b))``); a word is
 from __future__ import annotations
 
 import re
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -104,7 +104,7 @@ def _parse(condition: str, where: str) -> list[str]:
 class _Eval:
     """Recursive descent over ``or`` / ``and`` / ``not`` / parentheses."""
 
-    def __init__(self, tokens: list[str], where: str, word: object) -> None:
+    def __init__(self, tokens: list[str], where: str, word: Callable[[str], bool]) -> None:
         self.tokens, self.k, self.where, self.word = tokens, 0, where, word
 
     def peek(self) -> str | None:
@@ -150,7 +150,6 @@ class _Eval:
             return value
         if token in ("and", "or", ")"):
             raise RuleError(f"{self.where}: unexpected {token!r} in the condition")
-        assert callable(self.word)
         return bool(self.word(token))
 
     def done(self) -> bool:
@@ -174,11 +173,13 @@ class RuleInterrupts:
     """The :class:`Interrupt` of a list of rules (see the module docstring); the first that matches fires."""
 
     def __init__(self, rules: Sequence[Rule]) -> None:
+        self._tokens: list[list[str]] = []
         for rule in rules:
             if not isinstance(rule, Rule):
                 raise RuleError(f"a rule at run time must be a Rule (PNP syntax), not {type(rule).__name__}: "
                                 "rules written as Python functions change the plan net but cannot be interrupts")
-            _Eval(_parse(rule.condition, rule.where), rule.where, lambda word: True).done()  # well formed
+            self._tokens.append(_parse(rule.condition, rule.where))
+            _Eval(self._tokens[-1], rule.where, lambda word: True).done()  # well formed
         self.rules = list(rules)
         self.fired: list[Firing] = []
 
@@ -191,10 +192,10 @@ class RuleInterrupts:
                                     f"{', '.join(BUILT_IN)} nor a place of the net")
 
     def during(self, moment: Moment) -> Firing | None:
-        for number, rule in enumerate(self.rules, 1):
+        for number, (rule, tokens) in enumerate(zip(self.rules, self._tokens, strict=True), 1):
             if not _matches(rule.action, moment.actions):
                 continue
-            if _Eval(_parse(rule.condition, rule.where), rule.where, moment.holds).done():
+            if _Eval(tokens, rule.where, moment.holds).done():
                 firing = Firing(number, rule.text(), rule.ending, rule.recovery, rule.condition)
                 self.fired.append(firing)
                 return firing
