@@ -47,24 +47,24 @@ def _supports(sim: MujocoSim, name: str) -> list[str]:
     return found
 
 
+def _offset_mm(sim: MujocoSim, name: str, supports: list[str]) -> float:
+    return sim.pose_mm(name)[0] - float(np.mean([sim.pose_mm(s)[0] for s in supports])) if supports else 0.0
+
+
 def true_offsets_mm(sim: MujocoSim) -> dict[str, float]:
     """Each block's offset from the centre of what carries it (0 on the table), mm."""
-    out = {}
-    for name in sim.block_names:
-        supports = _supports(sim, name)
-        out[name] = sim.pose_mm(name)[0] - float(np.mean([sim.pose_mm(s)[0] for s in supports])) if supports else 0.0
-    return out
+    return {name: _offset_mm(sim, name, _supports(sim, name)) for name in sim.block_names}
 
 
 def true_scene_3d(sim: MujocoSim, location_x_mm: Mapping[str, float] = LOCATION_X_MM) -> dict[str, ObjectState]:
     """Each block's true state (see the module docstring)."""
     scene = {}
-    offsets = true_offsets_mm(sim)
     for name in sim.block_names:
         supports = _supports(sim, name)
         bottom = float(sim.corners_mm(name)[:, 1].min())
         on_ground = abs(bottom) <= CONTACT_TOLERANCE_MM or sim.fell(name)
-        aligned = abs(offsets[name]) <= OFFSET_TOLERANCE_MM and abs(_folded_deg(sim, name)) <= ANGLE_TOLERANCE_DEG
+        aligned = (abs(_offset_mm(sim, name, supports)) <= OFFSET_TOLERANCE_MM
+                   and abs(_folded_deg(sim, name)) <= ANGLE_TOLERANCE_DEG)
         if supports and on_ground:
             aligned = False
         x = sim.pose_mm(name)[0]
