@@ -13,7 +13,6 @@ as the 2D person does, and a block taken turned about the vertical is set square
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
@@ -103,9 +102,9 @@ class Person:
 
     def _clearance(self, block: str, start: tuple[float, float], goal: tuple[float, float]) -> float:
         """The height above the higher end the carry must pass at, to clear the blocks between."""
-        half = self.sim.block(block).height_mm / 2
+        spec = self.sim.block(block)
+        half, width = spec.height_mm / 2, spec.width_mm / 2
         lo, hi = sorted((start[0], goal[0]))
-        width = self.sim.block(block).width_mm / 2
         tops = [self.sim.top_mm(b) for b in self.sim.block_names if b != block
                 and hi + width > self.sim.pose_mm(b)[0] > lo - width]
         highest = max(tops, default=0.0) + half + _CLEAR_MM
@@ -121,8 +120,7 @@ class Person:
             raise WorldError(f"the person could not grasp {name!r} at ({x:.1f}, {y:.1f}) mm")
         target = self.target_mm(placement, offset_mm)
         start = self.hand.position_mm
-        style = dataclasses.replace(self.style)
-        stroke = carry_trajectory(start, target, dt_s=sim.dt_s, random_state=self.rng, style=style,
+        stroke = carry_trajectory(start, target, dt_s=sim.dt_s, random_state=self.rng, style=self.style,
                                   clearance_mm=self._clearance(name, start, target))
         self.follow(stroke, self.righting_turn_rad(name), self.squaring_turn_rad(name))
         sim.step(2)
