@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 from ...robot.kinematics import ArmSide
 from ...states import TABLE, ObjectState, Scene
 from ...world.hand_motion import reach_trajectory, turn_shares
-from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement
+from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement, nearest_location
 from ...world.staging import staged_world
 from ..protocols import Action, Frame, Outcome
 from .camera import MujocoCamera
@@ -291,7 +291,7 @@ class MujocoWorld:
     # ------------------------------------------------------------------ the person
     def _world_location(self, location: str) -> str:
         x = self.location_x_mm.get(location)
-        return location if x is None else min(LOCATION_X_MM, key=lambda n: abs(LOCATION_X_MM[n] - x))
+        return location if x is None else nearest_location(x)
 
     def arrange(self, target: Scene) -> None:
         """A person puts the blocks into ``target``: blocks on top first to the table, then the stacked ones."""
