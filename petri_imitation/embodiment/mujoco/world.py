@@ -41,6 +41,7 @@ from ...states import TABLE, ObjectState, Scene
 from ...world.hand_motion import reach_trajectory, turn_shares
 from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement, nearest_location
 from ...world.staging import staged_world
+from ..physical import _shifted
 from ..protocols import Action, Frame, Outcome
 from .camera import MujocoCamera
 from .film import Recorder
@@ -66,15 +67,6 @@ class MujocoSensor:
     def frame(self) -> Frame:
         shot = self.camera.render()
         return Frame(shot.index, shot.time_s, image=shot.image)
-
-
-def _shifted(path: NDArray[np.float64], offset_mm: float) -> NDArray[np.float64]:
-    """``path`` bent so that it ends ``offset_mm`` further along x."""
-    if not offset_mm:
-        return path
-    out = np.array(path, dtype=float)
-    out[:, 0] += offset_mm * np.linspace(0.0, 1.0, len(path)) ** 2
-    return out
 
 
 def _clear_shares(path: NDArray[np.float64], clear_mm: float = CLEAR_MM) -> NDArray[np.float64]:
