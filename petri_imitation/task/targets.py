@@ -98,10 +98,7 @@ def _clear_of_neighbours(percept: Percept, block: str, x_mm: float, width_mm: fl
     the shift needed is larger (the monitor then sees what happened)."""
     left, right = x_mm - width_mm / 2, x_mm + width_mm / 2
     shift_right = shift_left = 0.0
-    for name, view in percept.blocks.items():
-        if name == block or view.centre_mm is None or view.size_mm is None:
-            continue
-        o_left, o_right, o_bottom, _ = _view_box(percept, name)
+    for o_left, o_right, o_bottom, _ in _others(percept, block):
         if o_bottom >= height_mm or o_right <= left - gap_mm or o_left >= right + gap_mm:
             continue
         if (o_left + o_right) / 2 < x_mm:
@@ -139,14 +136,10 @@ def push_path(percept: Percept, block: str, support: str, *, dt_s: float, cleara
     return _stroke(np.array([x + side * (half + clearance_mm), y]), np.array([centre + side * half, y]), dt_s)
 
 
-def _others(percept: Percept, block: str) -> list[tuple[float, float, float]]:
-    """(left, right, top) in mm of every perceived block with geometry but ``block``."""
-    out = []
-    for name, view in percept.blocks.items():
-        if name != block and view.centre_mm is not None and view.size_mm is not None:
-            left, right, _, top = _view_box(percept, name)
-            out.append((left, right, top))
-    return out
+def _others(percept: Percept, block: str) -> list[tuple[float, float, float, float]]:
+    """(left, right, bottom, top) in mm of every perceived block with geometry but ``block``."""
+    return [_view_box(percept, name) for name, view in percept.blocks.items()
+            if name != block and view.centre_mm is not None and view.size_mm is not None]
 
 
 def sweeps(percept: Percept, block: str, path_mm: NDArray[np.float64], *, margin_mm: float = 5.0,
@@ -160,7 +153,7 @@ def sweeps(percept: Percept, block: str, path_mm: NDArray[np.float64], *, margin
     half_w, half_h = (right - left) / 2, (top - bottom) / 2
     final = np.abs(path[:, 0] - path[-1, 0]) <= descent_mm
     descent = np.flip(np.logical_and.accumulate(np.flip(final)))
-    for o_left, o_right, o_top in _others(percept, block):
+    for o_left, o_right, _, o_top in _others(percept, block):
         over = (np.minimum(path[:, 0] + half_w, o_right) - np.maximum(path[:, 0] - half_w, o_left)) > 0.5
         low = path[:, 1] - half_h < o_top + margin_mm
         hit = over & low & ~descent
@@ -187,7 +180,7 @@ def safe_path(percept: Percept, block: str, start_mm: NDArray[np.float64], goal_
     left, right, bottom, top = _view_box(percept, block)
     width, height = right - left, top - bottom
     low, high = sorted((float(start_mm[0]), float(goal_mm[0])))
-    tops = [t for o_left, o_right, t in _others(percept, block)
+    tops = [t for o_left, o_right, _, t in _others(percept, block)
             if o_right > low - width / 2 and o_left < high + width / 2]
     lift = max([float(start_mm[1]), float(goal_mm[1])] + [t + margin_mm + height / 2 for t in tops])
     up, down = np.array([start_mm[0], lift]), np.array([goal_mm[0], lift])
