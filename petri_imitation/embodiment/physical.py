@@ -205,7 +205,7 @@ class PhysicalWorld:
             return self._carry_with_hand(block, path, turn_deg)
         return self._carry_with_arm(block, path, turn_deg, settle_s=self.SETTLE_S if settle else 0.0)
 
-    def _carry_with_hand(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0) -> Outcome:
+    def _carry_with_hand(self, block: str, path: NDArray[np.float64], turn_deg: float) -> Outcome:
         world = self.world
         reach = reach_trajectory(world.hand.position_mm, path[0], dt_s=world.dt_s, random_state=0)
         world.run_hand(reach.positions_mm)
@@ -224,8 +224,8 @@ class PhysicalWorld:
         world.run_hand(np.linspace(end, end + (0.0, 80.0), max(2, int(0.3 / world.dt_s))))
         return Outcome(True, detail={"arm": "hand"})
 
-    def _carry_with_arm(self, block: str, path: NDArray[np.float64], turn_deg: float = 0.0,
-                        settle_s: float = 0.0) -> Outcome:
+    def _carry_with_arm(self, block: str, path: NDArray[np.float64], turn_deg: float,
+                        settle_s: float) -> Outcome:
         world, robot = self.world, self.robot
         assert robot is not None
         side = self.choose_arm(path[0], path[-1])
@@ -267,7 +267,7 @@ class PhysicalWorld:
         robot.execute(world, reach_trajectory(hand.position_mm, rest, dt_s=world.dt_s,
                                               random_state=0).positions_mm, side=side)
 
-    def _hand_over(self, block: str, path: NDArray[np.float64], k: int, settle_s: float = 0.0) -> Outcome:
+    def _hand_over(self, block: str, path: NDArray[np.float64], k: int, settle_s: float) -> Outcome:
         """The first arm carries ``block`` along ``path[:k + 1]``, hands it to the second at ``path[k]``,
         which carries it along ``path[k:]`` and lets go (see the module docstring)."""
         world, robot = self.world, self.robot
