@@ -271,6 +271,7 @@ class TrajectoryFollower:
         self.settle_s = float(settle_s)
         self._arrived_s: float | None = None
         self.turns_rad = turns_rad if turns_rad is not None else np.zeros(len(planned_mm))
+        self._turns = bool(np.any(self.turns_rad))  # looked at once, not at every world step
         self._start_angle: float | None = None
         self.side = side
         self.planned_mm = planned_mm
@@ -373,7 +374,7 @@ class TrajectoryFollower:
 
     def _wrist_angle(self, world: _WorldLike, hand: Any) -> float | None:
         """The hand's angle for this step: turned by ``turn_rad`` in proportion to the plan's clock."""
-        if not np.any(self.turns_rad):
+        if not self._turns:
             return None
         if self._start_angle is None:
             self._start_angle = float(hand.angle_rad)
