@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ...petrinet.net import PetriNet
-from .encoding import _cofactor, build_events
+from .encoding import _cofactor, _Cubes, build_events
 
 __all__ = ["BoundedEncoding", "BoundedEvent", "bits_for"]
 
@@ -93,7 +93,7 @@ class BoundedEvent:
         return before
 
 
-class BoundedEncoding:
+class BoundedEncoding(_Cubes):
     """Variables ``x<place>_<bit>``; the bits of each place adjacent, places in ``order`` (top first).
 
     ``bounds`` are proven place bounds (every reachable marking stays within them).
@@ -167,14 +167,6 @@ class BoundedEncoding:
     def value_cube(self, place: int, value: int) -> Any:
         """The markings with ``value`` tokens in ``place`` (its bits fixed, the rest free)."""
         return self.cube(self.literals(place, value))
-
-    def cube(self, literals: dict[str, bool]) -> Any:
-        """The conjunction of ``{var: value}`` literals, built bottom level first."""
-        out = self.bdd.true
-        for var in sorted(literals, key=lambda v: -self.level[self.var_index[v]]):
-            literal = self._vars[self.var_index[var]]
-            out = out & (literal if literals[var] else ~literal)
-        return out
 
     def marking_cube(self, tokens: tuple[int, ...]) -> Any:
         """The singleton set of a marking within the bounds."""

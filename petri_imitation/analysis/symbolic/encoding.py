@@ -134,7 +134,24 @@ def _place_values(a: int, b: int, cap: int | None) -> tuple[list[int], list[int]
     return safe, over
 
 
-class SafeEncoding:
+class _Cubes:
+    """The cube building shared by the encodings: ``bdd``, ``_vars``, ``var_index`` and ``level`` set by each."""
+
+    bdd: Any
+    _vars: list[Any]
+    var_index: dict[str, int]
+    level: list[int]
+
+    def cube(self, literals: dict[str, bool]) -> Any:
+        """The conjunction of ``{var: value}`` literals, built bottom level first (time: the literals)."""
+        out = self.bdd.true
+        for var in sorted(literals, key=lambda v: -self.level[self.var_index[v]]):
+            literal = self._vars[self.var_index[var]]
+            out = out & (literal if literals[var] else ~literal)
+        return out
+
+
+class SafeEncoding(_Cubes):
     """Variables ``x<place index>`` declared in ``order`` (top level first) and one :class:`Event` per transition."""
 
     def __init__(self, net: PetriNet, bdd: Any, order: list[int], poll: Callable[[], str | None] | None = None) -> None:
@@ -192,14 +209,6 @@ class SafeEncoding:
     def _subs(self, literals: dict[str, bool]) -> tuple[dict[str, Any], ...]:
         true, false = self._true, self._false
         return tuple({var: (true if value else false)} for var, value in literals.items())
-
-    def cube(self, literals: dict[str, bool]) -> Any:
-        """The conjunction of ``{var: value}`` literals, built bottom level first (time: the literals)."""
-        out = self.bdd.true
-        for var in sorted(literals, key=lambda v: -self.level[self.var_index[v]]):
-            literal = self._vars[self.var_index[var]]
-            out = out & (literal if literals[var] else ~literal)
-        return out
 
     def marking_cube(self, tokens: tuple[int, ...]) -> Any:
         """The singleton set of a 0/1 marking."""
