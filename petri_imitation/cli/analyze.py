@@ -74,7 +74,7 @@ def _text(value: object) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..analysis.properties import analysis_report
-    from .common import busy, check_limits, load_net
+    from .common import busy, check_limits, load_net, report_memory_stop
 
     check_limits(args)
     net = load_net(args)  # within --max-memory: main() sets the limit around every command
@@ -90,11 +90,7 @@ def run(args: argparse.Namespace) -> int:
     from .check import EXIT_INCOMPLETE
 
     if report.get("stop_reason") == "max_memory":
-        import sys
-
-        print(f"petri-imitation analyze: the {report.get('engine')} engine stopped incomplete: the limit of "
-              f"{args.max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
-              file=sys.stderr)
+        report_memory_stop("analyze", report.get("engine"), args.max_memory)
     return EXIT_INCOMPLETE if report.get("stop_reason") in LIMITS else 0
 
 

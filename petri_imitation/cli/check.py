@@ -48,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..logic import Checker
     from ..pnml.goals import set_goal
-    from .common import check_limits, load_net
+    from .common import check_limits, load_net, report_memory_stop
 
     check_limits(args)
     net = load_net(args)
@@ -71,11 +71,7 @@ def run(args: argparse.Namespace) -> int:
             engine_reason=checker.choice.reason)}
     stopped = next((r for r in results.values() if r.stop_reason == "max_memory"), None)
     if stopped is not None:
-        import sys
-
-        print(f"petri-imitation check: the {stopped.engine} engine stopped incomplete: the limit of "
-              f"{args.max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
-              file=sys.stderr)
+        report_memory_stop("check", stopped.engine, args.max_memory)
     nothing = {k: (r.stop_reason or "")[len(NOTHING):] for k, r in results.items()
                if r.verdict is None and (r.stop_reason or "").startswith(NOTHING)}
     engine = checker.choice

@@ -139,6 +139,13 @@ def check_limits(args: argparse.Namespace) -> None:
         raise AnalysisError(f"--max-seconds must be 0 or more, got {seconds:g}")
 
 
+def report_memory_stop(command: str, engine: object, max_memory: object) -> None:
+    """On stderr: ``command``'s ``engine`` stopped incomplete at the ``--max-memory`` limit."""
+    print(f"petri-imitation {command}: the {engine} engine stopped incomplete: the limit of "
+          f"{max_memory} MB (--max-memory) was reached; lower --max-states or raise --max-memory",
+          file=sys.stderr)
+
+
 def _default_memory_mb() -> int:
     """Three quarters of the machine's RAM, in MB (8192 when it cannot be read)."""
     import os
