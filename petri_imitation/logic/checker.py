@@ -317,8 +317,7 @@ class Checker:
         return result
 
     def _explicit(self, original: Formula, bound: Formula) -> CheckResult:
-        """``bound`` answered on the explicit engine."""
-        start = time.perf_counter()
+        """``bound`` answered on the explicit engine (:meth:`check` times it)."""
         if isinstance(bound, UpperBound):
             result = self._upper_bound(original, bound)
         elif (
@@ -330,7 +329,6 @@ class Checker:
             if not is_state_formula(bound):
                 bound = All(bound, ltl=True)
             result = self._on_graph(original, bound)
-        result.seconds = time.perf_counter() - start
         return result
 
     def _symbolic(self, original: Formula, bound: Formula, choice: QueryEngine) -> CheckResult:
