@@ -71,7 +71,9 @@ def read_nupn(net: PetriNet) -> Nupn | None:
         return None
     from lxml import etree
 
-    root = etree.fromstring(texts[0].encode(), parser=etree.XMLParser(resolve_entities=False, no_network=True))
+    from .security import safe_parser
+
+    root = etree.fromstring(texts[0].encode(), parser=safe_parser())
     structure = next((el for el in root if isinstance(el.tag, str) and _local(el.tag) == "structure"), None)
     if structure is None:
         raise PNMLError(f"net {net.id!r}: the nupn toolspecific has no <structure>")
