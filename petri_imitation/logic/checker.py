@@ -334,7 +334,8 @@ class Checker:
     def _symbolic(self, original: Formula, bound: Formula, choice: QueryEngine) -> CheckResult:
         """``bound`` (CTL or an upper bound) answered on the symbolic state space."""
         from ..analysis.symbolic.saturation import Stopped
-        from .symbolic import SymbolicLabels, timed_poll
+        from ..analysis.symbolic.space import _Limits
+        from .symbolic import SymbolicLabels
 
         space = choice.space
         assert space is not None
@@ -345,7 +346,7 @@ class Checker:
         if self._labels is None:
             self._labels = SymbolicLabels(space, self.deadlock)
         labels = self._labels
-        labels.poll = timed_poll(self.max_seconds)
+        labels.poll = _Limits(self.max_seconds, None).exceeded
         try:
             if isinstance(bound, UpperBound):
                 best, attained = labels.upper_bound(tuple(bound.places))

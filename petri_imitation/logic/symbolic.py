@@ -20,7 +20,6 @@ that attains it. Path formulas that are not CTL (LTL, CTL*) are refused with a r
 from __future__ import annotations
 
 import operator
-import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -355,12 +354,4 @@ def _state_children(f: Formula) -> list[Formula]:
     if isinstance(f, (Not, And, Or, Implies, Iff)):
         return list(f.children())
     return []
-
-
-def timed_poll(max_seconds: float | None) -> Callable[[], str | None]:
-    """A poll that names ``"max_seconds"`` once ``max_seconds`` have passed from now (None: never)."""
-    if max_seconds is None:
-        return lambda: None
-    deadline = time.perf_counter() + max_seconds
-    return lambda: "max_seconds" if time.perf_counter() > deadline else None
 
