@@ -317,8 +317,7 @@ class Checker:
         return result
 
     def _explicit(self, original: Formula, bound: Formula) -> CheckResult:
-        """``bound`` answered on the explicit engine."""
-        start = time.perf_counter()
+        """``bound`` answered on the explicit engine (:meth:`check` times it)."""
         if isinstance(bound, UpperBound):
             result = self._upper_bound(original, bound)
         elif (
@@ -330,13 +329,13 @@ class Checker:
             if not is_state_formula(bound):
                 bound = All(bound, ltl=True)
             result = self._on_graph(original, bound)
-        result.seconds = time.perf_counter() - start
         return result
 
     def _symbolic(self, original: Formula, bound: Formula, choice: QueryEngine) -> CheckResult:
         """``bound`` (CTL or an upper bound) answered on the symbolic state space."""
         from ..analysis.symbolic.saturation import Stopped
-        from .symbolic import SymbolicLabels, timed_poll
+        from ..analysis.symbolic.space import _Limits
+        from .symbolic import SymbolicLabels
 
         space = choice.space
         assert space is not None
@@ -347,7 +346,7 @@ class Checker:
         if self._labels is None:
             self._labels = SymbolicLabels(space, self.deadlock)
         labels = self._labels
-        labels.poll = timed_poll(self.max_seconds)
+        labels.poll = _Limits(self.max_seconds, None).exceeded
         try:
             if isinstance(bound, UpperBound):
                 best, attained = labels.upper_bound(tuple(bound.places))
