@@ -112,7 +112,7 @@ def run_perceive(context: DemoContext) -> StageResult:
     from ..embodiment.mujoco.film import Film
     from ..embodiment.physical import frames_of
     from ..experiments.scoring import score_percepts
-    from ..experiments.session import new_perception, score_film
+    from ..experiments.session import new_perception
     from ..task.observe import motion_segments
     from ..task.watch import perceive_demonstrations
 
@@ -122,8 +122,7 @@ def run_perceive(context: DemoContext) -> StageResult:
     films = [e.frames if isinstance(e, Film) else frames_of(e) for e in episodes]  # Film: the 3D world's
     percepts, recordings, observations = perceive_demonstrations(films, perception, names=names)
     context.values.update({"perception": perception, "observations": observations})
-    scores = [score_film(p, e, perception.positions_mm) if isinstance(e, Film) else
-              score_percepts(p, e, perception.positions_mm) for p, e in zip(percepts, episodes, strict=True)]
+    scores = [score_percepts(p, e, perception.positions_mm) for p, e in zip(percepts, episodes, strict=True)]
     still = sum(s["still_frames"] for s in scores)
     correct = sum(s["correct"] for s in scores)
     result = StageResult(blocks=[Paragraph(

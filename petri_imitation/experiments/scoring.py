@@ -25,7 +25,7 @@ from ..states import ObjectState
 from ..world.episode import Episode
 from ..world.layout import nearest_location
 
-__all__ = ["in_world_terms", "score_percepts", "score_run"]
+__all__ = ["in_world_terms", "score_percepts", "score_run", "true_scenes"]
 
 
 def in_world_terms(scene: Mapping[str, ObjectState], positions_mm: Mapping[str, float]) -> dict[str, ObjectState]:
@@ -46,22 +46,31 @@ def score_run(result: RunResult, world: Embodiment) -> RunResult:
     return result
 
 
-def score_percepts(percepts: Sequence[Percept], episode: Episode,
+def true_scenes(record: Episode | Any) -> list[dict[str, ObjectState]]:
+    """The true scene of each frame of ``record``: a 2D :class:`~.world.episode.Episode` (its truth holds
+    each block's state and pose) or a 3D film (its ``truth`` holds the scenes)."""
+    if isinstance(record, Episode):
+        return [{b: t.state for b, t in truth.items()} for truth in record.truth]
+    return [dict(scene) for scene in record.truth]
+
+
+def score_percepts(percepts: Sequence[Percept], record: Episode | Any,
                    positions_mm: Mapping[str, float] | None = None) -> dict[str, Any]:
-    """The perceived states of the still frames against the truth of the same frames.
+    """The perceived states of the still frames against the truth of the same frames of ``record``
+    (a 2D episode or a 3D film, see :func:`true_scenes`).
 
     Returns JSON: ``frames`` (all), ``still_frames`` (judged still by the robot), ``correct``
     (still frames whose every block was read in its true state), ``accuracy`` (None without
     still frames), ``blocks_seen`` and ``blocks_true`` (sorted names).
     """
-    if len(percepts) != len(episode.frames):
-        raise ValueError(f"{len(percepts)} percepts for an episode of {len(episode.frames)} frames")
+    truths = true_scenes(record)
+    if len(percepts) != len(truths):
+        raise ValueError(f"{len(percepts)} percepts for a recording of {len(truths)} frames")
     still = [k for k, p in enumerate(percepts) if p.still]
-    truths = [{b: t.state for b, t in episode.truth[k].items()} for k in still]
     where = dict(positions_mm or {})
-    correct = sum(in_world_terms(percepts[k].scene, where) == truth for k, truth in zip(still, truths, strict=True))
+    correct = sum(in_world_terms(percepts[k].scene, where) == truths[k] for k in still)
     seen = sorted({b for p in percepts for b in p.blocks})
-    true_blocks = sorted(episode.truth[0]) if episode.truth else []
+    true_blocks = sorted(truths[0]) if truths else []
     return {"frames": len(percepts), "still_frames": len(still), "correct": int(correct),
             "accuracy": round(correct / len(still), 4) if still else None,
             "blocks_seen": seen, "blocks_true": true_blocks}

@@ -34,7 +34,7 @@ from ..world.episode import Episode, EpisodeRecorder
 from ..world.layout import LOCATION_X_MM, BlockSpec, TaskDefinition
 from ..world.staging import staged_world
 from .base import ExperimentError
-from .scoring import in_world_terms, score_percepts, score_run
+from .scoring import score_percepts, score_run
 
 __all__ = ["EXECUTORS", "WORLDS", "Learned", "Scenario", "failure_causes", "failure_source", "intermediate_scenes",
            "learn_by_watching", "make_robot", "new_perception", "physical_world", "run_task"]
@@ -126,18 +126,8 @@ def _learn_in_3d(scenario: Scenario, *, demos: int, seed: int, fps: float, jitte
     names = [f"{scenario.name}-demo{k + 1}" for k in range(demos)]
     watched = watch([f.frames for f in films], perception, recognise=recognise, random_state=seed, names=names,
                     name=scenario.name)
-    scores = [score_film(p, f, perception.positions_mm) for p, f in zip(watched.percepts, films, strict=True)]
+    scores = [score_percepts(p, f, perception.positions_mm) for p, f in zip(watched.percepts, films, strict=True)]
     return Learned(watched, perception, films, scores)
-
-
-def score_film(percepts: Sequence[Any], film: Film, positions_mm: Mapping[str, float]) -> dict[str, Any]:
-    """:func:`~.scoring.score_percepts` for a 3D film: the still frames' perceived states against its truth."""
-    still = [k for k, p in enumerate(percepts) if p.still]
-    correct = sum(in_world_terms(percepts[k].scene, dict(positions_mm)) == film.truth[k] for k in still)
-    return {"frames": len(percepts), "still_frames": len(still), "correct": int(correct),
-            "accuracy": round(correct / len(still), 4) if still else None,
-            "blocks_seen": sorted({b for p in percepts for b in p.blocks}),
-            "blocks_true": sorted(film.truth[0]) if film.truth else []}
 
 
 def physical_world(scene: Mapping[str, ObjectState], home_x_mm: Mapping[str, float], *, seed: int,
