@@ -187,6 +187,16 @@ def _row(result: Any, **extra: Any) -> dict[str, Any]:
             "events": [e for e in events if e["kind"] not in ("fired", "perception_noise")]}
 
 
+def _interfering(task: TaskNet, step: int, interfere: str | None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """What the row says of the person's interference with ``task`` at plan step ``step`` (nothing when
+    ``interfere`` is None), and the world's fault that stages it (the scene the person leaves)."""
+    if interfere is None:
+        return {}, {}
+    block, scene = interference(task, step, interfere)
+    person = {"interference": interfere, "step": step, "block": block, "leaves": scene[block].describe()}
+    return person, {"arrange": {step: scene}}
+
+
 def world_plan(setup: PlanSetup) -> TaskNet:
     """The plan's task net in the world's words (colours, the world's spot names): what the person sees."""
     return in_robot_words(setup.task, setup.colours, {s: s for s in SPOTS}, LOCATION_X_MM)
@@ -195,12 +205,7 @@ def world_plan(setup: PlanSetup) -> TaskNet:
 def run_plan(setup: PlanSetup, *, seed: int, executor: str = "nao", interfere: str | None = None, step: int = 0,
              rules: Sequence[Rule] = ()) -> dict[str, Any]:
     """Carry the plan out in a fresh world through the camera (see the module docstring); one JSON row."""
-    person: dict[str, Any] = {}
-    faults: dict[str, Any] = {}
-    if interfere is not None:
-        block, scene = interference(world_plan(setup), step, interfere)
-        person = {"interference": interfere, "step": step, "block": block, "leaves": scene[block].describe()}
-        faults["arrange"] = {step: scene}
+    person, faults = _interfering(world_plan(setup), step, interfere)
     world = physical_world(setup.start, setup.home_x_mm, seed=seed, executor=executor, jitter_mm=2.0,
                            specs=block_specs(setup.problem), **faults)
     eyes = robot_eyes(world, seed=seed)
@@ -218,12 +223,7 @@ def run_learned(setup: PlanSetup, *, seed: int, executor: str = "nao", interfere
     from ._blocksworld_study import learn_problem
 
     task, eyes = learned if learned is not None else learn_problem(setup.problem, seed=seed)[:2]
-    person: dict[str, Any] = {}
-    faults: dict[str, Any] = {}
-    if interfere is not None:
-        block, scene = interference(task, step, interfere)
-        person = {"interference": interfere, "step": step, "block": block, "leaves": scene[block].describe()}
-        faults["arrange"] = {step: scene}
+    person, faults = _interfering(task, step, interfere)
     world = physical_world(task.scene(task.net.initial_marking), setup.home_x_mm, seed=seed, executor=executor,
                            jitter_mm=2.0, specs=block_specs(setup.problem), positions_mm=task.positions_mm, **faults)
     result, _ = run_task(task, world, copy.deepcopy(eyes), helper=person_help(world))
