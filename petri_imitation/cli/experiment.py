@@ -42,7 +42,7 @@ def _register_one(sub: argparse._SubParsersAction, experiment: experiments.Exper
                 type=option.kind,
                 default=option.default,
                 choices=option.choices,
-                help=f"{option.help} (default {option.default})",
+                help=option.help if option.default is None else f"{option.help} (default {option.default})",
             )
     parser.set_defaults(experiment_spec=experiment)
 

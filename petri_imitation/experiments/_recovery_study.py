@@ -33,6 +33,7 @@ from ..task.plans import definition_task_net
 from ..task.tasknet import TaskNet
 from ..world.layout import TASKS
 from ._recovery_faults import FaultSpec, draw_faults, parse_mix, physical_world_for, world_for
+from ._recovery_options import check_world_perception
 from .base import ExperimentError
 from .session import learn_by_watching, run_task
 
@@ -70,13 +71,12 @@ class Setting:
         return world_for(spec, self.task, self.run)
 
 
-def setting(world: str, *, arm: bool, seed: int, perception: str = "vision") -> Setting:
+def setting(world: str, *, arm: bool, seed: int, perception: str | None = None) -> Setting:
     """The 3-block task in ``world``: learned by watching through the camera (physics) or from the
     catalogue's symbolic demonstrations (symbolic)."""
     if world not in WORLDS:
         raise ExperimentError(f"world must be one of {', '.join(WORLDS)}, not {world!r}")
-    if perception != "vision":
-        raise ExperimentError(f"perception must be 'vision': the robot knows only what it sees, not {perception!r}")
+    check_world_perception({"world": world, "perception": perception})  # None: the world's own
     definition = TASKS["three_blocks"]
     t0 = time.perf_counter()
     seen: Perception
@@ -119,7 +119,7 @@ def _table(rows: list[dict[str, Any]], cols: list[str]) -> str:
 
 # ---------------------------------------------------------------------------- 6.2.1 known errors
 def run_known_study(*, seed: int, out: Path, world: str = "physics", arm: bool = True,
-                    perception: str = "vision") -> tuple[dict[str, Any], list[Path]]:
+                    perception: str | None = None) -> tuple[dict[str, Any], list[Path]]:
     """A person disturbs the outcome of the first action into each other valid marking; the robot finishes."""
     s = setting(world, arm=arm, seed=seed, perception=perception)
     graph = reachability_graph(s.task.net)
@@ -176,7 +176,7 @@ def _run_row(name: str, result: RunResult) -> dict[str, Any]:
 
 
 def run_unknown_study(*, seed: int, out: Path, world: str = "physics", arm: bool = True,
-                      offset_mm: float = 14.0, perception: str = "vision") -> tuple[dict[str, Any], list[Path]]:
+                      offset_mm: float = 14.0, perception: str | None = None) -> tuple[dict[str, Any], list[Path]]:
     """Green set down misaligned at t3: the robot asks, learns t3fail and t4, verifies; a second run recovers alone.
 
     ``offset_mm``: in the physical world, how far off-centre along x the arm lets the green block go.
@@ -219,7 +219,7 @@ def run_unknown_study(*, seed: int, out: Path, world: str = "physics", arm: bool
 # ---------------------------------------------------------------------------- sweeps
 def run_sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: str | None, mix: str,
                     blunder_rate: float, world: str = "physics", arm: bool = True, progress: Any = None,
-                    perception: str = "vision") -> tuple[dict[str, Any], list[Path]]:
+                    perception: str | None = None) -> tuple[dict[str, Any], list[Path]]:
     """``trials`` seeded episodes with faults from ``mix``; the summary and every episode as files."""
     from ._recovery_sweep import connected
 
@@ -230,7 +230,7 @@ def run_sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: st
 
 
 def _sweep_study(*, seed: int, out: Path, trials: int, workers: int, dask: Any, mix: str, blunder_rate: float,
-                 world: str, arm: bool, progress: Any, perception: str) -> tuple[dict[str, Any], list[Path]]:
+                 world: str, arm: bool, progress: Any, perception: str | None) -> tuple[dict[str, Any], list[Path]]:
     from ._recovery_sweep import recovery_sweep
 
     s = setting(world, arm=arm, seed=seed, perception=perception)

@@ -139,7 +139,8 @@ class Option:
     ``choices`` restricts the values; ``low``/``high`` bound a number (inclusive) and
     ``above`` bounds it strictly from below (``above=0``: positive). A float must
     always be finite. ``check`` validates a text value (e.g. parses it), raising the
-    package's error. :meth:`validate` applies all of them, before any work.
+    package's error. :meth:`validate` applies all of them, before any work. A ``default``
+    of None means "not given" (the experiment picks), and None then passes the choices.
     """
 
     name: str
@@ -160,7 +161,7 @@ class Option:
         """``value`` when it fits the option's type and range; ExperimentError naming the flag and value."""
         if self.kind in (int, float) and value is not None:
             self._check_number(value)
-        if self.choices is not None and value not in self.choices:
+        if self.choices is not None and value not in self.choices and not (value is None and self.default is None):
             raise ExperimentError(f"{self.flag} must be one of {', '.join(map(str, self.choices))}, got {value!r}")
         if self.check is not None and value is not None:
             try:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
 from .base import CPU_CORES, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
@@ -20,7 +20,7 @@ _MIX = "interference=2,help=1,slide=1,misalign=3,fall=0.5,noise=1"
 
 
 def run(*, seed: int, out: Path, trials: int, workers: int, dask: str, mix: str, blunder_rate: float,
-        world: str, hand: bool = False, perception: str = "vision", **_: Any) -> ExperimentResult:
+        world: str, hand: bool = False, perception: str | None = None, **_: Any) -> ExperimentResult:
     """Run ``trials`` episodes of the 3-block task with faults drawn from ``mix``."""
     from ._recovery_study import run_sweep_study
     from .base import report_progress
@@ -59,4 +59,5 @@ EXPERIMENT = Experiment(
         *THESIS_RECOVERY_OPTIONS,
     ),
     default_seed=0,
+    check=check_world_perception,
 )

@@ -12,13 +12,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
 from .base import Experiment, ExperimentResult
 
 __all__ = ["EXPERIMENT", "run"]
 
 
-def run(*, seed: int, out: Path, world: str, hand: bool, perception: str = "vision", **_: Any) -> ExperimentResult:
+def run(*, seed: int, out: Path, world: str, hand: bool, perception: str | None = None, **_: Any) -> ExperimentResult:
     """Disturb the outcome of the first action into each other valid marking; finish every time."""
     from ._recovery_study import run_known_study
 
@@ -35,4 +35,5 @@ EXPERIMENT = Experiment(
     run=run,
     options=THESIS_RECOVERY_OPTIONS,
     default_seed=0,
+    check=check_world_perception,
 )

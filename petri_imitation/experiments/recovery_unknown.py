@@ -14,13 +14,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
 from .base import CAMERA_HALF_SPAN_MM, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
 
 
-def run(*, seed: int, out: Path, world: str, hand: bool, offset_mm: float, perception: str = "vision",
+def run(*, seed: int, out: Path, world: str, hand: bool, offset_mm: float, perception: str | None = None,
         **_: Any) -> ExperimentResult:
     """Learn the misaligned green block's correction in a first run; recover alone in a second."""
     from ._recovery_study import run_unknown_study
@@ -47,4 +47,5 @@ EXPERIMENT = Experiment(
                low=-CAMERA_HALF_SPAN_MM, high=CAMERA_HALF_SPAN_MM),
     ),
     default_seed=0,
+    check=check_world_perception,
 )

@@ -33,6 +33,11 @@ CASES = [
     ("experiment task-custom --blocks 7", "--blocks must be at least 2 and at most 6, got 7"),
     ("experiment recovery-unknown --offset-mm 1e9",
      "--offset-mm must be at least -240 and at most 240, got 1000000000.0"),
+    ("experiment recovery --perception vision --world symbolic",
+     "--perception vision does not go with --world symbolic, whose only perception is symbolic: drop --perception "
+     "or use --world physics"),
+    ("experiment recovery-known --world symbolic --perception vision", "--perception vision does not go with --world"),
+    ("experiment recovery-unknown --perception symbolic", "--perception symbolic does not go with --world physics"),
 ]
 
 
@@ -92,3 +97,11 @@ def test_the_restated_camera_and_palette_limits_are_the_worlds():
     view = CameraCalibration()
     assert view.origin_px[0] * view.mm_per_px == (view.width_px - view.origin_px[0]) * view.mm_per_px
     assert view.origin_px[0] * view.mm_per_px == CAMERA_HALF_SPAN_MM
+
+
+def test_each_world_takes_its_own_perception_and_says_which_it_used(tmp_path, capsys):
+    argv = ["experiment", "recovery", "--world", "symbolic", "--trials", "2", "--json"]
+    assert main([*argv, "--perception", "symbolic", "--out", str(tmp_path / "given")]) == 0
+    assert '"perception": "symbolic"' in capsys.readouterr().out
+    assert main([*argv, "--out", str(tmp_path / "default")]) == 0  # no --perception: the world's own
+    assert '"perception": "symbolic"' in capsys.readouterr().out
