@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 import time
 
 from petri_imitation.cli.common import busy
@@ -50,3 +51,60 @@ def test_the_recovery_sweep_reports_its_episodes(tmp_path):
     with progress_to(lambda done, total: seen.append((done, total))):
         experiments.run("recovery", out=tmp_path, trials=6, world="symbolic")
     assert seen[-1] == (6, 6) and len(seen) == 6
+
+
+def _counters(path) -> None:
+    """Three unbounded counters: a goal 10**6 tokens away is never reached breadth-first, nor refuted."""
+    from petri_imitation import pnml
+    from petri_imitation.petrinet import PetriNet
+
+    net = PetriNet("counters")
+    for i in range(3):
+        net.add_place(f"c{i}", 0)
+        net.add_transition(f"inc{i}")
+        net.add_arc(f"inc{i}", f"c{i}")
+    pnml.dump(net, path)
+
+
+def _stderr_of(argv: list[str], *, terminal: bool) -> str:
+    """Run the CLI in a child whose stderr is a pseudo-terminal (or a pipe); what it wrote there."""
+    import os
+    import pty
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    if not terminal:
+        done = subprocess.run([sys.executable, "-m", "petri_imitation", *argv], capture_output=True, text=True,
+                              env=env, timeout=120)
+        assert done.returncode == 0, done.stderr
+        return done.stderr
+    leader, follower = pty.openpty()
+    child = subprocess.Popen([sys.executable, "-m", "petri_imitation", *argv], stdout=subprocess.DEVNULL,
+                             stderr=follower, env=env)
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(leader, 4096)
+        except OSError:  # the child closed the terminal (EIO on Linux)
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(leader)
+    assert child.wait(timeout=120) == 0
+    return b"".join(chunks).decode()
+
+
+def test_search_shows_its_status_line_on_a_real_terminal_and_clears_it(tmp_path):
+    net = tmp_path / "counters.pnml"
+    _counters(net)
+    argv = ["search", str(net), "--goal", "c0=1000000", "--max-seconds", "2.5"]
+    seen = _stderr_of(argv, terminal=True)
+    lines = [part for part in seen.split("\r\x1b[K") if part]
+    assert len(lines) >= 2  # shown past a second, then redrawn every half second
+    assert all(re.fullmatch(r"search counters: \(\d+ s\)", line) for line in lines), lines
+    assert seen.endswith("\r\x1b[K")  # cleared before the answer is printed
+    assert _stderr_of(argv, terminal=False) == ""  # a pipe gets nothing
