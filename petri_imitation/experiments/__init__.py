@@ -17,7 +17,9 @@ from .base import Experiment, ExperimentError, ExperimentResult, Option, locked_
 
 __all__ = ["Experiment", "ExperimentError", "ExperimentResult", "Option", "available", "default_out", "get", "run"]
 
-_NOT_EXPERIMENTS = {"base"}
+#: modules of the package that hold no EXPERIMENT: not imported to list the experiments (session and scoring
+#: import the worlds, the camera and scikit-learn, seconds of start-up for every command)
+_NOT_EXPERIMENTS = {"base", "scoring", "session"}
 
 
 def available() -> dict[str, Experiment]:

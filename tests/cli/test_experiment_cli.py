@@ -38,3 +38,20 @@ def test_json_prints_one_object_with_the_files(capsys: pytest.CaptureFixture[str
 
 def test_default_output_folder() -> None:
     assert experiments.default_out("task-2block") == Path("results") / "task-2block"
+
+
+def test_listing_the_experiments_imports_no_world_camera_or_learner() -> None:
+    """Every `experiment` command builds its options from the registry, so a bad option is refused at once:
+    listing the experiments must not import the worlds, the camera or scikit-learn (seconds of start-up)."""
+    import os
+    import subprocess
+    import sys
+
+    probe = ("import sys; from petri_imitation import experiments; experiments.available(); "
+             "print(' '.join(m for m in ('sklearn', 'scipy.stats', 'pymunk', 'petri_imitation.vision', "
+             "'petri_imitation.world.episode', 'petri_imitation.recovery.executor') if m in sys.modules))")
+    root = str(Path(__file__).resolve().parents[2])
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": root})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == ""
