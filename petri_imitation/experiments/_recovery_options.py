@@ -7,7 +7,7 @@ from typing import Any
 
 from .base import ExperimentError, Option
 
-__all__ = ["THESIS_RECOVERY_OPTIONS", "WORLD_PERCEPTION", "check_world_perception"]
+__all__ = ["THESIS_RECOVERY_OPTIONS", "WORLD_PERCEPTION", "check_world_options"]
 
 #: The one perception each world has: the physical world is known through the camera only; the symbolic
 #: world hands the robot its true states as symbols.
@@ -24,9 +24,13 @@ THESIS_RECOVERY_OPTIONS: tuple[Option, ...] = (
 )
 
 
-def check_world_perception(values: Mapping[str, Any]) -> None:
-    """Refuse a ``--perception`` the chosen ``--world`` does not have (ExperimentError naming both options)."""
+def check_world_options(values: Mapping[str, Any]) -> None:
+    """Refuse a ``--perception`` the chosen ``--world`` does not have, and ``--hand`` in the symbolic world,
+    which has no arm (ExperimentError naming both options)."""
     world, perception = values.get("world"), values.get("perception")
+    if world == "symbolic" and values.get("hand"):
+        raise ExperimentError("--hand does not go with --world symbolic, where faults set the outcomes and no arm "
+                              "carries: drop --hand or use --world physics")
     own = WORLD_PERCEPTION.get(str(world))
     if perception is not None and own is not None and perception != own:
         fits = [w for w, p in WORLD_PERCEPTION.items() if p == perception]

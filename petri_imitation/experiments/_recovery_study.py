@@ -33,7 +33,7 @@ from ..task.plans import definition_task_net
 from ..task.tasknet import TaskNet
 from ..world.layout import TASKS
 from ._recovery_faults import FaultSpec, draw_faults, parse_mix, physical_world_for, world_for
-from ._recovery_options import check_world_perception
+from ._recovery_options import check_world_options
 from .base import ExperimentError
 from .session import learn_by_watching, run_task
 
@@ -76,7 +76,7 @@ def setting(world: str, *, arm: bool, seed: int, perception: str | None = None) 
     catalogue's symbolic demonstrations (symbolic)."""
     if world not in WORLDS:
         raise ExperimentError(f"world must be one of {', '.join(WORLDS)}, not {world!r}")
-    check_world_perception({"world": world, "perception": perception})  # None: the world's own
+    check_world_options({"world": world, "perception": perception})  # None: the world's own
     definition = TASKS["three_blocks"]
     t0 = time.perf_counter()
     seen: Perception

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_options
 from .base import CPU_CORES, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
@@ -59,5 +59,5 @@ EXPERIMENT = Experiment(
         *THESIS_RECOVERY_OPTIONS,
     ),
     default_seed=0,
-    check=check_world_perception,
+    check=check_world_options,
 )

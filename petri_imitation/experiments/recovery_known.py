@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_options
 from .base import Experiment, ExperimentResult
 
 __all__ = ["EXPERIMENT", "run"]
@@ -35,5 +35,5 @@ EXPERIMENT = Experiment(
     run=run,
     options=THESIS_RECOVERY_OPTIONS,
     default_seed=0,
-    check=check_world_perception,
+    check=check_world_options,
 )

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_perception
+from ._recovery_options import THESIS_RECOVERY_OPTIONS, check_world_options
 from .base import CAMERA_HALF_SPAN_MM, Experiment, ExperimentResult, Option
 
 __all__ = ["EXPERIMENT", "run"]
@@ -47,5 +47,5 @@ EXPERIMENT = Experiment(
                low=-CAMERA_HALF_SPAN_MM, high=CAMERA_HALF_SPAN_MM),
     ),
     default_seed=0,
-    check=check_world_perception,
+    check=check_world_options,
 )

@@ -38,6 +38,8 @@ CASES = [
      "or use --world physics"),
     ("experiment recovery-known --world symbolic --perception vision", "--perception vision does not go with --world"),
     ("experiment recovery-unknown --perception symbolic", "--perception symbolic does not go with --world physics"),
+    ("experiment recovery --world symbolic --hand",
+     "--hand does not go with --world symbolic, where faults set the outcomes and no arm carries"),
 ]
 
 

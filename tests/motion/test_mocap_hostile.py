@@ -57,6 +57,7 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
 
 
 def test_the_good_files_read(tmp_path: Path) -> None:
+    assert read_asf(_write(tmp_path, "axis.asf", ASF.replace("length 2.4", "length 2.4\n    axis 0 0 -20 XYZ")))
     bvh = read_bvh(_write(tmp_path, "ok.bvh", BVH))
     assert bvh.joints == ["Hips", "Spine", "Spine_end"] and bvh.parents == [-1, 0, 1]
     assert bvh.values.shape == (2, 4) and bvh.offsets.shape == (3, 3)
@@ -71,6 +72,11 @@ def test_the_good_files_read(tmp_path: Path) -> None:
     (("direction 0.6 -0.7 0.3", "direction 0.6 -0.7"), r"bad\.asf:11: 'direction' needs 3"),
     (("  length 0.45", "  length"), r"bad\.asf:4: ':units length' needs 1 number"),
     (("length 2.4", "length nan"), r"bad\.asf:12: 'length' holds a value that is not finite"),
+    (("dof rx rz", "dof"), r"bad\.asf:13: 'dof' needs degrees of freedom among rx ry rz tx ty tz l, got ''"),
+    (("dof rx rz", "dof rx qz"), r"bad\.asf:13: 'dof' needs degrees of freedom .* got 'rx qz'"),
+    (("length 2.4", "length 2.4\n    axis"), r"bad\.asf:13: 'axis' needs 3 number\(s\), got 0"),
+    (("length 2.4", "length 2.4\n    axis 0 0 -20"), r"bad\.asf:13: 'axis' needs three angles and an order"),
+    (("length 2.4", "length 2.4\n    axis 0 0 -20 XXZ"), r"bad\.asf:13: 'axis' needs three angles and an order"),
 ])
 def test_asf_values_missing_or_bad(tmp_path: Path, edit: tuple[str, str], message: str) -> None:
     with pytest.raises(MotionError, match=message):
@@ -85,6 +91,7 @@ def test_asf_values_missing_or_bad(tmp_path: Path, edit: tuple[str, str], messag
     (("OFFSET 0 10 0", "OFFSET 0 nan 0"), r"bad\.bvh:8: OFFSET needs three finite numbers"),
     (("CHANNELS 3 Xposition Yposition Zposition", "CHANNELS 6 Xposition Yposition Zposition"),
      r"bad\.bvh:5: CHANNELS count does not match"),
+    (("CHANNELS 1 Zrotation", "CHANNELS 1 Qrotation"), r"bad\.bvh:9: unknown channel 'Qrotation'"),
     (("Frame Time: 0.1", "Frame Time: 0"), r"bad\.bvh:18: Frame Time must be a positive number"),
     (("Frame Time: 0.1", "Frame Time: -0.1"), r"Frame Time must be a positive"),
     (("Frame Time: 0.1", "Frame Time: nan"), r"Frame Time must be a positive"),
@@ -108,6 +115,14 @@ def test_amc_non_finite_values(tmp_path: Path, value: str) -> None:
     path = _write(tmp_path, "bad.amc", f":DEGREES\n1\nroot 0 1 2\n2\nroot 0 {value} 2\n")
     with pytest.raises(MotionError, match=r"bad\.amc:5: 'root' holds a value that is not finite"):
         read_amc(path)
+
+
+@pytest.mark.parametrize("rate", [0.0, -120.0, float("nan"), float("inf")])
+def test_amc_frame_rate_that_is_not_a_positive_number(tmp_path: Path, rate: float) -> None:
+    path = _write(tmp_path, "ok.amc", ":DEGREES\n1\nroot 0 1 2\n")
+    assert read_amc(path, frame_rate=60).frame_rate == 60
+    with pytest.raises(MotionError, match=r"ok\.amc\): frame_rate must be a positive number of Hz"):
+        read_amc(path, frame_rate=rate)
 
 
 def test_amc_channels_of_nothing() -> None:
@@ -143,6 +158,8 @@ def test_mocap6_good_then_bad_sequences(tmp_path: Path) -> None:
     bad[1, 1] = np.inf
     with pytest.raises(MotionError, match="sequence 0: X holds a value that is not finite"):
         read_mocap6(_mat(tmp_path, _seq(bad, np.array([1, 2, 2]))))
+    with pytest.raises(MotionError, match="sequence 0 has 5 channels in X but 'ChannelNames' names 2"):
+        read_mocap6(_mat(tmp_path, _seq(np.ones((3, 5)), np.array([1, 2, 2]))))
 
 
 @pytest.mark.parametrize("content", [b"hello", b"MATLAB 5.0 MAT-file" + b"\0" * 200])

@@ -17,6 +17,9 @@ from ..errors import MotionError
 
 __all__ = ["AMCMotion", "ASFSkeleton", "read_amc", "read_asf", "amc_channels"]
 
+#: The degrees of freedom an ASF bone may name: rotations, translations and length.
+ASF_DOFS = ("rx", "ry", "rz", "tx", "ty", "tz", "l")
+
 
 @dataclass
 class AMCMotion:
@@ -52,8 +55,10 @@ def _parse_values(path: Path, number: int, key: str, parts: list[str], count: in
 
 
 def read_amc(path: str | Path, frame_rate: float = 120.0) -> AMCMotion:
-    """Read an AMC file into per-bone arrays; every frame must list the same bones."""
+    """Read an AMC file into per-bone arrays; every frame must list the same bones. ``frame_rate``: Hz, > 0."""
     path = Path(path)
+    if not (isinstance(frame_rate, (int, float)) and np.isfinite(frame_rate) and frame_rate > 0):
+        raise MotionError(f"read_amc({path}): frame_rate must be a positive number of Hz, not {frame_rate!r}")
     try:
         lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     except OSError as exc:
@@ -117,7 +122,17 @@ def _bone_line(skeleton: ASFSkeleton, path: Path, number: int, parts: list[str],
         bone = parts[1]
         skeleton.dofs.setdefault(bone, [])
     elif key == "dof" and bone:
-        skeleton.dofs[bone] = [p.lower() for p in parts[1:]]
+        dofs = [p.lower() for p in parts[1:]]
+        unknown = [d for d in dofs if d not in ASF_DOFS]
+        if not dofs or unknown:
+            raise MotionError(f"{path}:{number}: 'dof' needs degrees of freedom among {' '.join(ASF_DOFS)}, "
+                              f"got {' '.join(parts[1:])!r}")
+        skeleton.dofs[bone] = dofs
+    elif key == "axis" and bone:
+        _parse_values(path, number, "axis", parts[1:4], 3)
+        if len(parts) != 5 or sorted(parts[4].upper()) != ["X", "Y", "Z"]:
+            raise MotionError(f"{path}:{number}: 'axis' needs three angles and an order such as XYZ, "
+                              f"got {' '.join(parts[1:])!r}")
     elif key == "length" and bone:
         skeleton.lengths[bone] = _parse_values(path, number, "length", parts[1:], 1)[0]
     elif key == "direction" and bone:

@@ -11,6 +11,9 @@ from ..errors import MotionError
 
 __all__ = ["BVHMotion", "read_bvh"]
 
+#: The channel names a BVH joint may declare (compared without case).
+BVH_CHANNELS = frozenset(f"{axis}{kind}" for axis in "xyz" for kind in ("position", "rotation"))
+
 
 @dataclass
 class BVHMotion:
@@ -82,6 +85,10 @@ class _HierarchyReader:
         if len(parts) < 2 or not parts[1].isdigit() or int(parts[1]) != len(parts) - 2:
             raise MotionError(f"{self.where(number)}: CHANNELS count does not match the names that follow: "
                               f"{raw.strip()!r}")
+        unknown = [c for c in parts[2:] if c.lower() not in BVH_CHANNELS]
+        if unknown:
+            raise MotionError(f"{self.where(number)}: unknown channel {unknown[0]!r} (a BVH channel is one of "
+                              f"Xposition Yposition Zposition Xrotation Yrotation Zrotation)")
         self.channels.extend((self.joints[self.current], c) for c in parts[2:])
 
     def end(self, number: int) -> _Hierarchy:

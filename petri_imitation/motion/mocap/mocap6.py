@@ -65,6 +65,10 @@ def read_mocap6(path: str | Path) -> Mocap6:
         raise MotionError(f"{path}: 'DataBySeq' is not a struct array with fields X, TrueZ and filename "
                           f"(missing {', '.join(missing)}); not the mocap6 data set")
     sequences = [_sequence(path, index, entry, len(actions)) for index, entry in enumerate(data.reshape(-1))]
+    for index, sequence in enumerate(sequences):
+        if sequence.X.shape[1] != len(channels):
+            raise MotionError(f"{path}: sequence {index} has {sequence.X.shape[1]} channels in X but 'ChannelNames' "
+                              f"names {len(channels)}")
     return Mocap6(sequences, actions, channels)
 
 
