@@ -37,20 +37,31 @@ MAX_INDEX_BITS = 20
 class Level:
     """A level's candidates deduplicated: ``order`` sorts them into groups of one marking each."""
 
-    order: np.ndarray   # (n_cand,) int64, candidates grouped by marking
+    order: np.ndarray   # (n_cand,) int64 or int32 (large levels), candidates grouped by marking
     starts: np.ndarray  # (n_groups,) int64, sorted position where each group starts
     first: np.ndarray   # (n_groups,) first candidate (smallest index) of each group
     hashes: np.ndarray  # (n_groups,) uint64, each group's hash
     keys: np.ndarray    # (n_groups,) each group's key
-    #: WordsCodec only: each group's key as native int64 words, shape (n_words, n_groups),
-    #: most significant word first (the layout :func:`dedup_level` and :func:`canonical_order`
-    #: take as ``frontier_words`` / ``words``); None for the other codecs.
+    #: Each group's key as native int64 words, shape (n_words, n_groups), most significant word
+    #: first (the layout :func:`canonical_order` takes as ``words``) where a grouping kept them
+    #: (after a hash collision, WordsCodec only); else None (the dedup builds the keys directly,
+    #: a level's words are not kept twice).
     words: np.ndarray | None = None
 
-    def group(self) -> np.ndarray:
-        """The group of each sorted position, shape (n_cand,), int64."""
+    def spread(self, values: np.ndarray) -> np.ndarray:
+        """``values`` (one per group) repeated at each sorted position of its group, shape (n_cand,)."""
         sizes = np.diff(self.starts, append=self.order.shape[0])
-        return np.repeat(np.arange(self.starts.shape[0]), sizes)
+        return np.repeat(values, sizes)
+
+
+def spread_range(starts: np.ndarray, values: np.ndarray, lo: int, hi: int) -> np.ndarray:
+    """``Level.spread(values)[lo:hi]`` from the groups' ``starts``, built for those sorted positions only."""
+    g0 = int(np.searchsorted(starts, lo, side="right")) - 1
+    g1 = int(np.searchsorted(starts, hi, side="left"))
+    bounds = np.empty(g1 - g0 + 1, dtype=np.int64)
+    bounds[:-1] = starts[g0:g1]
+    bounds[0], bounds[-1] = lo, hi
+    return np.repeat(values[g0:g1], np.diff(bounds))
 
 
 def frontier_words_of(codec: WordsCodec, keys: np.ndarray) -> np.ndarray:
@@ -97,21 +108,26 @@ def _checked_level(codec: Codec, frontier: np.ndarray, fw: np.ndarray | None, ha
     order, starts, first, inner = groups
     if isinstance(codec, WordsCodec):
         assert fw is not None  # given for a WordsCodec
-        words = _checked_group_words(codec, fw, src, tt, order, inner, starts)
-        if words is None:
+        rows = _checked_group_words(codec, fw, src, tt, order, inner, starts)
+        if rows is None:
             return None
-        return Level(order, starts, first, hashes.take(first), codec.keys_of_words(words.T), words)
+        return Level(order, starts, first, hashes.take(first), codec.keys_of_words(rows))
     keys = _checked_group_keys(codec, frontier, src, tt, order, inner, starts)
     return None if keys is None else Level(order, starts, first, hashes.take(first), keys)
 
 
 def _exact_hash_groups(hashes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(order, starts, first, group hashes)`` by a stable argsort (runs of sorted hashes merge cheaply)."""
-    order = np.argsort(hashes, kind="stable")
-    sorted_h = hashes[order]
-    is_first = _run_starts(sorted_h)
+    order = _narrow(np.argsort(hashes, kind="stable"))
+    is_first = _run_starts_in(hashes, order)
     starts = np.flatnonzero(is_first)
-    return order, starts, order[starts], sorted_h[starts]
+    first = order[starts]
+    return order, starts, first, hashes.take(first)
+
+
+def _narrow(order: np.ndarray) -> np.ndarray:
+    """An argsort's int64 indices as int32 when they fit (half the bytes for the rest of the level)."""
+    return order.astype(np.int32) if order.shape[0] < (1 << 31) else order
 
 
 def _run_starts(sorted_values: np.ndarray) -> np.ndarray:
@@ -120,6 +136,19 @@ def _run_starts(sorted_values: np.ndarray) -> np.ndarray:
     if is_first.shape[0]:
         is_first[0] = True
         np.not_equal(sorted_values[1:], sorted_values[:-1], out=is_first[1:])
+    return is_first
+
+
+def _run_starts_in(values: np.ndarray, order: np.ndarray) -> np.ndarray:
+    """``_run_starts(values[order])``, gathered in blocks of ``CHECK_BLOCK`` (no full-size sorted copy)."""
+    n = order.shape[0]
+    is_first = np.empty(n, dtype=bool)
+    if n:
+        is_first[0] = True
+    for lo in range(1, n, CHECK_BLOCK):
+        hi = min(n, lo + CHECK_BLOCK)
+        v = values.take(order[lo - 1:hi])
+        np.not_equal(v[1:], v[:-1], out=is_first[lo:hi])
     return is_first
 
 
@@ -155,10 +184,8 @@ def _packed_hash_groups(hashes: np.ndarray) -> Groups | None:
 
 def _argsort_hash_groups(hashes: np.ndarray) -> Groups:
     """Candidates grouped by their full hashes, by an argsort (``first``: each group's smallest index)."""
-    order = np.argsort(hashes)
-    sorted_h = hashes[order]
-    is_first = _run_starts(sorted_h)
-    del sorted_h
+    order = _narrow(np.argsort(hashes))
+    is_first = _run_starts_in(hashes, order)
     starts = np.flatnonzero(is_first)
     first = np.minimum.reduceat(order, starts) if starts.shape[0] else starts
     return order, starts, first, np.logical_not(is_first, out=is_first)
@@ -175,7 +202,8 @@ def _blocks(order: np.ndarray, starts: np.ndarray) -> list[tuple[int, int, int, 
 
 def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt: np.ndarray, order: np.ndarray,
                          inner: np.ndarray, starts: np.ndarray) -> np.ndarray | None:
-    """Each group's key as native words, shape (n_words, n_groups), or None if a group holds two keys.
+    """Each group's key as big-endian words (the stored layout, so that its keys are a view),
+    shape (n_groups, n_words), or None if a group holds two keys.
 
     ``fw`` are the frontier's native words (n_words, k); ``order`` sorts the candidates by
     hash; ``inner[j]`` is True where sorted position ``j`` is in the group of ``j - 1``.
@@ -184,7 +212,7 @@ def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt:
     """
     n_words = fw.shape[0]
     step = np.ascontiguousarray(codec.delta_native.T)  # (n_words, n_t)
-    out = np.empty((n_words, starts.shape[0]), dtype=np.int64)
+    out = np.empty((starts.shape[0], n_words), dtype=">i8")
     last = np.zeros(n_words, dtype=np.int64)  # each word of the previous block's last candidate
     for lo, hi, g_lo, g_hi in _blocks(order, starts):
         part = order[lo:hi]
@@ -197,7 +225,7 @@ def _checked_group_words(codec: WordsCodec, fw: np.ndarray, src: np.ndarray, tt:
         for w in range(n_words):
             v = fw[w].take(s)
             v += step[w].take(t)
-            out[w, g_lo:g_hi] = v.take(at)
+            out[g_lo:g_hi, w] = v.take(at)
             if differ is not None:
                 differ[0] |= v[0] != last[w]  # position lo against the block before (masked out if a start)
                 differ[1:] |= v[1:] != v[:-1]

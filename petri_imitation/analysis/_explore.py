@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..petrinet.net import PetriNet
-from ._dedup import canonical_order, dedup_level
+from ._dedup import canonical_order, dedup_level, spread_range
 from ._explore_scalar import ScalarResult, explore_scalar
 from ._memory import release_freed_memory
 from ._packing import Codec, known_bounds, make_codec, recode
@@ -40,6 +40,9 @@ CHUNK_CELLS = 1 << 22
 
 #: Freed parts at least this large are given back to the system at once (:mod:`._memory`).
 TRIM_BYTES = 1 << 22
+
+#: Edges of a level placed at a time into its CSR arrays (bounds the temporaries to a few MB).
+SCATTER_BLOCK = 1 << 20
 
 #: States after which the packed fields are resized from the state-equation LP bounds ...
 LP_AFTER_STATES = 20_000
@@ -182,12 +185,14 @@ def _edge_positions(local: np.ndarray) -> np.ndarray:
 
 def _append_runs(enabled: np.ndarray, degree: np.ndarray, c0: int, fh: np.ndarray, delta_hash: np.ndarray,
                  t_dtype: type[np.signedinteger], cand: list[np.ndarray], srcs: list[np.ndarray],
-                 tts: list[np.ndarray], poss: list[np.ndarray] | None, level_edges: int) -> None:
+                 tts: list[np.ndarray], poss: list[np.ndarray] | None, level_edges: int,
+                 pos_dtype: type[np.signedinteger] = np.int64) -> None:
     """Append a block's enabled pairs, one run per transition, from its (n_t, k) matrix ``enabled``.
 
     The block starts at frontier index ``c0``; ``degree`` (k,) counts each state's pairs.
     Appends each run's successor hashes (``fh[src] + delta_hash[t]``), sources, transitions
-    and, unless ``poss`` is None, positions in the level's CSR edge list (from ``level_edges``).
+    and, unless ``poss`` is None, positions in the level's CSR edge list (from ``level_edges``),
+    as ``pos_dtype``.
     """
     k = enabled.shape[1]
     if poss is not None:
@@ -208,7 +213,7 @@ def _append_runs(enabled: np.ndarray, degree: np.ndarray, c0: int, fh: np.ndarra
         run_t.append(t)
         run_len.append(idx.shape[0])
         if poss is not None:
-            poss.append(base[idx] + running[idx])
+            poss.append((base[idx] + running[idx]).astype(pos_dtype))
             running[idx] += 1
     tts.append(np.repeat(np.array(run_t, dtype=t_dtype), run_len))
 
@@ -330,6 +335,8 @@ def explore(  # noqa: C901
         tts: list[np.ndarray] = []       # their transition
         poss: list[np.ndarray] = []      # their position in the level's CSR edge list
         deg = np.empty(k_total, dtype=np.int32)
+        # positions within the level: int32 unless the level could have 2**31 edges
+        pos_dtype: type[np.signedinteger] = np.int32 if k_total * max(n_t, 1) < (1 << 31) else np.int64
         level_edges = 0
         c0 = 0
         timed_out = False
@@ -343,7 +350,7 @@ def explore(  # noqa: C901
                 local, t_of = planes.enabled_pairs(words_of(codec, block))
                 d = np.bincount(local, minlength=kc).astype(np.int32)
                 if store_edges:
-                    poss.append(_edge_positions(local) + level_edges)
+                    poss.append((_edge_positions(local) + level_edges).astype(pos_dtype))
                 src = (local + c0).astype(np.int32)
                 tl = t_of.astype(t_dtype)
                 del local, t_of
@@ -361,7 +368,7 @@ def explore(  # noqa: C901
                     continue  # redo this chunk with the wider fields
                 d = enabled.sum(axis=0, dtype=np.int32)
                 _append_runs(enabled, d, c0, fh, codec.delta_hash, t_dtype, cand, srcs, tts,
-                             poss if store_edges else None, level_edges)
+                             poss if store_edges else None, level_edges, pos_dtype)
             deg[c0:c0 + kc] = d
             level_edges += int(d.sum())
             c0 += kc
@@ -372,11 +379,16 @@ def explore(  # noqa: C901
         src = concat_consuming(srcs, np.int32)
         tt = concat_consuming(tts, t_dtype)
         dd = dedup_level(codec, frontier, hashes, src, tt)
+        big = hashes.nbytes >= TRIM_BYTES
         del hashes
+        if big:  # the candidates' hashes and the grouping's temporaries: give them back before the lookup
+            release_freed_memory()
         ids = store.lookup(dd.hashes, dd.keys, log)
         new = unseen = np.flatnonzero(ids < 0)  # in group order: by hash where dedup sorted by hash
         if new.shape[0] > 1 and not (codec.canonical and codec.exact_hash):  # canonical numbering
             new = new[canonical_order(codec, dd.keys[new], None if dd.words is None else dd.words[:, new])]
+        if big:  # the lookup's and the canonical sort's temporaries
+            release_freed_memory()
         truncated = False
         if max_states is not None and n_states + new.shape[0] > max_states:
             new = new[:max(0, max_states - n_states)]
@@ -401,31 +413,37 @@ def explore(  # noqa: C901
             del by_hash
         n_new = int(new.shape[0])
         target_dtype = np.int32 if n_states + n_new < (1 << 31) else np.int64
-        order = dd.order
-        sorted_targets = ids.astype(target_dtype)[dd.group()] if store_edges or truncated else None
-        del new, unseen, ids, dd
+        order, starts = dd.order, dd.starts
+        group_ids = ids.astype(target_dtype)  # each group's state, -1 where truncation dropped it
+        del new, unseen, ids
         keep_states = k_total
         if truncated:
-            assert sorted_targets is not None  # computed when truncated
             # frontier states with a successor left out are not expanded; the edges of
             # the leading, fully expanded ones are kept (a CSR prefix)
-            missing = order[sorted_targets < 0]
+            missing = order[dd.spread(group_ids) < 0]
             keep_states = int(src[missing].min()) if missing.size else k_total
+            del missing
             deg[keep_states:] = 0
             stop_reason = "max_states"
+        del src, dd
         expanded_upto = lo + keep_states
         kept_edges = int(deg.sum(dtype=np.int64))
         if store_edges:
-            pos = np.concatenate(poss) if poss else np.zeros(0, dtype=np.int64)
-            targets = np.empty(level_edges, dtype=target_dtype)
-            assert sorted_targets is not None  # computed when edges are stored
-            targets[pos[order]] = sorted_targets
+            # every candidate is an edge: place them in CSR order, freeing what is placed
+            pos = concat_consuming(poss, pos_dtype, level_edges)
             trans = np.empty(level_edges, dtype=t_dtype)
             trans[pos] = tt
+            del tt
+            targets = np.empty(level_edges, dtype=target_dtype)
+            for a in range(0, level_edges, SCATTER_BLOCK):  # the sorted positions a block at a time
+                b = min(level_edges, a + SCATTER_BLOCK)
+                targets[pos[order[a:b]]] = spread_range(starts, group_ids, a, b)
             edge_ds.append(targets[:kept_edges].copy() if kept_edges < level_edges else targets)
             edge_ts.append(trans[:kept_edges].copy() if kept_edges < level_edges else trans)
             del pos, targets, trans
-        del order, sorted_targets, src, tt, poss
+        del order, starts, group_ids, poss
+        if not store_edges:
+            del tt
         degrees.append(deg)
         n_edges += kept_edges
         n_states += n_new

@@ -265,24 +265,30 @@ def _simple_csr(g: ReachabilityGraph) -> tuple[np.ndarray, np.ndarray]:
     """The graph's CSR arrays as int32 with parallel edges (several transitions between the
     same two states) merged, shapes (n_simple_edges,) and (n_states + 1,).
 
-    The stored arrays themselves when there are none; otherwise built block by block.
+    The stored arrays themselves when there are none; otherwise built block by block (a
+    block without parallel edges is a view of the stored targets until the end, so that
+    checking a graph without any costs no copy of its edges).
     """
     n = g.n_states
+    targets = g.edge_target.astype(np.int32, copy=False)
     parts: list[np.ndarray] = []
     counts = np.zeros(n, dtype=np.int32)
     merged = 0
     for lo, hi, e0, e1 in _state_blocks(g):
         local = np.repeat(np.arange(hi - lo, dtype=np.int64), np.diff(g.indptr[lo:hi + 1]))
         pairs = _sorted_unique(local * n + g.edge_target[e0:e1])
+        if pairs.shape[0] == e1 - e0:  # sorted within each state already or not, the same edges
+            parts.append(targets[e0:e1])
+            counts[lo:hi] = np.diff(g.indptr[lo:hi + 1])
+            continue
         merged += (e1 - e0) - pairs.shape[0]
         parts.append((pairs % n).astype(np.int32))
         counts[lo:hi] = np.bincount(pairs // n, minlength=hi - lo)
     indptr = np.zeros(n + 1, dtype=np.int32)
+    np.cumsum(counts, out=indptr[1:])
     if not merged:
         parts.clear()
-        np.cumsum(np.diff(g.indptr), out=indptr[1:])
-        return g.edge_target.astype(np.int32, copy=False), indptr
-    np.cumsum(counts, out=indptr[1:])
+        return targets, indptr
     return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int32), indptr
 
 

@@ -78,8 +78,8 @@ def assert_level_matches(codec: Codec, level: dedup.Level, rows: np.ndarray, has
         assert ref[marking] == members  # exactly the candidates reaching this marking
         assert level.first[g] == members[0]
         assert level.hashes[g] == hashes[members[0]]
-    if isinstance(codec, WordsCodec):
-        assert level.words is not None
+    if level.words is not None:
+        assert isinstance(codec, WordsCodec)
         assert (level.words == codec.native_words(level.keys).T).all()
 
 
