@@ -2,8 +2,10 @@
 
 Every (engine, model, repetition) runs in a fresh process; the child loads the net,
 times only the state-space construction, and reports states, edges, seconds and its
-peak resident memory (``resource.getrusage(RUSAGE_SELF).ru_maxrss``). The table gives
-the median over the repetitions; a run over the timeout counts as a timeout.
+peak resident memory (``resource.getrusage(RUSAGE_SELF).ru_maxrss``), and the CPU time
+(user + system) of the same region. The table gives the median over the repetitions; a run
+over the timeout counts as a timeout. The speed ratios are given in wall-clock time and in
+CPU time (which a loaded machine disturbs less), with the load average before and after.
 
     python analysis/bench_reachability.py                 # default models, 3 runs
     python analysis/bench_reachability.py --runs 1 --models Kanban-PT-00005
@@ -69,12 +71,12 @@ def plain_bfs(net):
                     queue.append(key)
     return len(seen), edges
 
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 if engine in ("ours", "ours_markings"):
     # imports are not timed, as for pm4py and SNAKES (PYTHONDONTWRITEBYTECODE may be set:
     # a fresh process then compiles every module it imports)
     from petri_imitation.analysis import reachability_graph
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     g = reachability_graph(net, max_states=None, store_edges=(engine == "ours"))
     assert g.complete
     states, edges = g.n_states, g.n_edges
@@ -86,7 +88,7 @@ elif engine == "pm4py":
         from pm4py.objects.petri_net.obj import Marking, PetriNet as PN
         from pm4py.objects.petri_net.utils.petri_utils import add_arc_from_to
         from pm4py.objects.petri_net.utils.reachability_graph import construct_reachability_graph
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     pn = PN(net.id); nodes = {}
     for p in net.place_ids:
         nodes[p] = PN.Place(p); pn.places.add(nodes[p])
@@ -99,7 +101,7 @@ elif engine == "pm4py":
     states, edges = len(ts.states), len(ts.transitions)
 elif engine == "snakes":
     import snakes.nets as sn
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     s = sn.PetriNet(net.id)
     for p, k in zip(net.place_ids, net.initial_marking):
         s.add_place(sn.Place(p, [sn.dot] * k, sn.tBlackToken))
@@ -114,9 +116,10 @@ elif engine == "snakes":
     g = sn.StateGraph(s); g.build()
     states = len(g)
     edges = sum(len(labels) for st in g for labels in g._succ[st].values())
-seconds = time.perf_counter() - t0
+seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-print(json.dumps({"states": states, "edges": edges, "seconds": seconds, "rss_bytes": rss}))
+print(json.dumps({"states": states, "edges": edges, "seconds": seconds, "cpu_seconds": cpu_seconds,
+                  "rss_bytes": rss}))
 '''
 
 
@@ -163,6 +166,7 @@ def main(argv=None) -> int:
         print(f"no MCC models at {MCC}", file=sys.stderr)
         return 1
     rows = []
+    args.load_before = os.getloadavg()
     for model in args.models:
         for engine in args.engines:
             runs = []
@@ -176,6 +180,7 @@ def main(argv=None) -> int:
             if len(ok) == len(runs):
                 row.update(states=ok[0]["states"], edges=ok[0]["edges"],
                            seconds=statistics.median(r["seconds"] for r in ok),
+                           cpu_seconds=statistics.median(r["cpu_seconds"] for r in ok),
                            rss_mb=statistics.median(r["rss_bytes"] for r in ok) / 2**20)
                 row["states_per_s"] = row["states"] / row["seconds"] if row["seconds"] > 0 else float("inf")
                 row["status"] = "ok"
@@ -183,13 +188,15 @@ def main(argv=None) -> int:
                 row["status"] = runs[-1]["status"]
             rows.append(row)
             print(json.dumps(row), flush=True)
+    args.load_after = os.getloadavg()
     report(rows, args)
     return 0
 
 
 def report(rows: list[dict], args) -> None:
     """The CSV, the markdown table with the speed ratios, and the bar chart of ``rows``."""
-    fields = ["model", "engine", "status", "runs", "states", "edges", "seconds", "states_per_s", "rss_mb"]
+    fields = ["model", "engine", "status", "runs", "states", "edges", "seconds", "cpu_seconds", "states_per_s",
+              "rss_mb"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
     w.writeheader()
@@ -198,7 +205,9 @@ def report(rows: list[dict], args) -> None:
     write_atomic(OUT / "bench_reachability.csv", buf.getvalue())
     by = {(r["model"], r["engine"]): r for r in rows}
     models = list(dict.fromkeys(r["model"] for r in rows))
-    lines = [*_table(by, models, args), "", *_ratios(by, models), ""]
+    load = "load average (1/5/15 min) {:.2f} {:.2f} {:.2f} before, {:.2f} {:.2f} {:.2f} after".format(
+        *args.load_before, *args.load_after)
+    lines = [*_table(by, models, args), "", f"- {load}", *_ratios(by, models, args.engines), ""]
     write_atomic(OUT / "bench_reachability.md", "\n".join(lines))
     _plot(by, models, args.engines)
 
@@ -208,13 +217,13 @@ def _cell(r: dict | None) -> str:
         return "-"
     if r["status"] != "ok":
         return r["status"]
-    return f"{r['seconds']:.3f} s, {r['states_per_s']:,.0f}/s, {r['rss_mb']:.0f} MB"
+    return f"{r['seconds']:.3f} s ({r['cpu_seconds']:.3f} s CPU), {r['states_per_s']:,.0f}/s, {r['rss_mb']:.0f} MB"
 
 
 def _table(by: dict, models: list[str], args) -> list[str]:
     """The markdown table: one row per model, one column per engine."""
     lines = [f"Median of {args.runs} fresh-process runs, timeout {args.timeout:.0f} s per run; "
-             "cell = seconds, states/s, peak RSS.", "",
+             "cell = wall seconds (CPU seconds), states/s (wall), peak RSS.", "",
              "| model | states | edges | " + " | ".join(args.engines) + " |",
              "| --- | ---: | ---: | " + " | ".join("---" for _ in args.engines) + " |"]
     for m in models:
@@ -224,20 +233,24 @@ def _table(by: dict, models: list[str], args) -> list[str]:
     return lines
 
 
-def _ratios(by: dict, models: list[str]) -> list[str]:
-    """Ours against each peer (median over the models both peers finish) and against plain BFS."""
+def _ratios(by: dict, models: list[str], engines: list[str]) -> list[str]:
+    """Ours against each peer (median over the models every peer run finishes), in wall and in CPU
+    time, and against plain BFS."""
     ratios = []
-    for peer in ("pm4py", "snakes"):
-        vals = []
+    peers = [p for p in ("pm4py", "snakes") if p in engines]
+    for peer in peers:
+        wall, cpu = [], []
         for m in models:
             a, b = by.get((m, "ours")), by.get((m, peer))
-            both = all(by.get((m, p), {}).get("status") == "ok" for p in ("pm4py", "snakes"))
-            if a and b and a["status"] == b["status"] == "ok" and both:
-                vals.append(a["states_per_s"] / b["states_per_s"])
-        if vals:
-            ratios.append(f"- ours / {peer} in states per second, median over the {len(vals)} models both "
-                          f"peers finish: **{statistics.median(vals):.0f}x** "
-                          f"(min {min(vals):.0f}x, max {max(vals):.0f}x)")
+            every = all(by.get((m, p), {}).get("status") == "ok" for p in peers)
+            if a and b and a["status"] == b["status"] == "ok" and every:
+                wall.append(b["seconds"] / a["seconds"])
+                cpu.append(b["cpu_seconds"] / a["cpu_seconds"])
+        if wall:
+            ratios.append(f"- ours / {peer} in states per second, median over the {len(wall)} models "
+                          f"{'every peer finishes' if len(peers) > 1 else 'it finishes'}: wall "
+                          f"**{statistics.median(wall):.0f}x** (min {min(wall):.0f}x, max {max(wall):.0f}x), "
+                          f"CPU **{statistics.median(cpu):.0f}x** (min {min(cpu):.0f}x, max {max(cpu):.0f}x)")
     for m in LARGE:
         a, b = by.get((m, "ours")), by.get((m, "plain"))
         if a and b and a["status"] == b["status"] == "ok":

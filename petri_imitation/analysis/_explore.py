@@ -41,6 +41,11 @@ CHUNK_CELLS = 1 << 22
 #: Freed parts at least this large are given back to the system at once (:mod:`._memory`).
 TRIM_BYTES = 1 << 22
 
+#: A level with at least this many bytes of candidate hashes (2M candidates) also gives its freed
+#: temporaries back after the dedup and after the lookup, not only at its end: on such levels they
+#: are what the peak is made of, on smaller ones the trims would cost more than they free.
+LEVEL_TRIM_BYTES = 1 << 24
+
 #: Edges of a level placed at a time into its CSR arrays (bounds the temporaries to a few MB).
 SCATTER_BLOCK = 1 << 20
 
@@ -379,7 +384,7 @@ def explore(  # noqa: C901
         src = concat_consuming(srcs, np.int32)
         tt = concat_consuming(tts, t_dtype)
         dd = dedup_level(codec, frontier, hashes, src, tt)
-        big = hashes.nbytes >= TRIM_BYTES
+        big = hashes.nbytes >= LEVEL_TRIM_BYTES
         del hashes
         if big:  # the candidates' hashes and the grouping's temporaries: give them back before the lookup
             release_freed_memory()
