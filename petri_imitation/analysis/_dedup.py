@@ -130,17 +130,9 @@ def _narrow(order: np.ndarray) -> np.ndarray:
     return order.astype(np.int32) if order.shape[0] < (1 << 31) else order
 
 
-def _run_starts(sorted_values: np.ndarray) -> np.ndarray:
-    """Where each run of equal values starts, bool of shape (n,)."""
-    is_first = np.empty(sorted_values.shape[0], dtype=bool)
-    if is_first.shape[0]:
-        is_first[0] = True
-        np.not_equal(sorted_values[1:], sorted_values[:-1], out=is_first[1:])
-    return is_first
-
-
 def _run_starts_in(values: np.ndarray, order: np.ndarray) -> np.ndarray:
-    """``_run_starts(values[order])``, gathered in blocks of ``CHECK_BLOCK`` (no full-size sorted copy)."""
+    """Where each run of equal values of ``values[order]`` starts, bool of shape (n,), gathered in
+    blocks of ``CHECK_BLOCK`` (no full-size sorted copy)."""
     n = order.shape[0]
     is_first = np.empty(n, dtype=bool)
     if n:
