@@ -5,13 +5,25 @@ The layers, bottom up: :mod:`petri_imitation.petrinet` (the engine),
 :mod:`petri_imitation.pnml` (exchange format), and the learning pipeline above.
 """
 
+import sys
+
 from .petrinet import Marking, NotEnabledError, PetriNet, PetriNetError, union
 
 __version__ = "0.1.0"
 
-# Jupyter shows nets, reachability graphs and trees as pictures; the engine itself
-# never imports the drawing layer, so the hook is attached here, at the top.
-from .drawing.notebook import install as _install_notebook_display
+
+def _install_notebook_display() -> None:
+    """In an IPython session (Jupyter), show nets, reachability graphs and trees as pictures.
+
+    The engine never imports the drawing layer, so its hook is attached from here, at the
+    top, and only where IPython runs: a script or a command does not load the drawing layer
+    (networkx, scipy) to start. Elsewhere, ``petri_imitation.drawing.notebook.install()``.
+    """
+    if "IPython" in sys.modules:
+        from .drawing.notebook import install
+
+        install()
+
 
 _install_notebook_display()
 

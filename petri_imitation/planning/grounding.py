@@ -12,6 +12,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from . import _up
 from .errors import PlanningError
 from .pddl import GroundAction
 
@@ -103,12 +104,12 @@ def _grounded_action(action: Any, lifted: GroundAction) -> GroundedAction:
 
 def ground(problem: Any) -> GroundedProblem:
     """Ground a unified-planning problem (see the module docstring)."""
+    made = _up.grounder()  # first: it imports unified-planning's engines with ConfigSpace deferred
     from unified_planning.engines import CompilationKind
     from unified_planning.plans import ActionInstance
-    from unified_planning.shortcuts import Compiler
 
-    with Compiler(name="up_grounder", compilation_kind=CompilationKind.GROUNDING) as grounder:
-        result = grounder.compile(problem, CompilationKind.GROUNDING)
+    with made as engine:
+        result = engine.compile(problem, CompilationKind.GROUNDING)
     grounded = result.problem
     actions = []
     for action in grounded.actions:

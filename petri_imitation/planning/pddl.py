@@ -7,7 +7,8 @@
   ``up-fast-downward`` wheel is installed) and returns a :class:`Plan` of
   :class:`GroundAction`.
 
-unified-planning is imported only here, and only when called: the rest of the package
+unified-planning is imported only when called (through :mod:`._up`, which makes the
+pyperplan planners from their classes and defers ConfigSpace): the rest of the package
 works without the extra.
 """
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from . import _up
 from .errors import PlanningError
 
 __all__ = ["GroundAction", "Plan", "read_pddl", "solve", "available_planners", "DEFAULT_PLANNER"]
@@ -62,29 +64,17 @@ class Plan:
         return [a.label() for a in self.actions]
 
 
-def _up() -> Any:
-    try:
-        import unified_planning.shortcuts as shortcuts
-    except ImportError:
-        raise PlanningError("planning needs unified-planning and up-pyperplan: "
-                            "pip install 'petri-imitation[planning]'") from None
-    shortcuts.get_environment().credits_stream = None  # planners print no banner
-    return shortcuts
-
-
 def read_pddl(domain: str | os.PathLike[str], problem: str | os.PathLike[str]) -> Any:
     """The unified-planning problem of a PDDL domain and problem file.
 
     Raises PlanningError naming the file for a missing file or a parse error.
     """
-    _up()
-    from unified_planning.io import PDDLReader
-
     for path in (domain, problem):
         if not Path(path).is_file():
             raise PlanningError(f"{path}: no such PDDL file")
+    reader = _up.pddl_reader()
     try:
-        return PDDLReader().parse_problem(str(domain), str(problem))
+        return reader.parse_problem(str(domain), str(problem))
     except Exception as exc:  # the reader raises pyparsing and UP errors of many kinds
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise PlanningError(f"{problem} (domain {domain}): cannot read the PDDL: {first}") from None
@@ -92,8 +82,7 @@ def read_pddl(domain: str | os.PathLike[str], problem: str | os.PathLike[str]) -
 
 def available_planners() -> list[str]:
     """The one-shot planners unified-planning finds installed (e.g. ``pyperplan``, ``pyperplan-opt``)."""
-    shortcuts = _up()
-    factory = shortcuts.get_environment().factory
+    factory = _up.shortcuts().get_environment().factory
     names = []
     for name in factory.engines:
         if name.startswith(("pyperplan", "fast-downward", "enhsp", "tamer", "lpg")) and "[" not in name:
@@ -101,19 +90,29 @@ def available_planners() -> list[str]:
     return names
 
 
+def _planner(name: str) -> Any:
+    """The one-shot engine ``name``: pyperplan's from its class, any other through the factory."""
+    if name in _up.PYPERPLAN:
+        try:
+            return _up.pyperplan_planner(name)
+        except PlanningError:
+            pass  # up-pyperplan is absent: say so below, with what is installed
+    names = available_planners()
+    if name not in names:
+        raise PlanningError(f"planner {name!r} is not installed; installed: {', '.join(names) or 'none'}")
+    return _up.shortcuts().OneshotPlanner(name=name)
+
+
 def solve(problem: Any, planner: str = DEFAULT_PLANNER, *, max_seconds: float | None = None) -> Plan:
     """A plan for a unified-planning ``problem`` by the one-shot ``planner``.
 
     Raises PlanningError for an unknown planner, an unsolvable problem or a timeout.
     """
-    shortcuts = _up()
-    names = available_planners()
-    if planner not in names:
-        raise PlanningError(f"planner {planner!r} is not installed; installed: {', '.join(names) or 'none'}")
+    made = _planner(planner)
     from unified_planning.engines import PlanGenerationResultStatus as Status
 
     start = time.perf_counter()
-    with shortcuts.OneshotPlanner(name=planner) as engine:
+    with made as engine:
         result = engine.solve(problem, timeout=max_seconds) if max_seconds is not None else engine.solve(problem)
     seconds = time.perf_counter() - start
     if result.status == Status.TIMEOUT:
