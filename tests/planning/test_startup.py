@@ -37,7 +37,8 @@ def test_import_of_the_package_leaves_the_drawing_layer_unloaded():
 def test_in_ipython_the_package_attaches_the_notebook_display():
     seen = _python("import json, IPython, petri_imitation\n"
                    "from petri_imitation.analysis import ReachabilityGraph\n"
-                   "print(json.dumps([hasattr(c, '_repr_svg_') for c in (petri_imitation.PetriNet, ReachabilityGraph)]))")
+                   "classes = (petri_imitation.PetriNet, ReachabilityGraph)\n"
+                   "print(json.dumps([hasattr(c, '_repr_svg_') for c in classes]))")
     assert seen == [True, True]
 
 
