@@ -18,9 +18,9 @@ from __future__ import annotations
 import importlib
 import sys
 import types
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, TypeVar
 
 from .errors import PlanningError
 
@@ -31,6 +31,7 @@ PYPERPLAN = {"pyperplan": "EngineImpl", "pyperplan-opt": "OptEngineImpl"}
 
 _INSTALL = "planning needs unified-planning and up-pyperplan: pip install 'petri-imitation[planning]'"
 _CONFIGSPACE = "ConfigSpace"
+T = TypeVar("T")
 
 
 def _configuration_space(*args: Any, **kwargs: Any) -> Any:
@@ -57,39 +58,45 @@ def _configspace_deferred() -> Iterator[None]:
             del sys.modules[_CONFIGSPACE]
 
 
-def _import(name: str) -> Any:
+def _made(make: Callable[[], T]) -> T:
+    """``make()`` with ConfigSpace deferred; should the stand-in not do (a version of
+    unified-planning that imports more of ConfigSpace), again with the real package."""
     try:
-        return importlib.import_module(name)
+        with _configspace_deferred():
+            return make()
+    except ImportError:
+        pass
+    try:
+        return make()
     except ImportError:
         raise PlanningError(_INSTALL) from None
 
 
 def pddl_reader() -> Any:
     """A new ``unified_planning.io.PDDLReader`` (the first makes unified-planning's environment)."""
-    with _configspace_deferred():
-        return _import("unified_planning.io").PDDLReader()
+    return _made(lambda: importlib.import_module("unified_planning.io").PDDLReader())
 
 
 def pyperplan_planner(name: str) -> Any:
     """The one-shot planner ``name`` (a key of :data:`PYPERPLAN`), as the factory sets it up."""
-    with _configspace_deferred():
-        engine = getattr(_import("up_pyperplan.engine"), PYPERPLAN[name])()
+    engine = _made(lambda: getattr(importlib.import_module("up_pyperplan.engine"), PYPERPLAN[name])())
     engine.error_on_failed_checks = False  # the factory's setting for an engine asked by name
     return engine
 
 
 def grounder() -> Any:
     """unified-planning's own grounder (the factory's ``up_grounder``), grounding by default."""
-    with _configspace_deferred():
-        engine = _import("unified_planning.engines.compilers.grounder").Grounder()
-        engine.default = _import("unified_planning.engines").CompilationKind.GROUNDING
+    engine = _made(lambda: importlib.import_module("unified_planning.engines.compilers.grounder").Grounder())
+    engine.default = importlib.import_module("unified_planning.engines").CompilationKind.GROUNDING
     engine.error_on_failed_checks = False
     return engine
 
 
 def shortcuts() -> Any:
     """``unified_planning.shortcuts``, the factory's front, with the planners' banners off."""
-    with _configspace_deferred():
-        module = _import("unified_planning.shortcuts")
+    def make() -> Any:
+        module = importlib.import_module("unified_planning.shortcuts")
         module.get_environment().credits_stream = None
-    return module
+        return module
+
+    return _made(make)

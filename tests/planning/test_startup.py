@@ -74,3 +74,13 @@ def test_plan_is_the_same_where_configspace_is_already_imported(blocks):
     assert plans[0][1] is False and plans[1][1] is True  # deferred, then the real ConfigSpace first
     assert plans[0][0] == plans[1][0] and len(plans[0][0]) == 10
     assert plans[0][2] == plans[1][2] > 10  # the grounder gives the same ground actions
+
+
+def test_what_the_stand_in_cannot_serve_is_made_again_with_the_real_configspace():
+    pytest.importorskip("ConfigSpace")
+    seen = _python(
+        "import importlib, json, sys\n"
+        "from petri_imitation.planning import _up\n"
+        "name = _up._made(lambda: importlib.import_module('ConfigSpace.api').__name__)  # not in the stand-in\n"
+        "print(json.dumps([name, getattr(sys.modules['ConfigSpace'], '__deferred__', False)]))")
+    assert seen == ["ConfigSpace.api", False]
