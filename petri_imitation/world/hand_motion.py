@@ -19,7 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import BSpline
 
 from .errors import WorldError
 
@@ -102,6 +101,8 @@ def _check_dt(dt_s: float) -> None:
 
 def _spline_path(control: NDArray[np.float64], samples: int = 400) -> NDArray[np.float64]:
     """Dense samples shape (samples, 2) of the clamped cubic B-spline over ``control`` shape (K, 2)."""
+    from scipy.interpolate import BSpline  # here, not at import: scipy.interpolate costs the CLI 0.5 s to start
+
     degree = 3
     count = len(control)
     inner = np.linspace(0.0, 1.0, count - degree + 1)

@@ -84,3 +84,12 @@ def test_what_the_stand_in_cannot_serve_is_made_again_with_the_real_configspace(
         "name = _up._made(lambda: importlib.import_module('ConfigSpace.api').__name__)  # not in the stand-in\n"
         "print(json.dumps([name, getattr(sys.modules['ConfigSpace'], '__deferred__', False)]))")
     assert seen == ["ConfigSpace.api", False]
+
+
+def test_the_command_line_parser_loads_no_interpolation_statistics_or_learners():
+    # every command registered (--help, --version): the world's constants, not its heavy libraries
+    seen = _python("import json, sys\n"
+                   "from petri_imitation.cli.main import build_parser\n"
+                   "build_parser()\n"
+                   "print(json.dumps({m: m in sys.modules for m in ('scipy.interpolate', 'scipy.stats', 'sklearn')}))")
+    assert seen == {"scipy.interpolate": False, "scipy.stats": False, "sklearn": False}
