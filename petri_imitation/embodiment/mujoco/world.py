@@ -54,6 +54,9 @@ __all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world"]
 
 #: How high a block is lifted before a turn about the vertical begins, mm.
 CLEAR_MM = 10.0
+#: How high above the higher end of its path a block is at least lifted to be turned about the vertical, mm: the
+#: turn tips it (the wrist gives its tips for the turn), and a tipped 88 mm bar's low corner drops 10 mm and more.
+SQUARING_LIFT_MM = 30.0
 #: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
 REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
 
@@ -77,6 +80,22 @@ def _clear_shares(path: NDArray[np.float64], clear_mm: float = CLEAR_MM) -> NDAr
     if gained[-1] <= clear_mm * 1.5:
         return turn_shares(path)
     return np.asarray(np.clip((gained - clear_mm) / (gained.max() - clear_mm), 0.0, 1.0), dtype=float)
+
+
+def _lifted(path: NDArray[np.float64], lift_mm: float = SQUARING_LIFT_MM) -> tuple[NDArray[np.float64], int]:
+    """``path`` ((T, 2) mm) raised smoothly so that its highest point is at least ``lift_mm`` above its higher end (its
+    ends kept), and the index of that highest point (where a turn about the vertical is finished)."""
+    path = np.asarray(path, dtype=float)
+    top = int(np.argmax(path[:, 1]))
+    extra = max(0.0, max(float(path[0, 1]), float(path[-1, 1])) + lift_mm - float(path[top, 1]))
+    if extra <= 0.0 or len(path) < 3:
+        return path, top
+    if top in (0, len(path) - 1):
+        top = len(path) // 2
+    s = np.concatenate([np.linspace(0.0, 1.0, top + 1), np.linspace(1.0, 0.0, len(path) - top)[1:]])
+    raised = path.copy()
+    raised[:, 1] += extra * s * s * (3.0 - 2.0 * s)  # smoothstep up to the top and down again
+    return raised, top
 
 
 class NaoBody:
@@ -174,8 +193,13 @@ class NaoBody:
             return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
                            {"arm": "none"})
         squaring = bool(turn_vertical_deg) and self._turns_vertically()
+        top = len(path) - 1
+        if squaring:  # lifted well clear, turned on the way up and finished at the top, let down level
+            path, top = _lifted(path)
         shares = turn_shares(path) if turn_deg or turn_vertical_deg else np.zeros(len(path))
-        vertical = np.radians(turn_vertical_deg) * _clear_shares(path)
+        vertical = np.radians(turn_vertical_deg) * (_clear_shares(path[:top + 1]) if squaring else _clear_shares(path))
+        if squaring:
+            vertical = np.concatenate([vertical, np.full(len(path) - top - 1, vertical[-1])])
         posture: NDArray[np.float64] | None = None
         if squaring:
             side, reach_error, posture = self.choose_squaring_arm(path, vertical)
@@ -200,9 +224,21 @@ class NaoBody:
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
         keep = [float(np.radians(turn_deg) * share) for share in shares]
-        errors = self._track(side, path, keep if self.owner.wrist == "hold" else None,
-                             [float(v) for v in vertical] if squaring else None)
-        self._arrive(side, path[-1], 2.0 if squaring else 1.0, turning=squaring)
+        held = keep if self.owner.wrist == "hold" else None
+        if squaring:
+            errors = self._track(side, path[:top + 1], held[:top + 1] if held else None,
+                                 [float(v) for v in vertical[:top + 1]])
+            drive.turning = True
+            self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
+            motion = drive.hand_motion()
+            reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
+            errors += self._track(side, path[top + 1:], held[top + 1:] if held else None,
+                                  [reached] * (len(path) - top - 1))
+            drive.turning = False
+            self._arrive(side, path[-1], 1.0)
+        else:
+            errors = self._track(side, path, held)
+            self._arrive(side, path[-1], 1.0)
         final = drive.fingertip_mm() - path[-1]
         turned = float(np.degrees(drive.hand_turn()))  # how far the wrist really turned
         motion = drive.hand_motion()  # and about the vertical (what a rigid grip gives the block: grip="full")
