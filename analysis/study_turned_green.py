@@ -4,6 +4,7 @@ Usage::
 
     python analysis/study_turned_green.py [--seeds 0 1 2] [--figure docs/images/world3d_turned_green.png] [--json OUT]
     python analysis/study_turned_green.py --reach
+    python analysis/study_turned_green.py --sweep [--turns 0 2 3 4 5 6 7 8 10 12 15 20 30]
 
 For the free and the held wrist with ``grip="full"`` (a block follows the hand's whole rotation) and each seed: red
 and blue are set at CL and CR, and the NAO's left hand carries green from x = 165 mm to the centre of red and blue
@@ -12,6 +13,13 @@ tilt in the camera's plane at rest, its true state (scoring code), and what a ca
 person's 3-block demonstration, perceives of it in the robot's camera frames (state, centre, size as seen), without
 and with the 3D-specific faces step (``read_turn``, :mod:`petri_imitation.vision.faces`: the turn it reads). The
 figure shows each end scene from the robot's level camera and from a view above the table (not the robot's).
+
+``--sweep`` measures what turns the faces step can see: in the goal scene (red and blue on the table at x = -22
+and 22 mm, green on them), one block at a time is set turned about the vertical by each of ``--turns`` (degrees,
+both ways) and left to rest, and a perceiver fitted on a filmed person's demonstration, with the faces step and what
+it learned from those frames of square blocks (``learn_turn``), reads it in the robot's camera (perturbations at
+0.5, seeded) over 1.5 s; reported per turn: the turn read for each block and whether the block was perceived
+misaligned, and the smallest turn from which every block, both ways, was.
 
 ``--reach`` asks the arm's kinematics instead (no physics): how near each NAO arm, having closed on a block at the
 centre of red and blue (0, 61) mm, can come to turning it about the vertical by -30 to +30 degrees while keeping it
@@ -45,15 +53,60 @@ from petri_imitation.world.layout import TASKS, Placement  # noqa: E402
 DEFINITION = TASKS["three_blocks"]
 
 
-def fitted_perceiver(seed: int = 4) -> CameraPerceiver:
-    """A perceiver fitted on the robot's camera filming a person doing the 3-block task."""
+def filmed_demonstration(seed: int = 4) -> list[Frame]:
+    """The robot's camera filming a person doing the 3-block task: its frames."""
     world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=seed)
     with Recorder(world.sim, world.camera) as recorder:
         for placement in (Placement("red", "CL"), Placement("blue", "CR"), Placement("green", "C", ("blue", "red"))):
             world.person.place(placement)
         world.wait(2.0)
     world.close()
-    return CameraPerceiver(random_state=0).fit(recorder.film.frames)
+    return list(recorder.film.frames)
+
+
+def fitted_perceiver(seed: int = 4) -> CameraPerceiver:
+    """A perceiver fitted on the robot's camera filming a person doing the 3-block task."""
+    return CameraPerceiver(random_state=0).fit(filmed_demonstration(seed))
+
+
+def set_turned(world: MujocoWorld, block: str, x_mm: float, y_mm: float, turn_deg: float) -> None:
+    """Put ``block`` at (x, y) mm square in the plane, turned ``turn_deg`` about the vertical (the world's sign)."""
+    sim = world.sim
+    sim.set_block(block, x_mm, y_mm)
+    adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body[block]]])
+    half = math.radians(turn_deg) / 2
+    sim.data.qpos[adr + 3: adr + 7] = [math.cos(half), 0.0, 0.0, math.sin(half)]
+    sim.mj.mj_forward(sim.model, sim.data)
+
+
+def sweep(turns_deg: list[float], seed: int = 0) -> list[dict[str, Any]]:
+    """See ``--sweep`` in the module docstring: a row per block and turn."""
+    frames = filmed_demonstration()
+    perceiver = CameraPerceiver(random_state=0).fit(frames).learn_turn(frames)
+    world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=seed)
+    rows = []
+    for turn in sorted({t * sign for t in turns_deg for sign in (1.0, -1.0)}):
+        for block in ("red", "blue", "green"):
+            square = {"red": (-22.0, 20.2), "blue": (22.0, 20.2), "green": (0.0, 60.4)}
+            for name, (x, y) in square.items():
+                set_turned(world, name, x, y, turn if name == block else 0.0)
+            world.sim.settle(1.0)
+            rotation = world.sim.rotation(block)
+            at_rest = math.degrees(math.atan2(rotation[1, 0], rotation[0, 0]))
+            seen = perceived(world, perceiver, block)
+            state = seen.get("state") or {}
+            rows.append({"block": block, "turn_deg": turn, "at_rest_deg": round(at_rest, 2),
+                         "read_deg": seen.get("turn_deg"), "perceived_misaligned": state.get("aligned") is False,
+                         "truly_misaligned": world.truth()[block].aligned is False})
+            print(f"{block:5s} turned {turn:+5.1f} deg (at rest {at_rest:+6.2f}): read {seen.get('turn_deg')}, "
+                  f"perceived misaligned {rows[-1]['perceived_misaligned']}, truly {rows[-1]['truly_misaligned']}")
+    world.close()
+    seen_from = [t for t in sorted({abs(r["turn_deg"]) for r in rows})
+                 if all(r["perceived_misaligned"] for r in rows if abs(r["turn_deg"]) >= t)]
+    square_ok = all(not r["perceived_misaligned"] for r in rows if r["turn_deg"] == 0.0)
+    print(f"every block, both ways, perceived misaligned from {seen_from[0] if seen_from else None} deg on; "
+          f"square blocks perceived aligned: {square_ok}")
+    return rows
 
 
 def carry_green(wrist: str, seed: int) -> MujocoWorld:
@@ -71,8 +124,8 @@ def carry_green(wrist: str, seed: int) -> MujocoWorld:
     return world
 
 
-def perceived(world: MujocoWorld, perceiver: CameraPerceiver) -> dict[str, Any]:
-    """What the perceiver reads of green in the robot's camera frames over 1.5 s of the resting scene."""
+def perceived(world: MujocoWorld, perceiver: CameraPerceiver, block: str = "green") -> dict[str, Any]:
+    """What the perceiver reads of ``block`` in the robot's camera frames over 1.5 s of the resting scene."""
     perceiver.reset()
     percept = None
     for _ in range(9):
@@ -80,7 +133,7 @@ def perceived(world: MujocoWorld, perceiver: CameraPerceiver) -> dict[str, Any]:
         shot = world.camera.render()
         percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
     assert percept is not None
-    view = percept.blocks.get("green")
+    view = percept.blocks.get(block)
     if view is None:
         return {"seen": False}
     return {"seen": True, "still": percept.still, "state": asdict(view.state) if view.state else None,
@@ -138,7 +191,14 @@ def main() -> None:
     parser.add_argument("--figure", type=Path, default=None, help="write the figure (PNG) here")
     parser.add_argument("--json", type=Path, default=None)
     parser.add_argument("--reach", action="store_true", help="the kinematic question instead (see the docstring)")
+    parser.add_argument("--sweep", action="store_true", help="what turns the faces step sees (see the docstring)")
+    parser.add_argument("--turns", type=float, nargs="+", default=[0, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20, 30])
     args = parser.parse_args()
+    if args.sweep:
+        rows = sweep(args.turns)
+        if args.json is not None:
+            args.json.write_text(json.dumps(rows, indent=1))
+        return
     if args.reach:
         reach = turn_back_reach()
         if args.json is not None:

@@ -44,6 +44,7 @@ from ...world.staging import staged_world
 from ..physical import _shifted
 from ..protocols import Action, Frame, Outcome
 from .camera import MujocoCamera
+from .arm import in_plane_rad
 from .film import Recorder
 from .person import Person
 from .physics import MujocoSim
@@ -57,6 +58,13 @@ CLEAR_MM = 10.0
 #: How high above the higher end of its path a block is at least lifted to be turned about the vertical, mm: the
 #: turn tips it (the wrist gives its tips for the turn), and a tipped 88 mm bar's low corner drops 10 mm and more.
 SQUARING_LIFT_MM = 30.0
+#: A squaring carry whose wrist, by the robot's own joint angles, turned short of the turn asked by more than this
+#: (degrees) is followed by another (a fresh grasp where the block was let go), at most :data:`SQUARING_REPEATS` times:
+#: the camera does not see a turn under about 10 degrees, so the robot checks its own wrist instead.
+SQUARING_SHORT_DEG = 2.0
+SQUARING_REPEATS = 2
+#: A held block counts as level again when its tips are under this, degrees.
+LEVEL_DEG = 1.5
 #: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
 REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
 
@@ -96,6 +104,12 @@ def _lifted(path: NDArray[np.float64], lift_mm: float = SQUARING_LIFT_MM) -> tup
     raised = path.copy()
     raised[:, 1] += extra * s * s * (3.0 - 2.0 * s)  # smoothstep up to the top and down again
     return raised, top
+
+
+def _tips_deg(motion: NDArray[np.float64]) -> float:
+    """The larger of a held block's tips (degrees) under the hand's rotation ``motion`` (3, 3) since it closed: in the
+    camera's plane, and towards or away from the camera."""
+    return float(np.degrees(max(abs(in_plane_rad(motion)), abs(np.arctan2(motion[1, 2], motion[2, 2])))))
 
 
 class NaoBody:
@@ -182,12 +196,39 @@ class NaoBody:
             sim.step()
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
+    def _level(self, side: ArmSide, point: NDArray[np.float64], max_s: float = 1.0) -> float:
+        """Hold the hand at ``point`` (at most ``max_s``) until the held block is level again, its tips (in the
+        camera's plane and towards it, by the arm's joint angles) within :data:`LEVEL_DEG` or no longer coming down;
+        the larger tip left, degrees."""
+        sim, drive = self.owner.sim, self.owner.sim.arms[side]
+        last = np.inf
+        for k in range(int(max_s / sim.dt_s)):
+            tip = _tips_deg(drive.hand_motion())
+            if tip < LEVEL_DEG or (k % 12 == 11 and tip > last - 0.1):
+                break
+            last = tip if k % 12 == 11 else last
+            drive.aim(float(point[0]), float(point[1]))
+            sim.step()
+        return _tips_deg(drive.hand_motion())
+
     def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
-                    turn_vertical_deg: float = 0.0) -> Outcome:
+                    turn_vertical_deg: float = 0.0, repeats: int = SQUARING_REPEATS) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
         orientation (turned by ``turn_deg`` in the camera's plane as the block rises,
         :func:`~petri_imitation.world.hand_motion.turn_shares`, and, with a rigid grip and the held wrist, by
-        ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw."""
+        ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw. A turn about the
+        vertical that the wrist, by its joint angles, left short by over :data:`SQUARING_SHORT_DEG` is carried on
+        in place by up to ``repeats`` more such carries."""
+        outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg)
+        short = turn_vertical_deg - float(outcome.detail.get("wrist_turn_vertical_deg", turn_vertical_deg))
+        if not (outcome.ok and self._turns_vertically() and repeats > 0 and abs(short) > SQUARING_SHORT_DEG):
+            return outcome
+        end = np.asarray(path, dtype=float)[-1]
+        return self.carry_along(block, np.tile(end, (len(path), 1)), turn_vertical_deg=short, repeats=repeats - 1)
+
+    def _carry_once(self, block: str, path: NDArray[np.float64], *, turn_deg: float,
+                    turn_vertical_deg: float) -> Outcome:
+        """One carry of :meth:`carry_along` (no repeat)."""
         sim = self.owner.sim
         if block not in sim.block_names:
             return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
@@ -232,6 +273,10 @@ class NaoBody:
             self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
             motion = drive.hand_motion()
             reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
+            drive.keep_yaw, drive.turning, drive.levelling = reached, False, True
+            self._level(side, path[top])  # a block let down tipped twists itself and its supports as it lands
+            motion = drive.hand_motion()  # the turn the levelling left, kept on the way down
+            reached = float(np.arctan2(motion[1, 0], motion[0, 0]))
             errors += self._track(side, path[top + 1:], held[top + 1:] if held else None,
                                   [reached] * (len(path) - top - 1))
             drive.turning = False
@@ -244,9 +289,10 @@ class NaoBody:
         motion = drive.hand_motion()  # and about the vertical (what a rigid grip gives the block: grip="full")
         released_yaw = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         turned_vertical = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
+        tipped = round(_tips_deg(motion), 2)
         grip.release()
         drive.keep = drive.grasped = None
-        drive.keep_yaw, drive.squaring, drive.turning = 0.0, False, False
+        drive.keep_yaw, drive.squaring, drive.turning, drive.levelling = 0.0, False, False, False
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
@@ -254,7 +300,8 @@ class NaoBody:
                        "wrist_turn_deg": round(turned, 2), "wrist_turn_asked_deg": round(float(turn_deg), 2),
                        "wrist_missed_deg": round(turned - float(turn_deg), 2),
                        **({"wrist_turn_vertical_deg": turned_vertical,
-                           "wrist_turn_vertical_asked_deg": round(float(turn_vertical_deg), 2)}
+                           "wrist_turn_vertical_asked_deg": round(float(turn_vertical_deg), 2),
+                           "released_tip_deg": tipped}
                           if turn_vertical_deg else {})})
         sim.settle(self.owner.settle_s)
         x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
