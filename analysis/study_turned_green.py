@@ -194,15 +194,10 @@ def main() -> None:
     parser.add_argument("--sweep", action="store_true", help="what turns the faces step sees (see the docstring)")
     parser.add_argument("--turns", type=float, nargs="+", default=[0, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20, 30])
     args = parser.parse_args()
-    if args.sweep:
-        rows = sweep(args.turns)
+    if args.sweep or args.reach:
+        found = sweep(args.turns) if args.sweep else turn_back_reach()
         if args.json is not None:
-            args.json.write_text(json.dumps(rows, indent=1))
-        return
-    if args.reach:
-        reach = turn_back_reach()
-        if args.json is not None:
-            args.json.write_text(json.dumps(reach, indent=1))
+            args.json.write_text(json.dumps(found, indent=1))
         return
     perceiver = fitted_perceiver()
     faces = copy.deepcopy(perceiver)

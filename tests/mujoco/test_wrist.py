@@ -247,3 +247,55 @@ def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> No
     assert abs(turned) < 5.0
     assert world.truth() == definition.goal_scene()
     world.close()
+
+
+def test_a_squaring_carry_turns_its_block_clear_of_its_supports_and_carries_on_while_its_wrist_fell_short(
+        gl: str, nao_urdf: Path) -> None:
+    """Green turned -23 degrees on red and blue (the teach stage's seed 3), squared by a carry whose planned path
+    rises only 8 mm: the body lifts it clear before turning it (a tipped green turned low drags red round, under
+    what the camera sees), and, where the wrist's joint angles say the turn fell short, carries it on in place."""
+    from petri_imitation.embodiment.mujoco.world import SQUARING_SHORT_DEG, mujoco_world
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
+                         wrist="hold", grip="full")
+    sim = world.sim
+    sim.set_block("red", -23.7, 20.2)
+    sim.set_block("blue", 19.3, 20.2)
+    sim.set_block("green", -0.6, 60.4)
+    adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body["green"]]])
+    sim.data.qpos[adr + 3: adr + 7] = [math.cos(math.radians(-11.6)), 0.0, 0.0, math.sin(math.radians(-11.6))]
+    sim.mj.mj_forward(sim.model, sim.data)
+    sim.settle(1.0)
+
+    def yaw(block: str) -> float:
+        rotation = sim.rotation(block)
+        return math.degrees(math.atan2(rotation[1, 0], rotation[0, 0]))
+
+    turned, supports_top = yaw("green"), max(sim.top_mm("red"), sim.top_mm("blue"))
+    held: list[tuple[float, float]] = []  # in the first carry: green's turn, its lowest corner above its supports
+
+    def observe(s: MujocoSim) -> None:
+        if s.holder("green") is not None and not world.executions:
+            held.append((yaw("green"), float(s.corners_mm("green")[:, 1].min()) - supports_top))
+
+    x, y, _ = sim.pose_mm("green")
+    s = np.linspace(0.0, 1.0, 150)
+    path = np.column_stack([np.full_like(s, x), y + 8.0 * np.sin(np.pi * s) ** 2])
+    sim.observers.append(observe)
+    outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=-turned))
+    sim.observers.remove(observe)
+    assert outcome.ok, outcome.cause
+    first = world.executions[0]
+    progress = [((y - turned) / first["wrist_turn_vertical_deg"], low) for y, low in held]
+    turning = [low for share, low in progress if 0.1 < share < 0.7]
+    assert turning and min(turning) > 5.0  # turned clear of red and blue (a low turn: its corner below their tops)
+    assert abs(yaw("red")) < 3.0 and abs(yaw("blue")) < 3.0  # neither dragged round
+    short = first["wrist_turn_vertical_asked_deg"] - first["wrist_turn_vertical_deg"]
+    if abs(short) > SQUARING_SHORT_DEG:  # carried on in place by what the robot's own wrist left undone
+        assert len(world.executions) >= 2
+        assert world.executions[1]["wrist_turn_vertical_asked_deg"] == pytest.approx(short, abs=0.02)
+    else:
+        assert len(world.executions) == 1
+    world.close()

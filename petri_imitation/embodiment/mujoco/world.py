@@ -43,8 +43,8 @@ from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement, nearest
 from ...world.staging import staged_world
 from ..physical import _shifted
 from ..protocols import Action, Frame, Outcome
-from .camera import MujocoCamera
 from .arm import in_plane_rad
+from .camera import MujocoCamera
 from .film import Recorder
 from .person import Person
 from .physics import MujocoSim
@@ -220,7 +220,8 @@ class NaoBody:
         vertical that the wrist, by its joint angles, left short by over :data:`SQUARING_SHORT_DEG` is carried on
         in place by up to ``repeats`` more such carries."""
         outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg)
-        short = turn_vertical_deg - float(outcome.detail.get("wrist_turn_vertical_deg", turn_vertical_deg))
+        reached = outcome.detail.get("wrist_turn_vertical_deg")
+        short = turn_vertical_deg - (float(reached) if isinstance(reached, int | float) else turn_vertical_deg)
         if not (outcome.ok and self._turns_vertically() and repeats > 0 and abs(short) > SQUARING_SHORT_DEG):
             return outcome
         end = np.asarray(path, dtype=float)[-1]
