@@ -100,7 +100,6 @@ class ArmDrive:
         self.keep_yaw = 0.0  # that turn since the hand closed (rad, :meth:`yaw_terms`): 0 keeps it, else turns it
         self.squaring = False  # a carry that turns its block about the vertical: the turn weighs more
         self.turning = False  # while it turns: the block's tips weigh less (_TIP_WEIGHT_MM)
-        self.levelling = False  # once turned: its turn weighs less (_TIP_WEIGHT_MM) than its tips, to let it down level
         self._plan = mj.MjData(model)  # the arm's own kinematics, for planning (no physics is stepped in it)
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
 
@@ -128,9 +127,7 @@ class ArmDrive:
                                           yaw_rad=self.keep_yaw if self.hold_yaw else None,
                                           tip_weight_mm=_TIP_WEIGHT_MM if self.turning else
                                           _SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM,
-                                          yaw_weight_mm=_TIP_WEIGHT_MM if self.levelling else
-                                          _SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM,
-                                          roll_weight_mm=_SQUARING_WEIGHT_MM if self.levelling else _TIP_WEIGHT_MM)
+                                          yaw_weight_mm=_SQUARING_WEIGHT_MM if self.squaring else _ANGLE_WEIGHT_MM)
             if error > _POSE_TOLERANCE_MM or float(np.abs(q - self.goal).max()) > _POSE_MAX_JUMP_RAD:
                 q, error = self.solve(x_mm, y_mm)
         else:
@@ -250,8 +247,7 @@ class ArmDrive:
     def solve_pose(self, x_mm: float, y_mm: float, angle_rad: float, seed: NDArray[np.float64],
                    iterations: int = _POSE_ITERATIONS, *, yaw_rad: float | None = None,
                    tip_weight_mm: float = _ANGLE_WEIGHT_MM,
-                   yaw_weight_mm: float = _ANGLE_WEIGHT_MM,
-                   roll_weight_mm: float = _TIP_WEIGHT_MM) -> tuple[NDArray[np.float64], float, float]:
+                   yaw_weight_mm: float = _ANGLE_WEIGHT_MM) -> tuple[NDArray[np.float64], float, float]:
         """Joint angles (5,) from ``seed`` that put the fingertips at (x, y) of the plane and turn the hand to
         ``angle_rad`` in the camera's plane (and, with ``yaw_rad``, to that turn about the vertical,
         :meth:`yaw_terms`, the block kept from tipping towards the camera, :meth:`roll_terms`) as near as the joint
@@ -269,8 +265,8 @@ class ArmDrive:
                 jac, err = np.vstack([jp, tip * ja]), np.append(e_p, tip * e_a)
                 if yaw_rad is not None:  # the turn about the vertical, the block kept upright (no tip to the camera)
                     (yaw, jy), (roll, jroll) = self.yaw_terms(), self.roll_terms()
-                    jac = np.vstack([jac, yaw_weight_mm * jy, roll_weight_mm * jroll])
-                    err = np.append(err, [yaw_weight_mm * _wrap(yaw_rad - yaw), -roll_weight_mm * roll])
+                    jac = np.vstack([jac, yaw_weight_mm * jy, _TIP_WEIGHT_MM * jroll])
+                    err = np.append(err, [yaw_weight_mm * _wrap(yaw_rad - yaw), -_TIP_WEIGHT_MM * roll])
             else:
                 jac, err = jp, e_p
             push = jac.T @ err

@@ -63,8 +63,6 @@ SQUARING_LIFT_MM = 30.0
 #: the camera does not see a turn under about 10 degrees, so the robot checks its own wrist instead.
 SQUARING_SHORT_DEG = 2.0
 SQUARING_REPEATS = 2
-#: A held block counts as level again when its tips are under this, degrees.
-LEVEL_DEG = 1.5
 #: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
 REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
 
@@ -196,21 +194,6 @@ class NaoBody:
             sim.step()
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
-    def _level(self, side: ArmSide, point: NDArray[np.float64], max_s: float = 1.0) -> float:
-        """Hold the hand at ``point`` (at most ``max_s``) until the held block is level again, its tips (in the
-        camera's plane and towards it, by the arm's joint angles) within :data:`LEVEL_DEG` or no longer coming down;
-        the larger tip left, degrees."""
-        sim, drive = self.owner.sim, self.owner.sim.arms[side]
-        last = np.inf
-        for k in range(int(max_s / sim.dt_s)):
-            tip = _tips_deg(drive.hand_motion())
-            if tip < LEVEL_DEG or (k % 12 == 11 and tip > last - 0.1):
-                break
-            last = tip if k % 12 == 11 else last
-            drive.aim(float(point[0]), float(point[1]))
-            sim.step()
-        return _tips_deg(drive.hand_motion())
-
     def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
                     turn_vertical_deg: float = 0.0, repeats: int = SQUARING_REPEATS) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
@@ -274,10 +257,6 @@ class NaoBody:
             self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
             motion = drive.hand_motion()
             reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
-            drive.keep_yaw, drive.turning, drive.levelling = reached, False, True
-            self._level(side, path[top])  # a block let down tipped twists itself and its supports as it lands
-            motion = drive.hand_motion()  # the turn the levelling left, kept on the way down
-            reached = float(np.arctan2(motion[1, 0], motion[0, 0]))
             errors += self._track(side, path[top + 1:], held[top + 1:] if held else None,
                                   [reached] * (len(path) - top - 1))
             drive.turning = False
@@ -293,7 +272,7 @@ class NaoBody:
         tipped = round(_tips_deg(motion), 2)
         grip.release()
         drive.keep = drive.grasped = None
-        drive.keep_yaw, drive.squaring, drive.turning, drive.levelling = 0.0, False, False, False
+        drive.keep_yaw, drive.squaring, drive.turning = 0.0, False, False
         end = drive.fingertip_mm()
         self._track(side, np.linspace(end, end + (0.0, 60.0), max(2, int(0.3 / sim.dt_s))))
         detail.update({"max_error_mm": float(max(errors, default=0.0)),
