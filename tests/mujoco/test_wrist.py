@@ -214,20 +214,29 @@ def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_fac
     world.close()
 
 
-def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> None:
-    """Green set down turned by the NAO's own carry (rigid grip, held wrist), then carried again with the turn back
-    asked (``Action.turn_vertical_deg``, the robot's correction of the turn it perceived): the arm closes its hand
-    in a posture that leaves the wrist room and turns green once it is clear; where the joint ranges let it turn
-    only part of the way, a second such carry (the monitor's, while green is still seen turned) sets it square."""
+def _rigid_world(nao_urdf: Path, red_x_mm: float, blue_x_mm: float) -> MujocoWorld:
+    """The 3-block scene with the rigid grip and the held wrist, red and blue set on the table at these x (mm)."""
     from petri_imitation.embodiment.mujoco.world import mujoco_world
     from petri_imitation.world.layout import TASKS
 
     definition = TASKS["three_blocks"]
     world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
                          wrist="hold", grip="full")
+    world.sim.set_block("red", red_x_mm, 20.2)
+    world.sim.set_block("blue", blue_x_mm, 20.2)
+    return world
+
+
+def test_the_nao_turns_a_turned_block_back_square(gl: str, nao_urdf: Path) -> None:
+    """Green set down turned by the NAO's own carry (rigid grip, held wrist), then carried again with the turn back
+    asked (``Action.turn_vertical_deg``, the robot's correction of the turn it perceived): the arm closes its hand
+    in a posture that leaves the wrist room and turns green once it is clear; where the joint ranges let it turn
+    only part of the way, a second such carry (the monitor's, while green is still seen turned) sets it square."""
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    world = _rigid_world(nao_urdf, -22.0, 22.0)
     sim = world.sim
-    sim.set_block("red", -22.0, 20.2)
-    sim.set_block("blue", 22.0, 20.2)
     sim.settle(1.0)
     x, y, _ = sim.pose_mm("green")
     path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=0).positions_mm
@@ -254,15 +263,12 @@ def test_a_squaring_carry_turns_its_block_clear_of_its_supports_and_carries_on_w
     """Green turned -23 degrees on red and blue (the teach stage's seed 3), squared by a carry whose planned path
     rises only 8 mm: the body lifts it clear before turning it (a tipped green turned low drags red round, under
     what the camera sees), and, where the wrist's joint angles say the turn fell short, carries it on in place."""
-    from petri_imitation.embodiment.mujoco.world import SQUARING_SHORT_DEG, mujoco_world
+    from petri_imitation.embodiment.mujoco.world import SQUARING_SHORT_DEG
     from petri_imitation.world.layout import TASKS
 
     definition = TASKS["three_blocks"]
-    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, perturb=0.0, urdf=nao_urdf,
-                         wrist="hold", grip="full")
+    world = _rigid_world(nao_urdf, -23.7, 19.3)
     sim = world.sim
-    sim.set_block("red", -23.7, 20.2)
-    sim.set_block("blue", 19.3, 20.2)
     sim.set_block("green", -0.6, 60.4)
     adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body["green"]]])
     sim.data.qpos[adr + 3: adr + 7] = [math.cos(math.radians(-11.6)), 0.0, 0.0, math.sin(math.radians(-11.6))]
