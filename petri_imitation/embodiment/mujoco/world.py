@@ -219,7 +219,7 @@ class NaoBody:
                            {"arm": "none"})
         squaring = bool(turn_vertical_deg) and self._turns_vertically()
         top = len(path) - 1
-        if squaring:  # lifted well clear, turned on the way up and finished at the top, let down level
+        if squaring:  # lifted well clear, turned on the way up and finished at the top, let down holding that turn
             path, top = _lifted(path)
         shares = turn_shares(path) if turn_deg or turn_vertical_deg else np.zeros(len(path))
         vertical = np.radians(turn_vertical_deg) * (_clear_shares(path[:top + 1]) if squaring else _clear_shares(path))
