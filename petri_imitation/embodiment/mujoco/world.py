@@ -16,7 +16,8 @@
   sets a tilted block right), as far as the joint ranges allow; with ``grip="full"`` (the block follows the hand's
   whole rotation) it keeps the block square too, or turns it about the vertical by ``turn_vertical_deg`` (a
   block perceived turned set square), choosing the arm and the posture to close the hand in that leave the wrist
-  room for it, the turn begun once the block is 10 mm clear;
+  room for it, the block lifted at least 30 mm, the turn begun once it is 10 mm clear and finished at the top,
+  and carried on in place while the wrist's own joint angles say the turn fell short;
 - its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
 
 ``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
