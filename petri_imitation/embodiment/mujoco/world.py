@@ -16,7 +16,8 @@
   sets a tilted block right), as far as the joint ranges allow; with ``grip="full"`` (the block follows the hand's
   whole rotation) it keeps the block square too, or turns it about the vertical by ``turn_vertical_deg`` (a
   block perceived turned set square), choosing the arm and the posture to close the hand in that leave the wrist
-  room for it, the turn begun once the block is 10 mm clear;
+  room for it, the block lifted at least 30 mm, the turn begun once it is 10 mm clear and finished at the top,
+  and carried on in place while the wrist's own joint angles say the turn fell short;
 - its **clock** is the simulation (:meth:`MujocoWorld.wait` steps it).
 
 ``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
@@ -43,6 +44,7 @@ from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement, nearest
 from ...world.staging import staged_world
 from ..physical import _shifted
 from ..protocols import Action, Frame, Outcome
+from .arm import in_plane_rad
 from .camera import MujocoCamera
 from .film import Recorder
 from .person import Person
@@ -54,6 +56,14 @@ __all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world"]
 
 #: How high a block is lifted before a turn about the vertical begins, mm.
 CLEAR_MM = 10.0
+#: How high above the higher end of its path a block is at least lifted to be turned about the vertical, mm: the
+#: turn tips it (the wrist gives its tips for the turn), and a tipped 88 mm bar's low corner drops 10 mm and more.
+SQUARING_LIFT_MM = 30.0
+#: A squaring carry whose wrist, by the robot's own joint angles, turned short of the turn asked by more than this
+#: (degrees) is followed by another (a fresh grasp where the block was let go), at most :data:`SQUARING_REPEATS` times:
+#: the camera does not see a turn under about 10 degrees, so the robot checks its own wrist instead.
+SQUARING_SHORT_DEG = 2.0
+SQUARING_REPEATS = 2
 #: NAO arm rest points (x, y) mm, by the NAO's side (its right arm on the camera's left).
 REST_MM: dict[ArmSide, tuple[float, float]] = {"right": (-120.0, 160.0), "left": (120.0, 160.0)}
 
@@ -77,6 +87,28 @@ def _clear_shares(path: NDArray[np.float64], clear_mm: float = CLEAR_MM) -> NDAr
     if gained[-1] <= clear_mm * 1.5:
         return turn_shares(path)
     return np.asarray(np.clip((gained - clear_mm) / (gained.max() - clear_mm), 0.0, 1.0), dtype=float)
+
+
+def _lifted(path: NDArray[np.float64], lift_mm: float = SQUARING_LIFT_MM) -> tuple[NDArray[np.float64], int]:
+    """``path`` ((T, 2) mm) raised smoothly so that its highest point is at least ``lift_mm`` above its higher end (its
+    ends kept), and the index of that highest point (where a turn about the vertical is finished)."""
+    path = np.asarray(path, dtype=float)
+    top = int(np.argmax(path[:, 1]))
+    extra = max(0.0, max(float(path[0, 1]), float(path[-1, 1])) + lift_mm - float(path[top, 1]))
+    if extra <= 0.0 or len(path) < 3:
+        return path, top
+    if top in (0, len(path) - 1):
+        top = len(path) // 2
+    s = np.concatenate([np.linspace(0.0, 1.0, top + 1), np.linspace(1.0, 0.0, len(path) - top)[1:]])
+    raised = path.copy()
+    raised[:, 1] += extra * s * s * (3.0 - 2.0 * s)  # smoothstep up to the top and down again
+    return raised, top
+
+
+def _tips_deg(motion: NDArray[np.float64]) -> float:
+    """The larger of a held block's tips (degrees) under the hand's rotation ``motion`` (3, 3) since it closed: in the
+    camera's plane, and towards or away from the camera."""
+    return float(np.degrees(max(abs(in_plane_rad(motion)), abs(np.arctan2(motion[1, 2], motion[2, 2])))))
 
 
 class NaoBody:
@@ -164,18 +196,36 @@ class NaoBody:
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
     def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
-                    turn_vertical_deg: float = 0.0) -> Outcome:
+                    turn_vertical_deg: float = 0.0, repeats: int = SQUARING_REPEATS) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
         orientation (turned by ``turn_deg`` in the camera's plane as the block rises,
         :func:`~petri_imitation.world.hand_motion.turn_shares`, and, with a rigid grip and the held wrist, by
-        ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw."""
+        ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw. A turn about the
+        vertical that the wrist, by its joint angles, left short by over :data:`SQUARING_SHORT_DEG` is carried on
+        in place by up to ``repeats`` more such carries."""
+        outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg)
+        reached = outcome.detail.get("wrist_turn_vertical_deg")
+        short = turn_vertical_deg - (float(reached) if isinstance(reached, int | float) else turn_vertical_deg)
+        if not (outcome.ok and self._turns_vertically() and repeats > 0 and abs(short) > SQUARING_SHORT_DEG):
+            return outcome
+        end = np.asarray(path, dtype=float)[-1]
+        return self.carry_along(block, np.tile(end, (len(path), 1)), turn_vertical_deg=short, repeats=repeats - 1)
+
+    def _carry_once(self, block: str, path: NDArray[np.float64], *, turn_deg: float,
+                    turn_vertical_deg: float) -> Outcome:
+        """One carry of :meth:`carry_along` (no repeat)."""
         sim = self.owner.sim
         if block not in sim.block_names:
             return Outcome(False, f"no block {block!r} in the scene (present: {', '.join(sim.block_names)})",
                            {"arm": "none"})
         squaring = bool(turn_vertical_deg) and self._turns_vertically()
+        top = len(path) - 1
+        if squaring:  # lifted well clear, turned on the way up and finished at the top, let down holding that turn
+            path, top = _lifted(path)
         shares = turn_shares(path) if turn_deg or turn_vertical_deg else np.zeros(len(path))
-        vertical = np.radians(turn_vertical_deg) * _clear_shares(path)
+        vertical = np.radians(turn_vertical_deg) * (_clear_shares(path[:top + 1]) if squaring else _clear_shares(path))
+        if squaring:
+            vertical = np.concatenate([vertical, np.full(len(path) - top - 1, vertical[-1])])
         posture: NDArray[np.float64] | None = None
         if squaring:
             side, reach_error, posture = self.choose_squaring_arm(path, vertical)
@@ -200,14 +250,27 @@ class NaoBody:
             return Outcome(False, f"the NAO's {side} hand's grasp of {block!r} at {np.round(path[0], 1).tolist()} "
                            "found no block", {**detail, "grasp_failed": True})
         keep = [float(np.radians(turn_deg) * share) for share in shares]
-        errors = self._track(side, path, keep if self.owner.wrist == "hold" else None,
-                             [float(v) for v in vertical] if squaring else None)
-        self._arrive(side, path[-1], 2.0 if squaring else 1.0, turning=squaring)
+        held = keep if self.owner.wrist == "hold" else None
+        if squaring:
+            errors = self._track(side, path[:top + 1], held[:top + 1] if held else None,
+                                 [float(v) for v in vertical[:top + 1]])
+            drive.turning = True
+            self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
+            motion = drive.hand_motion()
+            reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
+            errors += self._track(side, path[top + 1:], held[top + 1:] if held else None,
+                                  [reached] * (len(path) - top - 1))
+            drive.turning = False
+            self._arrive(side, path[-1], 1.0)
+        else:
+            errors = self._track(side, path, held)
+            self._arrive(side, path[-1], 1.0)
         final = drive.fingertip_mm() - path[-1]
         turned = float(np.degrees(drive.hand_turn()))  # how far the wrist really turned
         motion = drive.hand_motion()  # and about the vertical (what a rigid grip gives the block: grip="full")
         released_yaw = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
         turned_vertical = round(float(np.degrees(np.arctan2(motion[1, 0], motion[0, 0]))), 2)
+        tipped = round(_tips_deg(motion), 2)
         grip.release()
         drive.keep = drive.grasped = None
         drive.keep_yaw, drive.squaring, drive.turning = 0.0, False, False
@@ -218,7 +281,8 @@ class NaoBody:
                        "wrist_turn_deg": round(turned, 2), "wrist_turn_asked_deg": round(float(turn_deg), 2),
                        "wrist_missed_deg": round(turned - float(turn_deg), 2),
                        **({"wrist_turn_vertical_deg": turned_vertical,
-                           "wrist_turn_vertical_asked_deg": round(float(turn_vertical_deg), 2)}
+                           "wrist_turn_vertical_asked_deg": round(float(turn_vertical_deg), 2),
+                           "released_tip_deg": tipped}
                           if turn_vertical_deg else {})})
         sim.settle(self.owner.settle_s)
         x, y, angle = sim.pose_mm(block)  # the world's own record (scoring only), not the robot's outcome
