@@ -236,8 +236,7 @@ def symbolic_first(net: PetriNet, engine: str, *, max_states: int | None, deadli
         space, why = retry, f"{why}; {unsafe}"
     if not space.complete:
         return _incomplete(space, why), ""
-    figures = symbolic_figures(space, deadline=deadline)
-    clock.done("diagram analyses")
+    figures = symbolic_figures(space, deadline=deadline, max_bytes=max_bytes, clock=clock)
     figures.update(engine="symbolic", engine_reason=why, symbolic_peak_bytes=space.peak_bytes,
                    symbolic_seconds=round(space.seconds, 6))
     return figures, ""

@@ -241,19 +241,13 @@ class SymbolicLabels:
         return out | (self.dead() & z) if self.stutter else out
 
     def eu(self, a: Any, b: Any) -> Any:
-        """``E[a U b]``: least fixpoint, each transition's preimage added as soon as it is computed."""
-        from ..analysis.symbolic.saturation import Stopped
+        """``E[a U b]``: ``b`` and the markings of ``a`` that reach it through ``a``, by backward saturation
+        constrained to ``a`` (:class:`~petri_imitation.analysis.symbolic.saturation._Saturator`)."""
+        from ..analysis.symbolic.saturation import _Saturator
 
-        bdd, z = self.bdd, b
-        while True:
-            before = z
-            for event in self.events:
-                z = z | (event.preimage(bdd, z) & a)
-                reason = self.poll()
-                if reason is not None:
-                    raise Stopped(reason)
-            if z == before:
-                return z
+        if b == self.bdd.false or a == self.bdd.false:
+            return b
+        return _Saturator(self.encoding, False, self.poll, backward=True).run(b, within=a)
 
     def eg(self, a: Any) -> Any:
         """``EG a``: greatest fixpoint; a dead a-marking ends a maximal path inside a."""

@@ -24,10 +24,19 @@ def _children(f: Any) -> tuple[Any, Any]:
     return f.low, f.high
 
 
+#: Nodes a fold visits between two polls of the limits.
+POLL_NODES = 4096
+
+
 def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
-          combine: Callable[[int, int, T, int, T], T]) -> tuple[T, int]:
-    """Bottom-up value of ``root`` and its level; ``combine(level, low_level, low, high_level, high)``."""
+          combine: Callable[[int, int, T, int, T], T], poll: Callable[[], str | None] | None = None) -> tuple[T, int]:
+    """Bottom-up value of ``root`` and its level; ``combine(level, low_level, low, high_level, high)``.
+
+    ``poll`` is called every :data:`POLL_NODES` nodes; a limit it names stops the fold with
+    :class:`~petri_imitation.analysis.symbolic.encoding.Stopped`.
+    """
     true_key, false_key = int(bdd.true), int(bdd.false)
+    visits = 0
     memo: dict[int, tuple[T, int]] = {true_key: (on_true, n_levels), false_key: (on_false, n_levels)}
     children: dict[int, tuple[Any, Any]] = {}
     stack = [root]
@@ -37,6 +46,9 @@ def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
         if key in memo:
             stack.pop()
             continue
+        visits += 1
+        if poll is not None and visits % POLL_NODES == 0:
+            _stop_if(poll())
         kids = children.get(key)
         if kids is None:
             kids = children[key] = _children(f)
@@ -56,30 +68,37 @@ def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
     return memo[int(root)]
 
 
-def exact_count(bdd: Any, root: Any, n_levels: int) -> int:
+def _stop_if(reason: str | None) -> None:
+    if reason is not None:
+        from .encoding import Stopped
+
+        raise Stopped(reason)
+
+
+def exact_count(bdd: Any, root: Any, n_levels: int, poll: Callable[[], str | None] | None = None) -> int:
     """Satisfying assignments of ``root`` over the ``n_levels`` variables of the manager, exactly."""
 
     def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
         return (lv << (ll - level - 1)) + (hv << (hl - level - 1))
 
-    value, level = _fold(bdd, root, n_levels, 1, 0, combine)
+    value, level = _fold(bdd, root, n_levels, 1, 0, combine, poll)
     return value << level
 
 
 _NONE = -(1 << 62)
 
 
-def max_true(bdd: Any, root: Any, n_levels: int) -> int | None:
+def max_true(bdd: Any, root: Any, n_levels: int, poll: Callable[[], str | None] | None = None) -> int | None:
     """Most variables true at once in a satisfying assignment (free ones count), None when unsatisfiable."""
 
     def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
         return max(lv + (ll - level - 1), hv + 1 + (hl - level - 1))
 
-    value, level = _fold(bdd, root, n_levels, 0, _NONE, combine)
+    value, level = _fold(bdd, root, n_levels, 0, _NONE, combine, poll)
     return None if value < 0 else value + level
 
 
-def max_weight(bdd: Any, root: Any, weights: Sequence[int]) -> int | None:
+def max_weight(bdd: Any, root: Any, weights: Sequence[int], poll: Callable[[], str | None] | None = None) -> int | None:
     """Largest sum of ``weights[level]`` over the true variables of a satisfying assignment, None when
     unsatisfiable. Weights are >= 0; a level an edge jumps over is free, so its weight counts."""
     n = len(weights)
@@ -93,7 +112,7 @@ def max_weight(bdd: Any, root: Any, weights: Sequence[int]) -> int | None:
     def combine(level: int, ll: int, lv: int, hl: int, hv: int) -> int:
         return max(lv + free(level + 1, ll), hv + weights[level] + free(level + 1, hl))
 
-    value, level = _fold(bdd, root, n, 0, _NONE, combine)
+    value, level = _fold(bdd, root, n, 0, _NONE, combine, poll)
     return None if value < 0 else value + free(0, level)
 
 
@@ -127,10 +146,10 @@ def pick_assignment(bdd: Any, root: Any, var_index: dict[str, int], n_vars: int)
     return values
 
 
-def level_values(bdd: Any, root: Any, n_levels: int) -> list[set[bool]]:
+def level_values(bdd: Any, root: Any, n_levels: int, poll: Callable[[], str | None] | None = None) -> list[set[bool]]:
     """Per level, the values its variable takes in the satisfying assignments of ``root`` (one pass over the nodes).
 
-    A level an edge jumps over is free: both values.
+    A level an edge jumps over is free: both values. ``poll`` as in :func:`_fold`.
     """
     false_key, true_key = int(bdd.false), int(bdd.true)
     seen_values: list[set[bool]] = [set() for _ in range(n_levels)]
@@ -146,10 +165,14 @@ def level_values(bdd: Any, root: Any, n_levels: int) -> list[set[bool]]:
     free[top] -= 1
     seen = {int(root)}
     stack = [root]
+    visits = 0
     while stack:
         f = stack.pop()
         if int(f) == true_key:
             continue
+        visits += 1
+        if poll is not None and visits % POLL_NODES == 0:
+            _stop_if(poll())
         level = f.level
         for value, child in zip((False, True), _children(f), strict=True):
             key = int(child)

@@ -54,13 +54,21 @@ class BoundedEvent:
     bottom: int
     unsafe_all: bool = False
     unsafe_if_true: tuple[str, ...] = ()
+    forward: dict[str, Any] | None = None  # each changed bit as a function of the bits after firing (x - d)
+    backward: dict[str, Any] | None = None  # ... of the bits before firing (x + d)
 
     def image(self, bdd: Any, markings: Any, check: bool) -> Any:
         """Successors of ``markings`` by this transition (``check`` is moot: bounds are proven)."""
+        if self.forward is not None and self.after is not None:
+            enabled = markings & self.guard_cube
+            return bdd._compose(enabled, self.forward) if self.forward and enabled != bdd.false else enabled
         return self._through(bdd, markings, forward=True)
 
     def preimage(self, bdd: Any, markings: Any) -> Any:
         """Predecessors of ``markings`` by this transition."""
+        if self.backward is not None and self.after is not None:
+            shifted = bdd._compose(markings, self.backward) if self.backward else markings
+            return shifted & self.guard_cube
         return self._through(bdd, markings, forward=False)
 
     def _through(self, bdd: Any, markings: Any, *, forward: bool) -> Any:
@@ -91,6 +99,24 @@ class BoundedEvent:
             for k, i in enumerate(idx):
                 before[i] = bool(old >> k & 1)
         return before
+
+
+def _adder(bdd: Any, bits: list[Any], d: int) -> list[Any]:
+    """The bits (lowest first) of ``x + d`` modulo ``2**len(bits)``, as functions of the bits of ``x``."""
+    out, carry = [], bdd.false
+    for k, x in enumerate(bits):
+        if d >> k & 1:
+            out.append(bdd.ite(x, carry, ~carry))  # x xnor carry
+            carry = x | carry
+        else:
+            out.append(bdd.ite(x, ~carry, carry))  # x xor carry
+            carry = x & carry
+    return out
+
+
+#: Variables up to which an image is one simultaneous composition (``dd`` passes an array of every
+#: variable per call); past it, the value-by-value cofactors of :meth:`BoundedEvent._through`.
+MAX_VECTOR_VARS = 4096
 
 
 class BoundedEncoding(_Cubes):
@@ -152,8 +178,35 @@ class BoundedEncoding(_Cubes):
                 for cube in step.before_cubes:
                     options = options | cube
                 guard = guard & options
-        return BoundedEvent(t, self.net.transition_ids[t], steps, None if dead else True, guard,
-                            min(levels), max(levels))
+        event = BoundedEvent(t, self.net.transition_ids[t], steps, None if dead else True, guard,
+                             min(levels), max(levels))
+        if not dead and self.n_vars <= MAX_VECTOR_VARS:
+            event.forward, event.backward = self._shifts(delta)
+        return event
+
+    def _shifts(self, delta: dict[int, int]) -> tuple[dict[str, Any], dict[str, Any]]:
+        """The substitutions ``x := x - d`` (image) and ``x := x + d`` (preimage) of each changed place's bits.
+
+        Adding a constant modulo ``2**bits`` is a bijection; within the guard no value wraps
+        (every value before and after firing lies within the place's bound), so the image of
+        the enabled markings is their composition with ``x - d``, the preimage of a set the
+        composition with ``x + d``, cut to the guard.
+        """
+        forward: dict[str, Any] = {}
+        backward: dict[str, Any] = {}
+        for place, d in delta.items():
+            if d == 0:
+                continue
+            vars_ = self.place_vars[place]
+            width = len(vars_)
+            bits = [self._vars[v] for v in vars_]
+            for name, f in zip((self.var_names[v] for v in vars_), _adder(self.bdd, bits, -d % (1 << width)),
+                               strict=True):
+                forward[name] = f
+            for name, f in zip((self.var_names[v] for v in vars_), _adder(self.bdd, bits, d % (1 << width)),
+                               strict=True):
+                backward[name] = f
+        return forward, backward
 
     def _subs(self, place: int, value: int) -> tuple[dict[str, Any], ...]:
         b = self.bdd

@@ -117,9 +117,15 @@ class SymbolicStateSpace:
             self._count = _walk.exact_count(self.bdd, self.reachable, self.encoding.n_vars)
         return self._count
 
-    def count(self, subset: Any) -> int:
+    def count_states(self, poll: Callable[[], str | None] | None = None) -> int:
+        """:attr:`n_states`, the fold polling ``poll`` (:class:`Stopped` when it names a limit)."""
+        if self._count is None:
+            self._count = _walk.exact_count(self.bdd, self.reachable, self.encoding.n_vars, poll)
+        return self._count
+
+    def count(self, subset: Any, poll: Callable[[], str | None] | None = None) -> int:
         """The exact number of markings in a diagram ``subset`` over the same variables."""
-        return _walk.exact_count(self.bdd, subset, self.encoding.n_vars)
+        return _walk.exact_count(self.bdd, subset, self.encoding.n_vars, poll)
 
     def contains(self, tokens: Sequence[int]) -> bool:
         """Whether the marking ``tokens`` (by place index) is in ``reachable``."""
@@ -140,14 +146,19 @@ class SymbolicStateSpace:
             out.append(self.encoding.tokens_of([bool(assignment[name]) for name in names]))
         return sorted(out)
 
-    def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None) -> dict[str, list[str] | None]:
+    def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None,
+                 poll: Callable[[], str | None] | None = None) -> dict[str, list[str] | None]:
         """A firing sequence from the start to some marking of each target set.
 
         None for a target no marking of ``reachable`` is in, or that the search did not
-        reach within ``max_seconds``.
+        reach within ``max_seconds`` or before ``poll()`` named a limit.
         """
         limits = _Limits(max_seconds, None)
-        return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, limits.exceeded)
+
+        def stop() -> str | None:
+            return limits.exceeded() or (poll() if poll is not None else None)
+
+        return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, stop)
 
 
 def _chain_order(encoding: Encoding) -> list[Any]:
