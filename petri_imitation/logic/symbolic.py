@@ -110,6 +110,7 @@ class SymbolicLabels:
         self.events = [e for e in self.encoding.events if e.after is not None]
         self._cache: dict[Formula, Any] = {}
         self._dead: Any = None
+        self._cyclic: list[Any] | None = None
 
     # ------------------------------------------------------------------ answers
     def holds_at_start(self, sat: Any) -> bool:
@@ -195,10 +196,11 @@ class SymbolicLabels:
         if isinstance(f, Compare):
             return self._compare(f) & reach
         if isinstance(f, Fireable):
-            out = bdd.false
-            for name in dict.fromkeys(f.transitions):
-                out = out | self.encoding.enabled(self.encoding.events[self.space.net.transition_index(name)])
-            return out & reach
+            from ..analysis.symbolic.saturation import dead_markings
+
+            net = self.space.net
+            indices = frozenset(net.transition_index(name) for name in f.transitions)
+            return reach & ~dead_markings(self.encoding, reach, self.poll, indices)
         return self.dead()
 
     def _quantified(self, f: All | Exists) -> Any:
@@ -250,18 +252,43 @@ class SymbolicLabels:
         return _Saturator(self.encoding, False, self.poll, backward=True).run(b, within=a)
 
     def eg(self, a: Any) -> Any:
-        """``EG a``: greatest fixpoint; a dead a-marking ends a maximal path inside a."""
+        """``EG a``: the markings of ``a`` with a path inside ``a`` that ends in a dead marking or never ends.
+
+        ``E[a U (a & dead) | core]``, ``core`` the greatest fixpoint of the markings of ``a``
+        with a successor in it by a transition that can fire on a cycle (:func:`cycle_events`):
+        an endless path inside ``a`` reaches a cycle inside ``a``, whose transitions are all
+        of that kind, and every marking of ``core`` starts an endless path. The least
+        fixpoints are saturations; only ``core`` is iterated, with those transitions alone,
+        and not at all on a net whose reachability graph has no cycle.
+        """
         from ..analysis.symbolic.saturation import Stopped
 
-        dead, z = self.dead(), a
-        while True:
-            kept = z & (self.pre(z) | dead)
+        bdd = self.bdd
+        ends = a & self.dead()
+        cyclic = self.cycle_events()
+        z = a if cyclic else bdd.false
+        while z != bdd.false:
+            kept = bdd.false
+            for event in cyclic:
+                kept = kept | event.preimage(bdd, z)
+            kept = kept & z
             reason = self.poll()
             if reason is not None:
                 raise Stopped(reason)
             if kept == z:
-                return z
+                break
             z = kept
+        return self.eu(a, ends | z)
+
+    def cycle_events(self) -> list[Any]:
+        """The events of the transitions that can fire on a cycle (:func:`~petri_imitation.analysis.symbolic.
+        cycles.cycle_transitions`, computed once)."""
+        if self._cyclic is None:
+            from ..analysis.symbolic.cycles import cycle_transitions
+
+            on_cycles = cycle_transitions(self.space.net)
+            self._cyclic = [e for e in self.events if e.index in on_cycles]
+        return self._cyclic
 
     # ------------------------------------------------------------------ atoms
     def _compare(self, f: Compare) -> Any:

@@ -186,3 +186,74 @@ def test_report_stopped_in_the_encoding_build_is_incomplete():
 
     r = analysis_report(_ring(600), engine="symbolic", max_seconds=0.0)
     assert (r["complete"], r["stop_reason"], r["states"], r["engine"]) == (False, "max_seconds", None, "symbolic")
+
+
+def test_cycle_transitions_over_approximate_the_transitions_on_cycles():
+    from petri_imitation.analysis.symbolic.cycles import cycle_transitions
+
+    assert cycle_transitions(_ring(5)) == frozenset(range(5))
+    line = PetriNet("line")  # a -> b -> c, and a loop on d
+    for p, k in (("a", 1), ("b", 0), ("c", 0), ("d", 1), ("e", 0)):
+        line.add_place(p, tokens=k)
+    for t, (src, dst) in {"ab": ("a", "b"), "bc": ("b", "c"), "de": ("d", "e"), "ed": ("e", "d")}.items():
+        line.add_transition(t)
+        line.add_arc(src, t)
+        line.add_arc(t, dst)
+    assert cycle_transitions(line) == frozenset({2, 3})
+
+
+PHASES = ("count", "enabled", "dead markings", "witnesses", "stable places", "bounds", "liveness", "edges")
+#: The figures each phase adds, in the order of the phases.
+PHASE_FIGURES = {
+    "count": ("states", "states_found", "bdd_nodes"), "enabled": (),
+    "dead markings": ("deadlock_reachable", "dead_markings"), "witnesses": ("deadlock_witness",),
+    "stable places": ("stable_marking", "stable_places"),
+    "bounds": ("safe", "max_tokens_in_place", "max_tokens_in_marking", "place_bounds"),
+    "liveness": ("live", "reversible"), "edges": ("edges", "edges_found"),
+}
+
+
+@pytest.mark.parametrize("reason", ["max_seconds", "max_memory"])
+@pytest.mark.parametrize("phase", PHASES)
+def test_a_limit_in_a_diagram_phase_stops_the_report_there(phase, reason):
+    """A limit that trips in a named phase: the explicit engine's incomplete result, the figures of the phases
+    before kept, those of that phase and later ones None, and the stage clock names the phase."""
+    from petri_imitation.analysis.properties import _StageClock
+
+    net = thesis_example_net()
+    space = symbolic_state_space(net)
+    whole = symbolic_figures(space)
+    assert whole["complete"] and whole["deadlock_reachable"] and whole["deadlock_witness"]
+    space = symbolic_state_space(net)  # a fresh one: its count is not cached
+    import time
+
+    clock = _StageClock(time.perf_counter(), float("inf"))
+    got = symbolic_figures(space, clock=clock, inject=lambda now: reason if now == phase else None)
+    assert (got["complete"], got["stop_reason"], got["stopped_in"]) == (False, reason, phase)
+    assert clock.figures()["stopped_in"] == phase
+    at = PHASES.index(phase)
+    for earlier in PHASES[:at]:
+        for key in PHASE_FIGURES[earlier]:
+            assert got[key] == whole[key], key
+    for later in PHASES[at:]:
+        for key in PHASE_FIGURES[later]:
+            assert got[key] is None, key
+
+
+def test_the_chain_report_stops_within_a_short_limit_in_a_named_phase(monkeypatch):
+    """The report through ``analysis_report``: a limit tripping in the bounds phase (by an injected poll) gives the
+    incomplete result with the state count already known."""
+    from petri_imitation.analysis.properties import analysis_report
+    from petri_imitation.analysis.symbolic import report
+
+    real = report.symbolic_figures
+
+    def stopped_in_bounds(space, **kwargs):
+        return real(space, **kwargs, inject=lambda phase: "max_seconds" if phase == "bounds" else None)
+
+    monkeypatch.setattr(report, "symbolic_figures", stopped_in_bounds)
+    r = analysis_report(_ring(300), engine="symbolic", max_seconds=1000.0)
+    assert r["engine"] == "symbolic"
+    assert (r["complete"], r["stop_reason"], r["stopped_in"]) == (False, "max_seconds", "bounds")
+    assert r["states"] == 300 and r["deadlock_reachable"] is False
+    assert r["place_bounds"] is None and r["live"] is None and r["edges"] is None

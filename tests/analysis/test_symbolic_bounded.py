@@ -109,3 +109,29 @@ def test_deadlock_freedom_from_a_transition_never_disabled():
     net.add_arc("run", "stop")
     assert always_enabled(net) == []
     assert analysis_report(net)["deadlock_reachable"] is True  # firing stop leads to a dead marking
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_one_composition_images_equal_the_value_by_value_ones(seed):
+    """The image and preimage of each transition by one vector composition (``x -/+ d``) are those of the
+    cofactor of every value before and after firing, on the reachable set and on arbitrary sets."""
+    net = _random_bounded_net(random.Random(300 + seed))
+    bounds = proven_bounds(net)
+    if bounds is None or max(bounds) <= 1:
+        pytest.skip("no binary encoding")
+    space = symbolic_state_space(net, bounds=bounds)
+    bdd, enc = space.bdd, space.encoding
+    rng = random.Random(seed)
+    sets = [space.reachable, bdd.true]
+    for _ in range(3):  # a random set of assignments over every variable
+        f = bdd.false
+        for _ in range(5):
+            f = f | enc.cube({v: rng.random() < 0.5 for v in enc.var_names if rng.random() < 0.7})
+        sets.append(f)
+    for event in enc.events:
+        if event.after is None:
+            continue
+        assert event.forward is not None and event.backward is not None
+        for f in sets:
+            assert event.image(bdd, f, False) == event._through(bdd, f, forward=True)
+            assert event.preimage(bdd, f) == event._through(bdd, f, forward=False)

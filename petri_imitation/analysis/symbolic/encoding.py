@@ -44,13 +44,23 @@ def build_events(n: int, make: Callable[[int], Any], poll: Callable[[], str | No
     return events
 
 
-def _cofactor(bdd: Any, f: Any, substitutions: tuple[dict[str, Any], ...]) -> Any:
-    """``f`` with each variable of ``substitutions`` (one ``{name: constant}`` each) fixed, one compose at a time.
+#: Variables up to which a cofactor on several variables is one CUDD pass over a cube (``dd`` builds the cube
+#: from an array of every variable per call); past it, one single-variable compose per variable.
+MAX_CUBE_VARS = 4096
 
-    ``dd``'s ``let`` with several constants and CUDD's restrict both cost time linear in
-    the number of variables of the manager per call (an array of every variable, a
-    support): quadratic on 20,000 places. A single-variable compose does not.
+
+def _cofactor(bdd: Any, f: Any, substitutions: tuple[dict[str, Any], ...],
+              values: dict[str, bool] | None = None) -> Any:
+    """``f`` with each variable of ``substitutions`` (one ``{name: constant}`` each) fixed.
+
+    ``values`` (the same as ``{name: bool}``), on a manager of at most :data:`MAX_CUBE_VARS`
+    variables: one cofactor by their cube, a single pass over ``f``. Else one compose at a
+    time: ``dd``'s ``let`` with several constants and CUDD's cofactor and restrict all cost
+    time linear in the number of variables of the manager per call (an array of every
+    variable, a support), quadratic on 20,000 places; a single-variable compose does not.
     """
+    if values is not None and len(values) > 1 and len(bdd.vars) <= MAX_CUBE_VARS:
+        return bdd._cofactor(f, values)
     for sub in substitutions:
         f = bdd._compose(f, sub)
     return f
@@ -106,13 +116,13 @@ class Event:
                         raise UnsafeFiring(self.index, {**self.wide_guard, var: True})
         if self.after is None:
             return bdd.false
-        return _cofactor(bdd, markings, self.guard_subs) & self.after
+        return _cofactor(bdd, markings, self.guard_subs, self.guard) & self.after
 
     def preimage(self, bdd: Any, markings: Any) -> Any:
         """Predecessors of ``markings`` by this transition (safe markings that enable it)."""
         if self.after is None:
             return bdd.false
-        return _cofactor(bdd, markings, self.after_subs) & self.guard_cube
+        return _cofactor(bdd, markings, self.after_subs, self.after_values) & self.guard_cube
 
     def preimage_marking(self, values: list[bool], var_index: dict[str, int]) -> list[bool]:
         """The unique marking that this transition maps to ``values`` (a full assignment by place)."""

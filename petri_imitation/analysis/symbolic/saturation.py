@@ -30,7 +30,7 @@ _Frame = Generator[tuple[int, Any, Any], Any, Any]
 
 class _Saturator:
     def __init__(self, encoding: SafeEncoding | BoundedEncoding, check: bool, poll: Callable[[], str | None],
-                 backward: bool = False, dead: bool = False) -> None:
+                 backward: bool = False, dead: bool = False, only: frozenset[int] | None = None) -> None:
         self.bdd = encoding.bdd
         self.check = check
         self.poll = poll
@@ -41,6 +41,8 @@ class _Saturator:
         self.vars = [self.bdd.var(encoding.var_names[v]) for v in encoding.order]  # by level
         self.at: list[list[Any]] = [[] for _ in range(n + 1)]  # Event or BoundedEvent
         for event in encoding.events:
+            if only is not None and event.index not in only:
+                continue
             if event.after is not None or event.unsafe_all or event.unsafe_if_true:
                 self.at[event.top].append(event)
         self.next = [n] * (n + 1)  # the first level >= k that has transitions
@@ -142,13 +144,16 @@ class _Saturator:
                 self.memo[key] = (f, c, result)  # f and c kept alive: their node ids stay their own
 
 
-def dead_markings(encoding: SafeEncoding | BoundedEncoding, markings: Any, poll: Callable[[], str | None]) -> Any:
-    """The markings of ``markings`` that enable no transition, one sub-diagram at a time.
+def dead_markings(encoding: SafeEncoding | BoundedEncoding, markings: Any, poll: Callable[[], str | None],
+                  transitions: frozenset[int] | None = None) -> Any:
+    """The markings of ``markings`` that enable no transition (of ``transitions``, by index, when given),
+    one sub-diagram at a time.
 
     Each transition's enabling cube depends only on the levels from its top down, so it is
-    removed at the nodes of that level, never from the whole diagram.
+    removed at the nodes of that level, never from the whole diagram (the union of the
+    cubes of many transitions over places far apart is a DNF far larger than the set).
     """
-    return _Saturator(encoding, False, poll, dead=True).run(markings)
+    return _Saturator(encoding, False, poll, dead=True, only=transitions).run(markings)
 
 
 def saturate(encoding: SafeEncoding | BoundedEncoding, start: Any, *, check: bool, poll: Callable[[], str | None],
