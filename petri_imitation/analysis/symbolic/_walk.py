@@ -47,8 +47,7 @@ def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
             stack.pop()
             continue
         visits += 1
-        if poll is not None and visits % POLL_NODES == 0:
-            _stop_if(poll())
+        _poll_every(poll, visits)
         kids = children.get(key)
         if kids is None:
             kids = children[key] = _children(f)
@@ -66,6 +65,12 @@ def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
         if high_key not in memo:
             stack.append(high)
     return memo[int(root)]
+
+
+def _poll_every(poll: Callable[[], str | None] | None, visits: int) -> None:
+    """Poll ``poll`` at every :data:`POLL_NODES`-th visit (Stopped when it names a limit)."""
+    if poll is not None and visits % POLL_NODES == 0:
+        _stop_if(poll())
 
 
 def _stop_if(reason: str | None) -> None:
@@ -171,8 +176,7 @@ def level_values(bdd: Any, root: Any, n_levels: int, poll: Callable[[], str | No
         if int(f) == true_key:
             continue
         visits += 1
-        if poll is not None and visits % POLL_NODES == 0:
-            _stop_if(poll())
+        _poll_every(poll, visits)
         level = f.level
         for value, child in zip((False, True), _children(f), strict=True):
             key = int(child)

@@ -10,6 +10,8 @@ solver fails, every transition is kept (a superset is always sound for the calle
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...petrinet.net import PetriNet
@@ -29,25 +31,29 @@ def cycle_transitions(net: PetriNet) -> frozenset[int]:
     from scipy.sparse import coo_matrix
 
     n = net.n_transitions
-    rows, cols, values = [], [], []
+    rows: list[int] = []
+    cols: list[int] = []
+    values: list[int] = []
     for t, (_, changes) in enumerate(net.firing_table()):
         for p, d in changes:
             if d:
                 rows.append(p)
                 cols.append(t)
                 values.append(d)
-    c = coo_matrix((values, (rows, cols)), shape=(net.n_places, n)).tocsr()
+    c: Any = coo_matrix((np.asarray(values, dtype=float), (np.asarray(rows, dtype=np.int64),
+                                                          np.asarray(cols, dtype=np.int64))),
+                        shape=(net.n_places, n)).tocsr()
     covered = np.zeros(n, dtype=bool)
     for _ in range(MAX_LPS):
         objective = np.where(covered, 0.0, -1.0)
         if not objective.any():
             break
         result = linprog(objective, A_eq=c, b_eq=np.zeros(net.n_places), bounds=(0, 1), method="highs")
-        if result.status != 0:
+        if result.status != 0 or result.fun is None or result.x is None:
             return frozenset(range(n))
-        if -result.fun < _COVERS:
+        if -float(result.fun) < _COVERS:
             return frozenset(np.flatnonzero(covered).tolist())
-        covered |= result.x > _COVERS
+        covered |= np.asarray(result.x) > _COVERS
     else:
         return frozenset(range(n))
     return frozenset(np.flatnonzero(covered).tolist())
