@@ -166,6 +166,10 @@ def _chain_order(encoding: Encoding) -> list[Any]:
     return sorted(encoding.events, key=lambda e: (-e.bottom, -e.top, e.index))
 
 
+#: Seconds between two reads of the resident size by :class:`_Limits` (a read opens ``/proc``: 0.5 ms under load).
+MEMORY_POLL_SECONDS = 0.02
+
+
 class _Limits:
     """Time and memory limits polled between images."""
 
@@ -174,17 +178,18 @@ class _Limits:
         self.deadline = None if max_seconds is None else self.start + max_seconds
         self.max_bytes = max_bytes
         self.peak = process_memory()
-        self._calls = 0
+        self._next_memory = self.start + MEMORY_POLL_SECONDS
 
     def exceeded(self) -> str | None:
-        """``"max_seconds"``, ``"max_memory"`` or None."""
-        if self.deadline is not None and time.perf_counter() > self.deadline:
+        """``"max_seconds"``, ``"max_memory"`` or None (the resident size read every :data:`MEMORY_POLL_SECONDS`)."""
+        now = time.perf_counter()
+        if self.deadline is not None and now > self.deadline:
             return "max_seconds"
-        self._calls += 1
-        if self._calls % 16 == 0:
+        if now >= self._next_memory:
+            self._next_memory = now + MEMORY_POLL_SECONDS
             self.peak = max(self.peak, process_memory())
-            if self.max_bytes is not None and self.peak > self.max_bytes:
-                return "max_memory"
+        if self.max_bytes is not None and self.peak > self.max_bytes:
+            return "max_memory"
         return None
 
 
