@@ -151,6 +151,14 @@ class SymbolicLabels:
         hit = self._cache.get(f)
         if hit is not None:
             return hit
+        from ..analysis.symbolic.space import collector_paused
+
+        with collector_paused():
+            self._label_all(f)
+        return self._cache[f]
+
+    def _label_all(self, f: Formula) -> None:
+        """Label ``f`` and every subformula not labelled yet, post-order."""
         stack: list[tuple[Formula, bool]] = [(f, False)]
         while stack:  # post-order over the subformulas, iteratively
             node, expanded = stack.pop()
@@ -161,7 +169,6 @@ class SymbolicLabels:
                 continue
             stack.append((node, True))
             stack.extend((c, False) for c in _state_children(node) if c not in self._cache)
-        return self._cache[f]
 
     def _label(self, f: Formula) -> Any:
         if isinstance(f, (Const, Compare, Fireable, Deadlock)):

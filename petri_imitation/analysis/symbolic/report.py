@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 from . import _walk
 from .saturation import Stopped, _Saturator
-from .space import SymbolicStateSpace, _Limits
+from .space import SymbolicStateSpace, _Limits, collector_paused
 
 __all__ = ["symbolic_figures", "MAX_WITNESS_TRANSITIONS", "EXACT_EDGE_WORK", "FIGURE_KEYS"]
 
@@ -225,7 +225,8 @@ def symbolic_figures(space: SymbolicStateSpace, *, deadline: float | None = None
     figures: dict[str, Any] = {**dict.fromkeys(FIGURE_KEYS), "complete": True, "stop_reason": None,
                                "bounded": True}
     try:
-        _phased_figures(space, phases, figures)
+        with collector_paused():
+            _phased_figures(space, phases, figures)
     except Stopped as stopped:
         if clock is not None:
             clock.done(phases.phase, stopped=True)

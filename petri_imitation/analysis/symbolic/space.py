@@ -9,8 +9,10 @@ so far), stopped as soon as every target is hit, and traced back (:mod:`.witness
 
 from __future__ import annotations
 
+import gc
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
@@ -26,7 +28,30 @@ if TYPE_CHECKING:
 Encoding = Union[SafeEncoding, "BoundedEncoding"]
 
 __all__ = ["SymbolicStateSpace", "symbolic_state_space", "UnsafeWitness", "new_manager", "process_memory",
-           "SymbolicExplorer"]
+           "SymbolicExplorer", "collector_paused"]
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off inside (restored after).
+
+    A full collection walks every Python object of the process: 0.5-0.8 s at a time on a
+    net of 20,000 places under load, between two polls of a time limit, so that a 10 s
+    limit ended past 10 s. The diagrams are CUDD's and freed by reference counts; the
+    saturation, the folds and the labels make no reference cycles of their own. On the way
+    out the objects made inside are moved to the oldest generation (``freeze`` then
+    ``unfreeze``, no scan): else the first young collection after would walk them all at
+    once (0.2-0.4 s on that net), right after a stopped engine returns.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.unfreeze()
+        if enabled:
+            gc.enable()
 
 
 def _cudd() -> Any:
@@ -219,7 +244,8 @@ class SymbolicExplorer:
         self.seconds = 0.0
         self.peak = 0
         limits = _Limits(max_seconds, max_bytes)
-        self.build_stop = self._build(limits)
+        with collector_paused():
+            self.build_stop = self._build(limits)
         self.seconds += time.perf_counter() - limits.start
 
     @property
@@ -256,6 +282,10 @@ class SymbolicExplorer:
         it stops there too, the space has no encoding (``encoding`` and ``reachable`` None:
         only ``complete``, ``stop_reason``, ``seconds`` and ``peak_bytes`` are read).
         """
+        with collector_paused():
+            return self._explore(max_seconds)
+
+    def _explore(self, max_seconds: float | None) -> SymbolicStateSpace:
         self._limits = limits = _Limits(max_seconds, self.max_bytes)
         if self._encoding is None:
             self.build_stop = self._build(limits)
