@@ -41,8 +41,10 @@ ENGINES = ("auto", "explicit", "symbolic")
 #: Markings the explicit trial of ``auto`` explores at most.
 TRIAL_STATES = 20_000
 
-#: Seconds the explicit trial of ``auto`` takes at most.
-TRIAL_EXPLICIT_SECONDS = 1.0
+#: Seconds the explicit trial of ``auto`` takes at most (wall clock). Its 20,000 markings take 0.35 s on
+#: LamportFastMutEx-PT-4 alone, 1-1.5 s at a load of 8 on 2 cores: a 1 s cap then cut the trial at a
+#: shallow depth, and ``auto`` took a narrow state space for a wide one (the symbolic engine, 2.5x slower).
+TRIAL_EXPLICIT_SECONDS = 3.0
 
 #: Breadth-first depth of the explicit trial from which ``auto`` calls a state space narrow.
 DEEP_LEVELS = 10
