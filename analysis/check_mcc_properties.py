@@ -61,6 +61,9 @@ def check_category(checker: Checker, folder: Path, category: str, oracle: dict, 
             out["mismatches"].append((prop.id, want, f"not answered: {type(error).__name__} {error}"))
             continue
         out["answered_by"][result.engine] = out["answered_by"].get(result.engine, 0) + 1
+        if result.engine != out["engine"]:  # the chosen engine does not apply: the checker says why and falls back
+            why = result.engine_reason.split(": ", 1)[-1]
+            out["fallbacks"][why] = out["fallbacks"].get(why, 0) + 1
         if result.verdict is None:
             out["unknown"] += 1
             out["mismatches"].append((prop.id, want, f"undecided ({result.stop_reason})"))
@@ -89,7 +92,7 @@ def check_net(folder: Path, max_states: int | None, deadlock: str,
         "net": folder.name, "states": states, "complete": complete, "engine": choice.engine,
         "engine_reason": choice.reason,
         "explore_s": time.perf_counter() - wall, "explore_cpu_s": time.process_time() - cpu,
-        "categories": {}, "mismatches": [], "unknown": 0, "answered_by": {},
+        "categories": {}, "mismatches": [], "unknown": 0, "answered_by": {}, "fallbacks": {},
     }
     if verbose:
         print(f"  {folder.name}: {states} states explored in {out['explore_s']:.1f}s ({choice.engine})", flush=True)
@@ -108,7 +111,8 @@ def report_line(r: dict[str, Any]) -> str:
                      for c, v in r["categories"].items())
     return (f"{r['net']}: {r['states']} states ({r['engine']}, explored in {r['explore_s']:.1f}s; answered by "
             f"{r['answered_by']}) {cats} "
-            f"[process peak {r['peak_mb']:.0f} MB, load {r['load_average'][0]:.1f}]")
+            f"[process peak {r['peak_mb']:.0f} MB, load {r['load_average'][0]:.1f}]"
+            + "".join(f"\n   FALLBACK x{n}: {why}" for why, n in r.get("fallbacks", {}).items()))
 
 
 def main(argv: list[str] | None = None) -> int:
