@@ -355,13 +355,16 @@ class Checker:
                     path, f"attains {best} tokens in {', '.join(bound.places)}", kind="marking")
                 return CheckResult(original, best, True, witness, "symbolic-bound", states,
                                    engine="symbolic", engine_reason=choice.reason)
-            verdict = labels.holds_at_start(labels.sat(bound))
             witness = None
             kind = _ef_ag(bound)
-            if kind is not None and (kind[0] == "EF") == verdict:  # a path to a p-marking (EF) or not-p (AG)
+            if kind is None:
+                verdict = labels.holds_at_start(labels.sat(bound))
+            else:  # the start reaches every marking of the set: EF p holds iff one is a p-marking, AG p iff all are
                 target = kind[1] if kind[0] == "EF" else Not(kind[1])
-                path = labels.path_to(labels.sat(target))
-                if path is not None:
+                found = labels.sat(target)
+                verdict = (found != labels.bdd.false) == (kind[0] == "EF")
+                path = labels.path_to(found) if found != labels.bdd.false else None
+                if path is not None:  # a path to a p-marking (EF) or a not-p one (AG)
                     witness = self._path_witness(path, f"reaches a marking where {target} holds")
             return CheckResult(original, verdict, True, witness, "symbolic-ctl", states,
                                engine="symbolic", engine_reason=choice.reason)
