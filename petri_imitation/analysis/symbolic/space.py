@@ -9,8 +9,10 @@ so far), stopped as soon as every target is hit, and traced back (:mod:`.witness
 
 from __future__ import annotations
 
+import gc
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
@@ -26,7 +28,30 @@ if TYPE_CHECKING:
 Encoding = Union[SafeEncoding, "BoundedEncoding"]
 
 __all__ = ["SymbolicStateSpace", "symbolic_state_space", "UnsafeWitness", "new_manager", "process_memory",
-           "SymbolicExplorer"]
+           "SymbolicExplorer", "collector_paused"]
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off inside (restored after).
+
+    A full collection walks every Python object of the process: 0.5-0.8 s at a time on a
+    net of 20,000 places under load, between two polls of a time limit, so that a 10 s
+    limit ended past 10 s. The diagrams are CUDD's and freed by reference counts; the
+    saturation, the folds and the labels make no reference cycles of their own. On the way
+    out the objects made inside are moved to the oldest generation (``freeze`` then
+    ``unfreeze``, no scan): else the first young collection after would walk them all at
+    once (0.2-0.4 s on that net), right after a stopped engine returns.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.unfreeze()
+        if enabled:
+            gc.enable()
 
 
 def _cudd() -> Any:
@@ -117,9 +142,15 @@ class SymbolicStateSpace:
             self._count = _walk.exact_count(self.bdd, self.reachable, self.encoding.n_vars)
         return self._count
 
-    def count(self, subset: Any) -> int:
+    def count_states(self, poll: Callable[[], str | None] | None = None) -> int:
+        """:attr:`n_states`, the fold polling ``poll`` (:class:`Stopped` when it names a limit)."""
+        if self._count is None:
+            self._count = _walk.exact_count(self.bdd, self.reachable, self.encoding.n_vars, poll)
+        return self._count
+
+    def count(self, subset: Any, poll: Callable[[], str | None] | None = None) -> int:
         """The exact number of markings in a diagram ``subset`` over the same variables."""
-        return _walk.exact_count(self.bdd, subset, self.encoding.n_vars)
+        return _walk.exact_count(self.bdd, subset, self.encoding.n_vars, poll)
 
     def contains(self, tokens: Sequence[int]) -> bool:
         """Whether the marking ``tokens`` (by place index) is in ``reachable``."""
@@ -140,19 +171,28 @@ class SymbolicStateSpace:
             out.append(self.encoding.tokens_of([bool(assignment[name]) for name in names]))
         return sorted(out)
 
-    def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None) -> dict[str, list[str] | None]:
+    def paths_to(self, targets: dict[str, Any], *, max_seconds: float | None = None,
+                 poll: Callable[[], str | None] | None = None) -> dict[str, list[str] | None]:
         """A firing sequence from the start to some marking of each target set.
 
         None for a target no marking of ``reachable`` is in, or that the search did not
-        reach within ``max_seconds``.
+        reach within ``max_seconds`` or before ``poll()`` named a limit.
         """
         limits = _Limits(max_seconds, None)
-        return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, limits.exceeded)
+
+        def stop() -> str | None:
+            return limits.exceeded() or (poll() if poll is not None else None)
+
+        return _replay_paths(self, {k: v & self.reachable for k, v in targets.items()}, stop)
 
 
 def _chain_order(encoding: Encoding) -> list[Any]:
     """Transitions in the order the rounds apply them: deepest bottom level first, then by top level."""
     return sorted(encoding.events, key=lambda e: (-e.bottom, -e.top, e.index))
+
+
+#: Seconds between two reads of the resident size by :class:`_Limits` (a read opens ``/proc``: 0.5 ms under load).
+MEMORY_POLL_SECONDS = 0.02
 
 
 class _Limits:
@@ -163,17 +203,18 @@ class _Limits:
         self.deadline = None if max_seconds is None else self.start + max_seconds
         self.max_bytes = max_bytes
         self.peak = process_memory()
-        self._calls = 0
+        self._next_memory = self.start + MEMORY_POLL_SECONDS
 
     def exceeded(self) -> str | None:
-        """``"max_seconds"``, ``"max_memory"`` or None."""
-        if self.deadline is not None and time.perf_counter() > self.deadline:
+        """``"max_seconds"``, ``"max_memory"`` or None (the resident size read every :data:`MEMORY_POLL_SECONDS`)."""
+        now = time.perf_counter()
+        if self.deadline is not None and now > self.deadline:
             return "max_seconds"
-        self._calls += 1
-        if self._calls % 16 == 0:
+        if now >= self._next_memory:
+            self._next_memory = now + MEMORY_POLL_SECONDS
             self.peak = max(self.peak, process_memory())
-            if self.max_bytes is not None and self.peak > self.max_bytes:
-                return "max_memory"
+        if self.max_bytes is not None and self.peak > self.max_bytes:
+            return "max_memory"
         return None
 
 
@@ -203,7 +244,8 @@ class SymbolicExplorer:
         self.seconds = 0.0
         self.peak = 0
         limits = _Limits(max_seconds, max_bytes)
-        self.build_stop = self._build(limits)
+        with collector_paused():
+            self.build_stop = self._build(limits)
         self.seconds += time.perf_counter() - limits.start
 
     @property
@@ -240,6 +282,10 @@ class SymbolicExplorer:
         it stops there too, the space has no encoding (``encoding`` and ``reachable`` None:
         only ``complete``, ``stop_reason``, ``seconds`` and ``peak_bytes`` are read).
         """
+        with collector_paused():
+            return self._explore(max_seconds)
+
+    def _explore(self, max_seconds: float | None) -> SymbolicStateSpace:
         self._limits = limits = _Limits(max_seconds, self.max_bytes)
         if self._encoding is None:
             self.build_stop = self._build(limits)
