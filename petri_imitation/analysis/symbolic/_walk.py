@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-__all__ = ["exact_count", "max_true", "max_weight", "contains", "pick_assignment", "level_values"]
+__all__ = ["exact_count", "max_true", "max_weight", "contains", "pick_assignment", "level_values", "stop_if"]
 
 T = TypeVar("T")
 
@@ -70,10 +70,11 @@ def _fold(bdd: Any, root: Any, n_levels: int, on_true: T, on_false: T,
 def _poll_every(poll: Callable[[], str | None] | None, visits: int) -> None:
     """Poll ``poll`` at every :data:`POLL_NODES`-th visit (Stopped when it names a limit)."""
     if poll is not None and visits % POLL_NODES == 0:
-        _stop_if(poll())
+        stop_if(poll())
 
 
-def _stop_if(reason: str | None) -> None:
+def stop_if(reason: str | None) -> None:
+    """Raise ``Stopped(reason)`` when a poll named a limit (``reason`` not None)."""
     if reason is not None:
         from .encoding import Stopped
 

@@ -65,7 +65,7 @@ class _Phases:
     def run(self, name: str, work: Callable[[], T]) -> T:
         """``work()`` as the phase ``name``, after a poll; CUDD out of memory is ``"max_memory"``."""
         self.phase = name
-        _stop_if(self.poll())
+        _walk.stop_if(self.poll())
         try:
             out = work()
         except MemoryError as error:
@@ -94,11 +94,6 @@ class _Phases:
         return poll, tripped
 
 
-def _stop_if(reason: str | None) -> None:
-    if reason is not None:
-        raise Stopped(reason)
-
-
 def _edges(space: SymbolicStateSpace, enabled: list[Any], poll: Callable[[], str | None]) -> int | None:
     """Reachable (marking, transition) pairs, exactly: CUDD's double below 2**53, else Python folds."""
     bdd, n = space.bdd, space.encoding.n_vars
@@ -108,7 +103,7 @@ def _edges(space: SymbolicStateSpace, enabled: list[Any], poll: Callable[[], str
         total = 0
         for k, e in enumerate(terms):
             if k % 64 == 0:
-                _stop_if(poll())
+                _walk.stop_if(poll())
             total += int(bdd.count(reach & e, n))
         return total
     if len(enabled) * reach.dag_size > EXACT_EDGE_WORK:
@@ -129,7 +124,7 @@ def _enabled(space: SymbolicStateSpace, poll: Callable[[], str | None]) -> list[
     out = []
     for k, event in enumerate(enc.events):
         if k % 256 == 0:
-            _stop_if(poll())
+            _walk.stop_if(poll())
         out.append(enc.enabled(event))
     return out
 
@@ -160,7 +155,7 @@ def _bounds(space: SymbolicStateSpace, stable: dict[str, int],
         if pid in stable:
             bounds[pid] = stable[pid]
         else:
-            _stop_if(poll())
+            _walk.stop_if(poll())
             weights = [0] * enc.n_vars
             for k, v in enumerate(enc.place_vars[i]):
                 weights[enc.level[v]] = 1 << k
