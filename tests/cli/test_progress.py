@@ -101,7 +101,9 @@ def _stderr_of(argv: list[str], *, terminal: bool) -> str:
 def test_search_shows_its_status_line_on_a_real_terminal_and_clears_it(tmp_path):
     net = tmp_path / "counters.pnml"
     _counters(net)
-    argv = ["search", str(net), "--goal", "c0=1000000", "--max-seconds", "2.5"]
+    # stopped by its 2 s limit (not the default 1 M markings, which a quiet machine reaches within 1.2 s):
+    # the line is drawn at 1 s and redrawn at 1.5 s of the same clock
+    argv = ["search", str(net), "--goal", "c0=1000000", "--max-seconds", "2", "--max-states", "100000000"]
     seen = _stderr_of(argv, terminal=True)
     lines = [part for part in seen.split("\r\x1b[K") if part]
     assert len(lines) >= 2  # shown past a second, then redrawn every half second
