@@ -17,6 +17,34 @@ def build_net(places, transitions, arcs) -> PetriNet:
     return net
 
 
+def parallel_buffers(n: int, size: int = 1) -> PetriNet:
+    """``n`` independent buffers of ``size`` tokens: (size+1)**n markings, no deadlock (``size`` 1: switches)."""
+    net = PetriNet("buffers")
+    for i in range(n):
+        net.add_place(f"free{i}", tokens=size)
+        net.add_place(f"full{i}")
+        net.add_transition(f"put{i}")
+        net.add_transition(f"get{i}")
+        net.add_arc(f"free{i}", f"put{i}")
+        net.add_arc(f"put{i}", f"full{i}")
+        net.add_arc(f"full{i}", f"get{i}")
+        net.add_arc(f"get{i}", f"free{i}")
+    return net
+
+
+def token_ring(n: int) -> PetriNet:
+    """A safe ring of ``n`` places ``p0..`` and transitions ``t0..`` with one token on ``p0``: ``n`` markings,
+    ``n`` breadth-first levels."""
+    net = PetriNet(f"ring-{n}")
+    for i in range(n):
+        net.add_place(f"p{i}", tokens=int(i == 0))
+    for i in range(n):
+        net.add_transition(f"t{i}")
+        net.add_arc(f"p{i}", f"t{i}")
+        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
+    return net
+
+
 def to_pm4py(net: PetriNet):
     """The same net as a pm4py Petri net with its initial marking (pm4py is imported here only)."""
     from pm4py.objects.petri_net.obj import Marking

@@ -10,24 +10,10 @@ from petri_imitation.analysis.properties import analysis_report
 from petri_imitation.cli.main import main
 from petri_imitation.petrinet import PetriNet, thesis_example_net
 from petri_imitation.pnml import dump
+from tests.nets import parallel_buffers
 
 FIGURES = ("states", "edges", "deadlock_reachable", "safe", "quasi_live", "max_tokens_in_place",
            "max_tokens_in_marking", "stable_marking", "dead_transitions", "deadlock_witness")
-
-
-def _ring(n: int) -> PetriNet:
-    """n independent two-state components: 2**n markings, no deadlock."""
-    net = PetriNet(f"ring{n}")
-    for i in range(n):
-        net.add_place(f"a{i}", tokens=1)
-        net.add_place(f"b{i}")
-        net.add_transition(f"go{i}")
-        net.add_transition(f"back{i}")
-        net.add_arc(f"a{i}", f"go{i}")
-        net.add_arc(f"go{i}", f"b{i}")
-        net.add_arc(f"b{i}", f"back{i}")
-        net.add_arc(f"back{i}", f"a{i}")
-    return net
 
 
 def _run(capsys, *argv: str, code: int = 0) -> dict:
@@ -46,7 +32,7 @@ def test_engines_agree_on_the_thesis_net():
 
 def test_cli_states_exact_past_doubles(tmp_path, capsys):
     path = str(tmp_path / "ring.pnml")
-    dump(_ring(60), path)
+    dump(parallel_buffers(60), path)
     report = _run(capsys, "analyze", path, "--engine", "symbolic")
     assert report["states"] == 2**60 and isinstance(report["states"], int)
     assert report["deadlock_reachable"] is False and report["safe"] is True
@@ -58,7 +44,7 @@ def test_cli_states_exact_past_doubles(tmp_path, capsys):
 
 def test_auto_keeps_small_nets_explicit(tmp_path, capsys):
     path = str(tmp_path / "ring.pnml")
-    dump(_ring(4), path)
+    dump(parallel_buffers(4), path)
     report = _run(capsys, "analyze", path)
     assert report["engine"] == "explicit" and "trial" in report["engine_reason"]
     assert report["states"] == 16
@@ -83,7 +69,7 @@ def test_unsafe_net_falls_back_with_a_reason(tmp_path, capsys):
 @pytest.mark.parametrize("engine", ["explicit", "symbolic"])
 def test_time_limit_gives_the_same_incomplete_shape(tmp_path, capsys, engine):
     path = str(tmp_path / "ring.pnml")
-    dump(_ring(400), path)
+    dump(parallel_buffers(400), path)
     report = _run(capsys, "analyze", path, "--engine", engine, "--max-seconds", "0", code=3)  # a limit: exit 3
     assert report["complete"] is False and report["stop_reason"] == "max_seconds"
     assert report["states"] is None and report["deadlock_reachable"] is None

@@ -8,22 +8,7 @@ import numpy as np
 
 from petri_imitation.analysis import properties, reachability_graph
 from petri_imitation.analysis._dedup import Level, spread_range
-from petri_imitation.petrinet import PetriNet
-
-
-def toggles_net(k: int) -> PetriNet:
-    """``k`` independent two-place switches: 2**k markings, k edges each, no two edges between one pair."""
-    net = PetriNet(f"toggles-{k}")
-    for i in range(k):
-        net.add_place(f"off{i}", tokens=1)
-        net.add_place(f"on{i}")
-        net.add_transition(f"up{i}")
-        net.add_transition(f"down{i}")
-        net.add_arc(f"off{i}", f"up{i}")
-        net.add_arc(f"up{i}", f"on{i}")
-        net.add_arc(f"on{i}", f"down{i}")
-        net.add_arc(f"down{i}", f"off{i}")
-    return net
+from tests.nets import parallel_buffers
 
 
 def test_spread_range_is_a_slice_of_spread():
@@ -43,7 +28,7 @@ def test_spread_range_is_a_slice_of_spread():
 def test_parallel_edge_check_copies_no_edges_when_there_are_none(monkeypatch):
     """_simple_csr on a graph without parallel edges returns the stored targets and holds only a
     block's temporaries meanwhile, not a second array of every target (4 bytes an edge)."""
-    g = reachability_graph(toggles_net(14), max_states=None)
+    g = reachability_graph(parallel_buffers(14), max_states=None)
     assert g.n_edges == 14 * 2**14
     monkeypatch.setattr(properties, "EDGE_BLOCK", 4096)
     tracemalloc.start()

@@ -19,7 +19,8 @@ from petri_imitation.analysis.properties import (
     terminal_components,
 )
 
-from .test_reachability_engine import assert_same_graph, explore_on, parallel_buffers
+from ..nets import parallel_buffers
+from .test_reachability_engine import assert_same_graph, explore_on
 
 
 def ring_with_sink(n: int) -> object:

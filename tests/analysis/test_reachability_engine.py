@@ -14,6 +14,7 @@ from petri_imitation.analysis import AnalysisError, reachability_graph
 from petri_imitation.analysis._packing import PackedCodec, PairCodec, RowCodec, WordsCodec, codec_for
 from petri_imitation.petrinet import PetriNet, thesis_example_net
 
+from ..nets import parallel_buffers
 from ..strategies import random_nets
 
 PATHS = {  # (handover after this many states, or before a frontier this large)
@@ -156,21 +157,6 @@ def test_time_limit_marks_incomplete():
 def test_max_states_must_be_positive():
     with pytest.raises(AnalysisError):
         reachability_graph(thesis_example_net(), max_states=0)
-
-
-def parallel_buffers(n: int, size: int) -> PetriNet:
-    """n independent buffers of ``size`` tokens: (size+1)**n states, n*bits(size) bits."""
-    net = PetriNet("buffers")
-    for i in range(n):
-        net.add_place(f"free{i}", tokens=size)
-        net.add_place(f"full{i}")
-        net.add_transition(f"put{i}")
-        net.add_transition(f"get{i}")
-        net.add_arc(f"free{i}", f"put{i}")
-        net.add_arc(f"put{i}", f"full{i}")
-        net.add_arc(f"full{i}", f"get{i}")
-        net.add_arc(f"get{i}", f"free{i}")
-    return net
 
 
 @pytest.mark.parametrize("n, size, kind", [(3, 3, PackedCodec), (40, 1, PairCodec), (60, 1, WordsCodec),

@@ -19,7 +19,7 @@ from petri_imitation.analysis.search import (
 from petri_imitation.petrinet import PetriNet, UnknownNodeError, thesis_example_net
 from tests.strategies import net_and_marking
 
-from .test_reachability_engine import parallel_buffers
+from ..nets import parallel_buffers
 
 
 def test_thesis_all_shortest():

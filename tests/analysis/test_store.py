@@ -9,7 +9,7 @@ import pytest
 from petri_imitation.analysis._packing import make_codec
 from petri_imitation.analysis._store import _KeyLog, _Store
 
-from .test_reachability_engine import parallel_buffers
+from ..nets import parallel_buffers
 
 KEY = np.dtype((np.void, 16))
 

@@ -18,6 +18,7 @@ from petri_imitation.petrinet import PetriNet, thesis_example_net
 from petri_imitation.pnml import load
 
 from ..conftest import shared_path
+from ..nets import token_ring
 
 _root = shared_path()
 SYMBOLIC = sorted(p.name for p in (_root / "models" / "symbolic").iterdir()) if _root else []
@@ -156,22 +157,11 @@ def test_mcc_nets_both_engines(model, shared_dir):
     assert "states" in got and "deadlock_reachable" in got and "quasi_live" in got
 
 
-def _ring(n: int) -> PetriNet:
-    net = PetriNet(f"ring-{n}")
-    for i in range(n):
-        net.add_place(f"p{i}", tokens=int(i == 0))
-    for i in range(n):
-        net.add_transition(f"t{i}")
-        net.add_arc(f"p{i}", f"t{i}")
-        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
-    return net
-
-
 def test_a_limit_stops_the_encoding_build_and_explore_builds_it_later():
     """The build of the encoding is cut by the time limit (seconds on 20,000 transitions); explore resumes it."""
     from petri_imitation.analysis.symbolic.space import SymbolicExplorer
 
-    explorer = SymbolicExplorer(_ring(600), max_seconds=0.0)
+    explorer = SymbolicExplorer(token_ring(600), max_seconds=0.0)
     assert explorer.build_stop == "max_seconds"
     with pytest.raises(ValueError, match="not built"):
         explorer.encoding  # noqa: B018
@@ -184,14 +174,14 @@ def test_a_limit_stops_the_encoding_build_and_explore_builds_it_later():
 def test_report_stopped_in_the_encoding_build_is_incomplete():
     from petri_imitation.analysis.properties import analysis_report
 
-    r = analysis_report(_ring(600), engine="symbolic", max_seconds=0.0)
+    r = analysis_report(token_ring(600), engine="symbolic", max_seconds=0.0)
     assert (r["complete"], r["stop_reason"], r["states"], r["engine"]) == (False, "max_seconds", None, "symbolic")
 
 
 def test_cycle_transitions_over_approximate_the_transitions_on_cycles():
     from petri_imitation.analysis.symbolic.cycles import cycle_transitions
 
-    assert cycle_transitions(_ring(5)) == frozenset(range(5))
+    assert cycle_transitions(token_ring(5)) == frozenset(range(5))
     line = PetriNet("line")  # a -> b -> c, and a loop on d
     for p, k in (("a", 1), ("b", 0), ("c", 0), ("d", 1), ("e", 0)):
         line.add_place(p, tokens=k)
@@ -252,7 +242,7 @@ def test_the_chain_report_stops_within_a_short_limit_in_a_named_phase(monkeypatc
         return real(space, **kwargs, inject=lambda phase: "max_seconds" if phase == "bounds" else None)
 
     monkeypatch.setattr(report, "symbolic_figures", stopped_in_bounds)
-    r = analysis_report(_ring(300), engine="symbolic", max_seconds=1000.0)
+    r = analysis_report(token_ring(300), engine="symbolic", max_seconds=1000.0)
     assert r["engine"] == "symbolic"
     assert (r["complete"], r["stop_reason"], r["stopped_in"]) == (False, "max_seconds", "bounds")
     assert r["states"] == 300 and r["deadlock_reachable"] is False

@@ -13,7 +13,7 @@ from petri_imitation.cli.check import EXIT_INCOMPLETE
 from petri_imitation.cli.main import main
 from petri_imitation.petrinet import thesis_example_net
 from petri_imitation.pnml import dump
-from tests.nets import build_net
+from tests.nets import build_net, token_ring
 
 
 @pytest.fixture
@@ -21,13 +21,6 @@ def thesis(tmp_path):
     path = str(tmp_path / "thesis.pnml")
     dump(thesis_example_net(), path)
     return path
-
-
-def _ring(n: int):
-    """A safe ring of ``n`` places with one token: ``n`` markings, ``n`` breadth-first levels."""
-    places = [(f"p{i}", int(i == 0)) for i in range(n)]
-    arcs = [a for i in range(n) for a in ((f"p{i}", f"t{i}"), (f"t{i}", f"p{(i + 1) % n}"))]
-    return build_net(places, [f"t{i}" for i in range(n)], arcs)
 
 
 @pytest.mark.parametrize("engine", ["explicit", "symbolic", "auto"])
@@ -45,7 +38,7 @@ def test_a_limit_gives_exit_3_on_both_commands(thesis, capsys, engine):
 
 def test_symbolic_time_limit_is_incomplete_alike(tmp_path, capsys):
     path = str(tmp_path / "ring.pnml")
-    dump(_ring(400), path)
+    dump(token_ring(400), path)
     assert main(["analyze", path, "--engine", "symbolic", "--max-seconds", "0", "--json"]) == EXIT_INCOMPLETE
     report = json.loads(capsys.readouterr().out)
     assert report["engine"] == "symbolic" and report["stop_reason"] == "max_seconds" and report["states"] is None
@@ -57,7 +50,7 @@ def test_symbolic_time_limit_is_incomplete_alike(tmp_path, capsys):
 
 def test_memory_limit_gives_the_same_incomplete_report_on_both_engines(monkeypatch):
     """The symbolic engine past its byte limit and the explicit engine's MemoryError: the same keys unknown."""
-    net = _ring(64)
+    net = token_ring(64)
     symbolic = analysis_report(net, engine="symbolic", max_bytes=1)
     import petri_imitation.analysis.properties as properties
 
