@@ -190,12 +190,24 @@ def _address_space_for(resident_bytes: int) -> int:
     return size + resident_bytes - resident
 
 
+def _load_blas() -> None:
+    """Load scipy's BLAS (OpenBLAS, through ``scipy.linalg``) now, before the address-space limit.
+
+    A BLAS reserves address space for its thread pool when it loads: a stack and a buffer a
+    thread, one thread a core, gigabytes on a many-core machine. Loaded under ``RLIMIT_AS``
+    (the analyses import scipy's graph and LP modules, which load it), its threads fail to
+    start and the import hangs. Reserved first, it counts in the address space the limit
+    adds to (:func:`_address_space_for`), as numpy's BLAS, loaded at start, already does.
+    """
+    import scipy.linalg  # noqa: F401
+
+
 @contextmanager
 def memory_limit(args: argparse.Namespace) -> Iterator[None]:
     """Within the block, allocations past ``--max-memory`` raise a clean error naming the limit.
 
-    The limit is set on the process's address space (``RLIMIT_AS``, see
-    :func:`_address_space_for`) so that the resident memory may grow to about ``--max-memory``;
+    The limit is set on the process's address space (``RLIMIT_AS``, see :func:`_address_space_for`;
+    after :func:`_load_blas`) so that the resident memory may grow to about ``--max-memory``;
     it is restored on exit, and a ``MemoryError`` inside becomes an ``AnalysisError``.
     A command without ``--max-memory`` runs unlimited.
     """
@@ -209,6 +221,7 @@ def memory_limit(args: argparse.Namespace) -> Iterator[None]:
         raise AnalysisError(f"--max-memory must be at least 64 (MB), got {mb}")
     import resource
 
+    _load_blas()
     saved = resource.getrlimit(resource.RLIMIT_AS)
     want = _address_space_for(mb << 20)
     if saved[1] != resource.RLIM_INFINITY:

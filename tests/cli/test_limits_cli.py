@@ -121,3 +121,33 @@ def test_max_memory_below_what_the_program_holds_is_refused(tmp_path, capsys):
     assert main(["analyze", path, "--max-memory", "64"]) != 0
     err = capsys.readouterr().err
     assert "is below the" in err and "the program holds already" in err and "Traceback" not in err
+
+
+def test_a_blas_thread_pool_loaded_under_the_memory_limit_does_not_hang_the_analysis(tmp_path):
+    """scipy's OpenBLAS reserves address space for a thread pool when it loads (one thread a core):
+    loaded under ``--max-memory``'s limit, its threads failed to start and the import hung. A
+    64-thread pool (as on a 64-core machine) in a fresh process stands for such a machine."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = tmp_path / "philosophers.pnml"
+    net = PetriNet("philosophers-3")  # a cycle to check for liveness: the graph analysis imports scipy's csgraph
+    for i in range(3):
+        net.add_place(f"think{i}", tokens=1)
+        net.add_place(f"fork{i}", tokens=1)
+        net.add_place(f"eat{i}")
+        net.add_transition(f"take{i}")
+        net.add_transition(f"put{i}")
+    for i in range(3):
+        for source, target in ((f"think{i}", f"take{i}"), (f"fork{i}", f"take{i}"), (f"fork{(i + 1) % 3}", f"take{i}"),
+                               (f"take{i}", f"eat{i}"), (f"eat{i}", f"put{i}"), (f"put{i}", f"think{i}"),
+                               (f"put{i}", f"fork{i}"), (f"put{i}", f"fork{(i + 1) % 3}")):
+            net.add_arc(source, target)
+    dump(net, str(path))
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "64", "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    done = subprocess.run([sys.executable, "-m", "petri_imitation", "analyze", str(path), "--json", "--max-memory",
+                           "150"], capture_output=True, text=True, env=env, timeout=60, check=False)
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    assert json.loads(done.stdout)["live"] is not None
