@@ -138,27 +138,47 @@ def _structure_problem(old: PetriNet, new: PetriNet) -> str | None:
     return None
 
 
-def _check_bounded(old: PetriNet, new: PetriNet, limit: int) -> Check:
+def _check_bounded(new: PetriNet, limit: int) -> Check | None:
+    """The failing or undecided ``bounded_safe`` check when ``new`` is not known to be bounded, else None."""
     b = is_bounded(new, max_states=limit)
-    if b.bounded is not True:
-        places = list(b.unbounded_places or ())
-        run = getattr(b.witness, "sequence", None)
-        if run is None and b.witness is not None:
-            run = [*getattr(b.witness, "prefix", ()), *getattr(b.witness, "pump", ())] or None
-        return Check("bounded_safe", b.bounded, "unbounded places: " + ", ".join(places) if places
-                     else f"boundedness undecided: neither the structural LP nor the coverability graph "
-                     f"decided it ({b.stop_reason or 'a limit'}; max_states={limit:,})",
-                     getattr(b.witness, "sequence", None), None if run is None else list(run))
-    if is_safe(old, max_states=limit).safe:
-        s = is_safe(new, max_states=limit)
-        if s.safe is None:
-            return Check("bounded_safe", None, f"bounded, but whether it stays safe, as the old net was, is "
-                         f"undecided ({s.stop_reason or 'a limit'}; max_states={limit:,})")
-        if s.safe is not True:
-            return Check("bounded_safe", s.safe, "the old net was safe; the new one is not: places above 1: "
-                         + ", ".join(s.unsafe_places), list(s.unsafe_places))
-        return Check("bounded_safe", True, "bounded and safe, as the old net")
-    return Check("bounded_safe", True, "bounded (the old net was not safe either)")
+    if b.bounded is True:
+        return None
+    places = list(b.unbounded_places or ())
+    run = getattr(b.witness, "sequence", None)
+    if run is None and b.witness is not None:
+        run = [*getattr(b.witness, "prefix", ()), *getattr(b.witness, "pump", ())] or None
+    return Check("bounded_safe", b.bounded, "unbounded places: " + ", ".join(places) if places
+                 else f"boundedness undecided: neither the structural LP nor the coverability graph "
+                 f"decided it ({b.stop_reason or 'a limit'}; max_states={limit:,})",
+                 getattr(b.witness, "sequence", None), None if run is None else list(run))
+
+
+def _unsafe_places(net: PetriNet, graph: ReachabilityGraph | None, limit: int) -> tuple[bool | None, tuple[str, ...],
+                                                                                       str | None]:
+    """(safe, places above 1, why undecided) of a bounded net: read off its complete reachability graph
+    (its place bounds are exact), else by the coverability graph within ``limit`` states."""
+    if graph is not None and graph.complete:
+        tops = graph.markings.max(axis=0, initial=0) if graph.n_states else np.zeros(net.n_places, dtype=int)
+        unsafe = tuple(p for p, top in zip(net.place_ids, tops.tolist(), strict=True) if top > 1)
+        return not unsafe, unsafe, None
+    s = is_safe(net, max_states=limit)
+    return s.safe, tuple(s.unsafe_places), s.stop_reason
+
+
+def _check_safe(old: PetriNet, new: PetriNet, old_g: ReachabilityGraph | None, new_g: ReachabilityGraph | None,
+                limit: int) -> Check:
+    """``bounded_safe`` of a bounded new net: safe wherever the old net was safe."""
+    old_safe, _, _ = _unsafe_places(old, old_g, limit)
+    if not old_safe:
+        return Check("bounded_safe", True, "bounded (the old net was not safe either)")
+    safe, unsafe, why = _unsafe_places(new, new_g, limit)
+    if safe is None:
+        return Check("bounded_safe", None, f"bounded, but whether it stays safe, as the old net was, is "
+                     f"undecided ({why or 'a limit'}; max_states={limit:,})")
+    if safe is not True:
+        return Check("bounded_safe", safe, "the old net was safe; the new one is not: places above 1: "
+                     + ", ".join(unsafe), list(unsafe))
+    return Check("bounded_safe", True, "bounded and safe, as the old net")
 
 
 def _controllable_edges(graph: ReachabilityGraph, uncontrollable: Uncontrollable | None,
@@ -363,12 +383,15 @@ def verify_extension(
         for name in CHECKS:
             report.checks[name] = Check(name, False, problem)
         return report
-    report.checks["bounded_safe"] = _check_bounded(old, new, max_states)
     report.checks["semiflows"] = _check_semiflows(old, new)
-    if report.checks["bounded_safe"].held is not True:
+    unbounded = _check_bounded(new, max_states)
+    if unbounded is not None:
+        report.checks["bounded_safe"] = unbounded
         return _undecided(report, "not explored: the new net is not known to be bounded")
+    # each net is explored once: its graph gives the place bounds (safeness) and the other checks
     old_g = reachability_graph(old, max_states=max_states, max_seconds=max_seconds)
     new_g = reachability_graph(new, max_states=max_states, max_seconds=max_seconds)
+    report.checks["bounded_safe"] = _check_safe(old, new, old_g, new_g, max_states)
     err_g = _graph_from(new, new_g, error, max_states, max_seconds)
     extra_g = [_graph_from(new, new_g, m, max_states, max_seconds) for m in extra]
     report.old_states, report.new_states = old_g.n_states, new_g.n_states

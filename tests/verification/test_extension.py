@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pytest
 
+from petri_imitation.analysis import is_safe
 from petri_imitation.petrinet import PetriNet
 from petri_imitation.recovery import RecoveryError
 from petri_imitation.recovery import verify_extension as recovery_verify
@@ -247,3 +248,33 @@ def test_the_cone_decision_agrees_with_the_semiflows_one_by_one():
         verdicts.append(semiflows_extend(old, new).held)
         assert verdicts[-1] is _each_semiflow_extends(old, new)
     assert True in verdicts and False in verdicts
+
+
+def test_safeness_is_read_off_the_graphs_each_net_explored_once(monkeypatch):
+    """A bounded pair of nets is explored once each: no coverability run for safeness besides."""
+    import petri_imitation.verification.extension as extension
+
+    def no_coverability(*args, **kwargs):
+        raise AssertionError("safeness decided by a second exploration")
+
+    monkeypatch.setattr(extension, "is_safe", no_coverability)
+    explored = []
+    real = extension.reachability_graph
+    monkeypatch.setattr(extension, "reachability_graph", lambda net, *a, **k: explored.append(net.name) or
+                        real(net, *a, **k))
+    old = chain()
+    report = verify_extension(old, with_detour(back=True), goal(old))
+    assert report.accepted and report.checks["bounded_safe"].detail == "bounded and safe, as the old net"
+    assert sorted(explored) == ["chain", "chain"]  # the old net and the new one (a copy keeps the name)
+
+
+def test_a_bounded_extension_that_is_not_safe_names_the_places_above_one():
+    old = chain()
+    new = chain()
+    new.add_transition("t3")  # a second way on from p0, which puts two tokens on p1
+    new.add_arc("p0", "t3")
+    new.add_arc("t3", "p1", 2)
+    report = verify_extension(old, new, goal(old))
+    check = report.checks["bounded_safe"]
+    assert check.held is False and check.detail.endswith("places above 1: p1, p2") and check.witness == ["p1", "p2"]
+    assert tuple(check.witness) == is_safe(new).unsafe_places  # as the coverability graph finds them
