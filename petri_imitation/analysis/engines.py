@@ -115,9 +115,9 @@ def _left(deadline: float | None) -> float | None:
 
 
 def _explicit(net: PetriNet, max_states: int | None, seconds: float | None, clock: Any, stage: str,
-              reason: str) -> tuple[dict | None, int]:
+              reason: str) -> tuple[dict | None, int, int]:
     """The explicit engine's figures when it finishes within ``max_states`` and ``seconds``, else None;
-    and the breadth-first depth it reached."""
+    the breadth-first depth it reached, and the markings it found."""
     from .properties import graph_figures
     from .reachability import reachability_graph
 
@@ -125,14 +125,14 @@ def _explicit(net: PetriNet, max_states: int | None, seconds: float | None, cloc
         g = reachability_graph(net, max_states=max_states, max_seconds=seconds)
     except MemoryError:
         clock.done(stage)
-        return None, 0
+        return None, 0, 0
     clock.done(stage)
     depth = g.depth(g.n_states - 1) if g.n_states else 0
     if not g.complete:
-        return None, depth
+        return None, depth, g.n_states
     figures = graph_figures(g, True, clock)
     figures.update(engine="explicit", engine_reason=reason.format(states=g.n_states))
-    return figures, depth
+    return figures, depth, g.n_states
 
 
 def _incomplete(space: SymbolicStateSpace, reason: str) -> dict:
@@ -150,7 +150,7 @@ def _explicit_then_resume(net: PetriNet, explorer: SymbolicExplorer, max_states:
     then the symbolic engine resumed with the time left. (explicit figures or None, space, reason)."""
     left = _left(deadline)
     seconds = EXPLICIT_SECONDS if left is None else min(left, EXPLICIT_SECONDS)
-    done, _ = _explicit(net, max_states, seconds, clock, "explicit run",
+    done, _, _ = _explicit(net, max_states, seconds, clock, "explicit run",
                      f"auto: the symbolic trial did not finish in {TRIAL_SECONDS:g} s; the explicit "
                      f"engine did within {seconds:g} s ({{states:,}} markings)")
     why = (f"auto: neither the symbolic trial ({TRIAL_SECONDS:g} s) nor the explicit engine "
@@ -160,6 +160,11 @@ def _explicit_then_resume(net: PetriNet, explorer: SymbolicExplorer, max_states:
     space = explorer.explore(_left(deadline))
     clock.done("exploration", stopped=space.stop_reason == "max_seconds")
     return None, space, why
+
+
+def _wide(depth: int, found: int) -> str:
+    """Why ``auto`` calls a state space wide: the explicit trial's depth and the markings it found."""
+    return f"auto: the explicit trial reached depth {depth} only, with {found:,} markings: a wide state space"
 
 
 def _cap(deadline: float | None, seconds: float) -> float:
@@ -177,12 +182,12 @@ def _auto_trials(net: PetriNet, make: Callable[[], SymbolicExplorer], max_states
                  deadline: float | None, clock: Any) -> tuple[dict | None, SymbolicStateSpace | None, str]:
     """``auto`` on a net small enough for the explicit engine: (explicit figures, or the symbolic space, reason)."""
     trial = TRIAL_STATES if max_states is None else min(max_states, TRIAL_STATES)
-    done, depth = _explicit(net, trial, _cap(deadline, TRIAL_EXPLICIT_SECONDS), clock, "explicit trial",
+    done, depth, found = _explicit(net, trial, _cap(deadline, TRIAL_EXPLICIT_SECONDS), clock, "explicit trial",
                             f"auto: the explicit trial ({trial:,} markings at most) finished with {{states:,}}")
     if done is not None:
         return done, None, ""
     if depth >= DEEP_LEVELS:  # a deep, narrow state space: the explicit engine's kind
-        done, _ = _explicit(net, max_states, _cap(deadline, EXPLICIT_SECONDS), clock, "explicit run",
+        done, _, _ = _explicit(net, max_states, _cap(deadline, EXPLICIT_SECONDS), clock, "explicit run",
                             f"auto: the explicit trial reached depth {depth} (a narrow state space); the explicit "
                             f"engine finished with {{states:,}} markings")
         if done is not None:
@@ -192,7 +197,7 @@ def _auto_trials(net: PetriNet, make: Callable[[], SymbolicExplorer], max_states
         clock.done("exploration", stopped=space.stop_reason == "max_seconds")
         return None, space, (f"auto: the explicit trial reached depth {depth}, but the explicit engine did not "
                              f"finish in {EXPLICIT_SECONDS:g} s")
-    why = f"auto: the explicit trial reached depth {depth} only, with {trial:,} markings: a wide state space"
+    why = _wide(depth, found)
     explorer = make()
     space = explorer.explore(_cap(deadline, TRIAL_SECONDS))
     clock.done("symbolic trial", stopped=space.stop_reason == "max_seconds")
@@ -328,4 +333,4 @@ def _query_trial(net: PetriNet, max_states: int | None, deadline: float | None) 
     if depth >= DEEP_LEVELS:
         return QueryEngine("explicit", f"auto: the explicit trial reached depth {depth} (a narrow state "
                                        f"space, the explicit engine's kind)")
-    return f"auto: the explicit trial reached depth {depth} only, with {trial:,} markings: a wide state space"
+    return _wide(depth, g.n_states if g is not None else 0)

@@ -83,3 +83,15 @@ def test_unknown_engine_is_refused(tmp_path, capsys):
         main(["analyze", path, "--engine", "magic"])
     with pytest.raises(ValueError, match="engine must be one of"):
         analysis_report(thesis_example_net(), engine="magic")
+
+
+def test_a_trial_cut_by_its_time_says_how_many_markings_it_found(monkeypatch):
+    import re
+
+    from petri_imitation.analysis import engines
+
+    monkeypatch.setattr(engines, "TRIAL_EXPLICIT_SECONDS", 1e-6)  # the trial stops at once, far below its cap
+    report = analysis_report(parallel_buffers(60), engine="auto", max_seconds=30)
+    found = re.search(r"depth (\d+) only, with ([\d,]+) markings", report["engine_reason"])
+    assert found, report["engine_reason"]
+    assert 0 < int(found.group(2).replace(",", "")) < engines.TRIAL_STATES
