@@ -2,7 +2,8 @@
 
 A Sugiyama-style layout in four steps, each a short function:
 
-1. cycles are broken by reversing the back edges of a depth-first search;
+1. cycles are broken by reversing, inside each strongly connected component,
+   the edges that go back in a breadth-first order from the sources;
 2. nodes are put in layers by longest path from the sources (sources are then
    pulled down next to their first successor), long edges get dummy nodes;
 3. the order inside each layer is improved by barycentre sweeps, keeping the
@@ -26,6 +27,7 @@ from __future__ import annotations
 import heapq
 import itertools
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
 from .model import Figure, FigureNode
@@ -164,33 +166,43 @@ def _geometry(node: FigureNode, direction: str, loop: bool) -> _Geom:
 
 # ---------------------------------------------------------------- 1. cycles
 def _break_cycles(n: int, edges: list[tuple[int, int]]) -> set[tuple[int, int]]:
-    """The edges to reverse: back edges of a DFS started at the sources, in node order."""
+    """The edges to reverse: inside each strongly connected component, those that go back in a
+    breadth-first order from the sources.
+
+    Nodes are ranked by (breadth-first depth, figure order), the search started at the nodes
+    without a predecessor, then at any node not yet reached, in figure order. An edge between
+    two components is never reversed (the components form a DAG); an edge inside one is
+    reversed when it goes to a node of no higher rank. Breadth-first depth keeps the layers few
+    on state graphs, where a depth-first search makes a chain of every state
+    (Philosophers-PT-000005's reachability graph: 7 layers and 136 dummy nodes, against 195
+    layers and 43,750 dummy nodes)."""
+    if not edges:
+        return set()
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
     succ: list[list[int]] = [[] for _ in range(n)]
     indeg = [0] * n
     for u, v in edges:
         succ[u].append(v)
         indeg[v] += 1
-    state = [0] * n  # 0 new, 1 on stack, 2 done
-    back: set[tuple[int, int]] = set()
-    roots = [v for v in range(n) if indeg[v] == 0] + list(range(n))
-    for root in roots:
-        if state[root]:
+    ends = np.asarray(edges, dtype=np.int64)
+    adjacency = coo_matrix((np.ones(len(edges), dtype=np.int8), (ends[:, 0], ends[:, 1])), shape=(n, n)).tocsr()
+    component = connected_components(adjacency, directed=True, connection="strong")[1].tolist()
+    depth = [-1] * n
+    for root in [v for v in range(n) if indeg[v] == 0] + list(range(n)):
+        if depth[root] >= 0:
             continue
-        state[root] = 1
-        stack = [(root, iter(succ[root]))]
-        while stack:
-            u, it = stack[-1]
-            for v in it:
-                if state[v] == 1:
-                    back.add((u, v))
-                elif state[v] == 0:
-                    state[v] = 1
-                    stack.append((v, iter(succ[v])))
-                    break
-            else:
-                state[u] = 2
-                stack.pop()
-    return back
+        depth[root] = 0
+        queue = deque([root])
+        while queue:
+            u = queue.popleft()
+            for v in succ[u]:
+                if depth[v] < 0:
+                    depth[v] = depth[u] + 1
+                    queue.append(v)
+    return {(u, v) for u, v in edges if component[u] == component[v] and (depth[v], v) <= (depth[u], u)}
 
 
 # ---------------------------------------------------------------- 2. layers

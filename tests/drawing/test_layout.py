@@ -15,7 +15,9 @@ from petri_imitation.drawing.layout import (
     Polygon,
     Rect,
     Text,
+    _break_cycles,
     _crossings,
+    _layers,
     _pava,
     layout_figure,
 )
@@ -161,3 +163,19 @@ def test_pava_is_the_monotone_least_squares_fit(targets):
     for cand in itertools.combinations_with_replacement(grid, len(targets)):
         if len(targets) <= 2 or cand[0] in (0.0, 1.0, 2.0, 3.0):
             assert sum((c - t) ** 2 for c, t in zip(cand, targets, strict=True)) >= best - 1e-9
+
+
+def test_cycles_are_broken_inside_components_only_and_state_graphs_stay_shallow():
+    from tests.nets import parallel_buffers
+
+    # a DAG whose last node points back at a shallow one: no cycle, nothing reversed
+    assert _break_cycles(5, [(0, 1), (1, 2), (2, 3), (0, 4), (3, 4)]) == set()
+    # a ring: exactly one edge reversed, the one closing it
+    assert _break_cycles(4, [(0, 1), (1, 2), (2, 3), (3, 0)]) == {(3, 0)}
+    # the reachability graph of 6 independent switches (a 6-cube, strongly connected): the layers are the
+    # breadth-first depths, 7 of them, not a depth-first chain through all 64 states
+    g = reachability_graph(parallel_buffers(6))
+    edges = sorted(set(zip(g.edge_source.tolist(), g.edge_target.tolist(), strict=True)))
+    back = _break_cycles(g.n_states, edges)
+    layer = _layers(g.n_states, {(v, u) if (u, v) in back else (u, v) for u, v in edges})
+    assert max(layer) - min(layer) + 1 == 7
