@@ -662,7 +662,8 @@ class Checker:
         operand = p.operand
         op: type[Formula] = type(p)
         if not truth:  # a false A-claim: a path of the negation (not G f = F not f, ...)
-            op = {Finally: Globally, Globally: Finally, Next: Next}[op]
+            dual: dict[type[Formula], type[Formula]] = {Finally: Globally, Globally: Finally, Next: Next}
+            op = dual[op]
         if op is Next:
             for t_id, nxt in self.graph.successors(state):
                 if want_a[nxt]:
@@ -902,7 +903,9 @@ def _raw_node(node: Formula, k: list[_Raw]) -> _Raw:
         return ("or", ("not", k[0]), k[1])
     if isinstance(node, Iff):
         return ("or", ("and", k[0], k[1]), ("and", ("not", k[0]), ("not", k[1])))
-    unary = {Not: ("not",), Next: ("X",), Finally: ("U", ("T",)), Globally: ("R", ("F",))}.get(type(node))
+    unaries: dict[type[Formula], tuple] = {Not: ("not",), Next: ("X",), Finally: ("U", ("T",)),
+                                           Globally: ("R", ("F",))}
+    unary = unaries.get(type(node))
     if unary is not None:
         return (*unary, k[0])
     if isinstance(node, Until):

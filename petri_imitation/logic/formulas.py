@@ -30,6 +30,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import ClassVar
 
 __all__ = [
     "Formula", "IntExpr", "Tokens", "FactTokens", "Const", "Compare", "Fireable", "Deadlock",
@@ -185,159 +186,138 @@ class Goal(Formula):
         return "goal"
 
 
+# The connectives share three shapes; each subclass names its word and binding strength.
 @dataclass(frozen=True, slots=True)
-class Not(Formula):
+class _Prefix(Formula):
+    """A unary connective written before its operand: ``word f``."""
+
+    operand: Formula
+    _word: ClassVar[str] = ""
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def __str__(self) -> str:
+        return f"{self._word} {_wrap(self.operand, 70)}"
+
+    def _prec(self) -> int:
+        return 70
+
+
+@dataclass(frozen=True, slots=True)
+class _Chain(Formula):
+    """An associative connective of two or more operands: ``f1 word f2 word ...``."""
+
+    operands: tuple[Formula, ...]
+    _word: ClassVar[str] = ""
+    _strength: ClassVar[int] = 0
+
+    def children(self) -> tuple[Formula, ...]:
+        return self.operands
+
+    def __str__(self) -> str:
+        return f" {self._word} ".join(_wrap(f, self._strength + 1) for f in self.operands)
+
+    def _prec(self) -> int:
+        return self._strength
+
+
+@dataclass(frozen=True, slots=True)
+class _Infix(Formula):
+    """A binary connective: ``a word b``, grouping to the right unless ``_grouping`` says none."""
+
+    left: Formula
+    right: Formula
+    _word: ClassVar[str] = ""
+    _strength: ClassVar[int] = 0
+    _grouping: ClassVar[str] = "right"
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.left, self.right)
+
+    def __str__(self) -> str:
+        right = self._strength + (0 if self._grouping == "right" else 1)
+        return f"{_wrap(self.left, self._strength + 1)} {self._word} {_wrap(self.right, right)}"
+
+    def _prec(self) -> int:
+        return self._strength
+
+
+@dataclass(frozen=True, slots=True)
+class Not(_Prefix):
     """``not f``."""
 
-    operand: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.operand,)
-
-    def __str__(self) -> str:
-        return f"not {_wrap(self.operand, 70)}"
-
-    def _prec(self) -> int:
-        return 70
+    _word: ClassVar[str] = "not"
 
 
 @dataclass(frozen=True, slots=True)
-class And(Formula):
+class And(_Chain):
     """``f1 and f2 and ...`` (at least two operands)."""
 
-    operands: tuple[Formula, ...]
-
-    def children(self) -> tuple[Formula, ...]:
-        return self.operands
-
-    def __str__(self) -> str:
-        return " and ".join(_wrap(f, 41) for f in self.operands)
-
-    def _prec(self) -> int:
-        return 40
+    _word: ClassVar[str] = "and"
+    _strength: ClassVar[int] = 40
 
 
 @dataclass(frozen=True, slots=True)
-class Or(Formula):
+class Or(_Chain):
     """``f1 or f2 or ...`` (at least two operands)."""
 
-    operands: tuple[Formula, ...]
-
-    def children(self) -> tuple[Formula, ...]:
-        return self.operands
-
-    def __str__(self) -> str:
-        return " or ".join(_wrap(f, 31) for f in self.operands)
-
-    def _prec(self) -> int:
-        return 30
+    _word: ClassVar[str] = "or"
+    _strength: ClassVar[int] = 30
 
 
 @dataclass(frozen=True, slots=True)
-class Implies(Formula):
+class Implies(_Infix):
     """``a -> b``."""
 
-    left: Formula
-    right: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.left, self.right)
-
-    def __str__(self) -> str:
-        return f"{_wrap(self.left, 21)} -> {_wrap(self.right, 20)}"
-
-    def _prec(self) -> int:
-        return 20
+    _word: ClassVar[str] = "->"
+    _strength: ClassVar[int] = 20
 
 
 @dataclass(frozen=True, slots=True)
-class Iff(Formula):
+class Iff(_Infix):
     """``a <-> b``."""
 
-    left: Formula
-    right: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.left, self.right)
-
-    def __str__(self) -> str:
-        return f"{_wrap(self.left, 11)} <-> {_wrap(self.right, 11)}"
-
-    def _prec(self) -> int:
-        return 10
+    _word: ClassVar[str] = "<->"
+    _strength: ClassVar[int] = 10
+    _grouping: ClassVar[str] = "none"
 
 
 @dataclass(frozen=True, slots=True)
-class Next(Formula):
+class Next(_Prefix):
     """``X f``: f holds in the next state of the path."""
 
-    operand: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.operand,)
-
-    def __str__(self) -> str:
-        return f"X {_wrap(self.operand, 70)}"
-
-    def _prec(self) -> int:
-        return 70
+    _word: ClassVar[str] = "X"
 
 
 @dataclass(frozen=True, slots=True)
-class Finally(Formula):
+class Finally(_Prefix):
     """``F f``: f holds somewhere on the path."""
 
-    operand: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.operand,)
-
-    def __str__(self) -> str:
-        return f"F {_wrap(self.operand, 70)}"
-
-    def _prec(self) -> int:
-        return 70
+    _word: ClassVar[str] = "F"
 
 
 @dataclass(frozen=True, slots=True)
-class Globally(Formula):
+class Globally(_Prefix):
     """``G f``: f holds everywhere on the path."""
 
-    operand: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.operand,)
-
-    def __str__(self) -> str:
-        return f"G {_wrap(self.operand, 70)}"
-
-    def _prec(self) -> int:
-        return 70
+    _word: ClassVar[str] = "G"
 
 
 @dataclass(frozen=True, slots=True)
-class Until(Formula):
+class Until(_Infix):
     """``a U b`` (strong until; MCC ``until`` with ``before`` a and ``reach`` b)."""
 
-    left: Formula
-    right: Formula
-
-    def children(self) -> tuple[Formula, ...]:
-        return (self.left, self.right)
-
-    def __str__(self) -> str:
-        return f"{_wrap(self.left, 61)} U {_wrap(self.right, 60)}"
-
-    def _prec(self) -> int:
-        return 60
+    _word: ClassVar[str] = "U"
+    _strength: ClassVar[int] = 60
 
 
 _CTL_NAMES = {Next: "X", Finally: "F", Globally: "G"}
 
 
 @dataclass(frozen=True, slots=True)
-class All(Formula):
-    """``A f``: the path formula f holds on every path (MCC ``all-paths``).
+class _Quantifier(Formula):
+    """A path quantifier over the path formula ``path``.
 
     ``ltl`` is True when written as a quantifier over a path formula (``A X f``, a bare
     path formula, an MCC LTL property): read as LTL even where it has a CTL shape; False
@@ -346,6 +326,7 @@ class All(Formula):
 
     path: Formula
     ltl: bool = False
+    _word: ClassVar[str] = ""
 
     def __post_init__(self) -> None:
         if self.ltl and not _ctl_shaped(self.path):  # only a CTL-shaped path reads two ways
@@ -355,36 +336,26 @@ class All(Formula):
         return (self.path,)
 
     def __str__(self) -> str:
-        return _quantified("A", self.path, self.ltl)
+        return _quantified(self._word, self.path, self.ltl)
 
     def _prec(self) -> int:
         return 70
 
 
 @dataclass(frozen=True, slots=True)
-class Exists(Formula):
-    """``E f``: the path formula f holds on some path (MCC ``exists-path``).
+class All(_Quantifier):
+    """``A f``: the path formula f holds on every path (MCC ``all-paths``); ``ltl`` as in
+    :class:`_Quantifier`."""
 
-    ``ltl`` is True when written as a quantifier over a path formula (``E X f``, a bare
-    path formula, an MCC LTL property): read as LTL even where it has a CTL shape; False
-    for the CTL operators (``EX f``, ``EF f``, ``E[f U g]``). See docs/properties.md.
-    """
+    _word: ClassVar[str] = "A"
 
-    path: Formula
-    ltl: bool = False
 
-    def __post_init__(self) -> None:
-        if self.ltl and not _ctl_shaped(self.path):  # only a CTL-shaped path reads two ways
-            object.__setattr__(self, "ltl", False)
+@dataclass(frozen=True, slots=True)
+class Exists(_Quantifier):
+    """``E f``: the path formula f holds on some path (MCC ``exists-path``); ``ltl`` as in
+    :class:`_Quantifier`."""
 
-    def children(self) -> tuple[Formula, ...]:
-        return (self.path,)
-
-    def __str__(self) -> str:
-        return _quantified("E", self.path, self.ltl)
-
-    def _prec(self) -> int:
-        return 70
+    _word: ClassVar[str] = "E"
 
 
 def _ctl_shaped(path: Formula) -> bool:
