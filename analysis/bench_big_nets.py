@@ -33,20 +33,6 @@ print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrs
 """
 
 
-def chain_net(n: int):  # noqa: ANN201 - a PetriNet; imported lazily
-    """``n`` places ``p0 .. p{n-1}`` and ``n`` transitions ``t_i: p_i -> p_{i+1}`` (the last back to p0), one token."""
-    from petri_imitation.petrinet import PetriNet
-
-    net = PetriNet(f"chain-{n}")
-    for i in range(n):
-        net.add_place(f"p{i}", tokens=int(i == 0))
-    for i in range(n):
-        net.add_transition(f"t{i}")
-        net.add_arc(f"p{i}", f"t{i}")
-        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
-    return net
-
-
 def _analyze(path: str, seconds: float, expected: int | None = None) -> str:
     """``analyze FILE --json --max-seconds S`` in a fresh process (under ``/usr/bin/time`` for its peak)."""
     argv = [sys.executable, "-m", "petri_imitation.cli.main", "analyze", path, "--json", "--max-seconds", str(seconds)]
@@ -75,10 +61,11 @@ def main() -> None:
     args = parser.parse_args()
     from philosophers import philosophers_net
 
+    from petri_imitation.petrinet import token_ring  # a one-token ring: the "chain" of earlier tables
     from petri_imitation.pnml import dump
 
     with tempfile.TemporaryDirectory() as tmp:
-        nets = {"chain": (chain_net(args.chain), args.max_seconds, None),
+        nets = {"chain": (token_ring(args.chain), args.max_seconds, None),
                 "philosophers": (philosophers_net(args.philosophers), 120.0, 3**args.philosophers)}
         for name, (net, seconds, expected) in nets.items():
             path = str(Path(tmp) / f"{name}.pnml")

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from petri_imitation.petrinet import PetriNet
+from petri_imitation.petrinet import PetriNet, parallel_buffers, token_ring
+
+__all__ = ["build_net", "parallel_buffers", "to_pm4py", "token_ring"]  # the two families live in the package
 
 
 def build_net(places, transitions, arcs) -> PetriNet:
@@ -14,34 +16,6 @@ def build_net(places, transitions, arcs) -> PetriNet:
         net.add_transition(transition)
     for source, target, *weight in arcs:
         net.add_arc(source, target, weight=weight[0] if weight else 1)
-    return net
-
-
-def parallel_buffers(n: int, size: int = 1) -> PetriNet:
-    """``n`` independent buffers of ``size`` tokens: (size+1)**n markings, no deadlock (``size`` 1: switches)."""
-    net = PetriNet("buffers")
-    for i in range(n):
-        net.add_place(f"free{i}", tokens=size)
-        net.add_place(f"full{i}")
-        net.add_transition(f"put{i}")
-        net.add_transition(f"get{i}")
-        net.add_arc(f"free{i}", f"put{i}")
-        net.add_arc(f"put{i}", f"full{i}")
-        net.add_arc(f"full{i}", f"get{i}")
-        net.add_arc(f"get{i}", f"free{i}")
-    return net
-
-
-def token_ring(n: int) -> PetriNet:
-    """A safe ring of ``n`` places ``p0..`` and transitions ``t0..`` with one token on ``p0``: ``n`` markings,
-    ``n`` breadth-first levels."""
-    net = PetriNet(f"ring-{n}")
-    for i in range(n):
-        net.add_place(f"p{i}", tokens=int(i == 0))
-    for i in range(n):
-        net.add_transition(f"t{i}")
-        net.add_arc(f"p{i}", f"t{i}")
-        net.add_arc(f"t{i}", f"p{(i + 1) % n}")
     return net
 
 

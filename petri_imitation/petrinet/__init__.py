@@ -14,7 +14,7 @@ from .errors import (
     PetriNetError,
     UnknownNodeError,
 )
-from .examples import THESIS_EXAMPLE_SEQUENCE, thesis_example_net
+from .examples import THESIS_EXAMPLE_SEQUENCE, parallel_buffers, thesis_example_net, token_ring
 from .marking import MAX_COUNT, Marking, NamedMarking
 from .net import Arc, PetriNet, Place, Transition
 from .structure import (
@@ -38,6 +38,6 @@ __all__ = [
     "NamedMarking", "NetStructureError", "NotEnabledError", "PetriNet", "PetriNetError",
     "Place", "THESIS_EXAMPLE_SEQUENCE", "Transition", "UnknownNodeError", "classify",
     "is_connected", "is_extended_free_choice", "is_free_choice", "is_marked_graph",
-    "is_ordinary", "is_pure", "is_state_machine", "self_loops", "sink_places",
-    "sink_transitions", "source_places", "source_transitions", "thesis_example_net", "union",
+    "is_ordinary", "parallel_buffers", "is_pure", "is_state_machine", "self_loops", "sink_places",
+    "sink_transitions", "source_places", "source_transitions", "thesis_example_net", "token_ring", "union",
 ]
