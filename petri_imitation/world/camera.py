@@ -337,14 +337,10 @@ class Camera:
             out += rng.standard_normal(out.shape, dtype=np.float32) * np.float32(strengths["noise"])
         return np.clip(np.rint(out), 0, 255).astype(np.uint8)
 
-    # ---- frames ------------------------------------------------------------------------
-
-    def render(self, world: BlockWorld, index: int | None = None) -> Frame:
-        """Frame number ``index`` (default: the next in this camera's count) of ``world`` as it is now."""
-        if index is None:
-            index = self._count
-        self._count = index + 1
-        image, occlusion, masks = self.render_clean(world)
+    def perturbed(self, image: NDArray[np.uint8], index: int) -> tuple[NDArray[np.uint8], dict[str, float], str]:
+        """``image`` (a clean frame number ``index``, RGB uint8 (H, W, 3), this camera's size) as this camera
+        gives it: its seeded perturbations applied, then its ``fault``; with the strengths and the cast channel.
+        The 3D camera perturbs its rendered frames with this too."""
         rng = np.random.default_rng([self.random_state, 1, int(index)])
         strengths, channel, direction = self._sample(rng)
         if self.perturb > 0:
@@ -355,6 +351,17 @@ class Camera:
             if self._frozen is None:
                 self._frozen = image
             image = self._frozen.copy()
+        return image, strengths, channel
+
+    # ---- frames ------------------------------------------------------------------------
+
+    def render(self, world: BlockWorld, index: int | None = None) -> Frame:
+        """Frame number ``index`` (default: the next in this camera's count) of ``world`` as it is now."""
+        if index is None:
+            index = self._count
+        self._count = index + 1
+        image, occlusion, masks = self.render_clean(world)
+        image, strengths, channel = self.perturbed(image, index)
         occluded = tuple(sorted(n for n, f in occlusion.items() if f > self.occlusion_threshold))
         strengths["occlusion"] = max(occlusion.values(), default=0.0)
         u, v = self.calibration.to_px(*world.hand.position_mm)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Iterator, Mapping, Sequence
+from typing import TypeVar
 
 import numpy as np
 
@@ -39,17 +40,18 @@ from .hand_motion import (
     turn_shares,
 )
 from .layout import BlockSpec, Placement, TaskDefinition, location_x, task
-from .physics import Block, BlockWorld, Hand
+from .physics import BlockWorld, Hand
 from .truth import true_states
 
-__all__ = ["Demonstrator", "Activity", "REST_MM", "film_demonstration", "film_demonstrations", "film_task",
-           "task_world"]
+__all__ = ["Demonstrator", "Activity", "REST_MM", "SeededPerson", "demonstration_seeds", "film_demonstration",
+           "film_demonstrations", "film_task", "righting_turn_rad", "task_world"]
 
 REST_MM = (170.0, 230.0)
 """Where the demonstrator's hand waits between actions (up and to the right, clear of the blocks)."""
 _DROP_GAP_MM = 1.0
 _CARRY_MARGIN_MM = 0.5
 Script = Iterator[None]
+_Order = TypeVar("_Order", bound=Sequence[Placement])
 
 
 def task_world(definition: TaskDefinition | str, **world_options: object) -> BlockWorld:
@@ -77,12 +79,78 @@ class Activity:
         return True
 
 
-class Demonstrator:
-    """A human demonstrator acting with ``hand`` (default: the world's first hand) in ``world``.
+def righting_turn_rad(spec: BlockSpec, angle_rad: float) -> float:
+    """The turn (rad) that sets a block of ``spec`` tilted by ``angle_rad`` down the way it should rest, as a
+    person turns it while carrying it: a bar with its long side down, a square on any side; 0 when it is
+    tilted under 1 degree (the 2D and the 3D person alike)."""
+    quarter = math.pi / 2 if spec.width_mm == spec.height_mm else math.pi
+    turn = round(angle_rad / quarter) * quarter - angle_rad
+    return turn if abs(turn) > math.radians(1.0) else 0.0
+
+
+class SeededPerson:
+    """What a scripted person is in every world (the 2D :class:`Demonstrator`, the 3D
+    :class:`~petri_imitation.embodiment.mujoco.person.Person`).
 
     ``random_state`` seeds the motion and placement errors; ``style`` sets the motion's spreads;
-    ``placement_sd_mm``: the sd of the aim's error along x; ``pause_s``: the stillness after each
-    action (so a camera at 6 fps sees several stationary frames); ``rest_mm``: the waiting pose.
+    ``placement_sd_mm``: the sd of the aim's error along x (clipped at 2.5 sd); ``pause_s``: the stillness
+    after each action (so a camera at 6 fps sees several stationary frames). :meth:`target_mm` is where
+    the person aims a block; a task's order, when not told, is a seeded choice (:meth:`seeded_order`).
+    A world's person says how it reads its world: :meth:`_spec`, :meth:`_centre_x_mm`, :meth:`_top_mm`,
+    :meth:`_location_x_mm`.
+    """
+
+    def __init__(self, *, random_state: int | np.random.Generator | None, style: HumanStyle | None,
+                 placement_sd_mm: float, pause_s: float) -> None:
+        if placement_sd_mm < 0 or pause_s < 0:
+            raise WorldError(f"placement_sd_mm ({placement_sd_mm}) and pause_s ({pause_s}) must not be negative")
+        self.rng = np.random.default_rng(random_state)
+        self.style = style or HumanStyle()
+        self.placement_sd_mm = float(placement_sd_mm)
+        self.pause_s = float(pause_s)
+
+    # ---- how a world's person reads its world --------------------------------------------
+
+    def _spec(self, block: str) -> BlockSpec:
+        raise NotImplementedError
+
+    def _centre_x_mm(self, block: str) -> float:
+        raise NotImplementedError
+
+    def _top_mm(self, block: str) -> float:
+        raise NotImplementedError
+
+    def _location_x_mm(self, location: str) -> float:
+        """x (mm) of a named position; :class:`WorldError` for a name the person does not know."""
+        raise NotImplementedError
+
+    # ---- shared habits -----------------------------------------------------------------
+
+    def _noise_mm(self) -> float:
+        sd = self.placement_sd_mm
+        return float(np.clip(self.rng.normal(0.0, sd), -2.5 * sd, 2.5 * sd)) if sd > 0 else 0.0
+
+    def target_mm(self, placement: Placement, offset_mm: float = 0.0) -> tuple[float, float]:
+        """Where the person lets go of the block's centre, (x, y) mm: over the middle of its supports (or at
+        its named position on the table), ``offset_mm`` and the seeded aiming error along x, 1 mm above them."""
+        spec = self._spec(placement.block)
+        if placement.onto:
+            x = float(np.mean([self._centre_x_mm(b) for b in placement.onto]))
+            top = max(self._top_mm(b) for b in placement.onto)
+        else:
+            x, top = self._location_x_mm(placement.location), 0.0
+        return x + offset_mm + self._noise_mm(), top + spec.height_mm / 2 + _DROP_GAP_MM
+
+    def seeded_order(self, orders: Sequence[_Order]) -> _Order:
+        """One of ``orders``, a seeded choice (a person doing a task the way they happen to)."""
+        return orders[int(self.rng.integers(len(orders)))]
+
+
+class Demonstrator(SeededPerson):
+    """A human demonstrator acting with ``hand`` (default: the world's first hand) in ``world``.
+
+    ``random_state``, ``style``, ``placement_sd_mm``, ``pause_s``: see :class:`SeededPerson`;
+    ``rest_mm``: the waiting pose.
     """
 
     def __init__(
@@ -96,14 +164,9 @@ class Demonstrator:
         pause_s: float = 0.8,
         rest_mm: tuple[float, float] = REST_MM,
     ) -> None:
-        if placement_sd_mm < 0 or pause_s < 0:
-            raise WorldError(f"placement_sd_mm ({placement_sd_mm}) and pause_s ({pause_s}) must not be negative")
+        super().__init__(random_state=random_state, style=style, placement_sd_mm=placement_sd_mm, pause_s=pause_s)
         self.world = world
         self.hand = world._hand(hand)
-        self.rng = np.random.default_rng(random_state)
-        self.style = style or HumanStyle()
-        self.placement_sd_mm = float(placement_sd_mm)
-        self.pause_s = float(pause_s)
         self.rest_mm = rest_mm
 
     # ---- blocking front ends -----------------------------------------------------------
@@ -133,7 +196,7 @@ class Demonstrator:
         spec = task(definition) if isinstance(definition, str) else definition
         orders = spec.orders()
         if order is None:
-            sequence = orders[int(self.rng.integers(len(orders)))]
+            sequence = self.seeded_order(orders)
         elif isinstance(order, int):
             if not 0 <= order < len(orders):
                 raise WorldError(f"task {spec.name!r} has orders 0..{len(orders) - 1}, not {order}")
@@ -194,20 +257,12 @@ class Demonstrator:
         yield from self.follow(self._reach(block.pose().x_mm, block.pose().y_mm))
         if not world.grasp(name, self.hand):
             raise WorldError(f"the demonstrator could not grasp {name!r} (held elsewhere or not where expected)")
-        target = self._target(placement, offset_mm)
-        yield from self.follow(self._carry(name, target), turn_rad=self._righting_turn(block))
+        target = self.target_mm(placement, offset_mm)
+        stroke = self._carry(name, target)
+        yield from self.follow(stroke, turn_rad=righting_turn_rad(block.spec, block.pose().angle_rad))
         world.release(self.hand)
         yield from self.follow(self._withdraw())
         yield from self.pause_script(wait_for_world, block=name)
-
-    @staticmethod
-    def _righting_turn(block: Block) -> float:
-        """The turn (rad) that sets a tilted block down the way it should rest, as a person turns it while
-        carrying it: a bar with its long side down, a square on any side; 0 when it is tilted under 1 degree."""
-        quarter = math.pi / 2 if block.spec.width_mm == block.spec.height_mm else math.pi
-        angle = block.pose().angle_rad
-        turn = round(angle / quarter) * quarter - angle
-        return turn if abs(turn) > math.radians(1.0) else 0.0
 
     def tap_script(self, name: str) -> Script | None:
         """A script that pushes block ``name`` centred on its support, or None when it is centred already."""
@@ -218,19 +273,17 @@ class Demonstrator:
 
     # ---- planning ----------------------------------------------------------------------
 
-    def _noise_mm(self) -> float:
-        sd = self.placement_sd_mm
-        return float(np.clip(self.rng.normal(0.0, sd), -2.5 * sd, 2.5 * sd)) if sd > 0 else 0.0
+    def _spec(self, block: str) -> BlockSpec:
+        return self.world.block(block).spec
 
-    def _target(self, placement: Placement, offset_mm: float) -> tuple[float, float]:
-        spec = self.world.block(placement.block).spec
-        if placement.onto:
-            supports = [self.world.block(b) for b in placement.onto]
-            x = float(np.mean([s.pose().x_mm for s in supports]))
-            top = max(self.world.top_mm(b) for b in placement.onto)
-        else:
-            x, top = location_x(placement.location), 0.0
-        return x + offset_mm + self._noise_mm(), top + spec.height_mm / 2 + _DROP_GAP_MM
+    def _centre_x_mm(self, block: str) -> float:
+        return self.world.block(block).pose().x_mm
+
+    def _top_mm(self, block: str) -> float:
+        return self.world.top_mm(block)
+
+    def _location_x_mm(self, location: str) -> float:
+        return location_x(location)
 
     def _reach(self, x: float, y: float) -> HandTrajectory:
         return reach_trajectory(
@@ -343,15 +396,23 @@ def film_demonstrations(start: Mapping[str, ObjectState], orders: Sequence[Seque
     from .layout import LOCATION_X_MM
     from .staging import staged_world
 
+    episodes = []
+    for scene_seed, person_seed, placements in demonstration_seeds(orders, demos=demos, seed=seed):
+        world = staged_world(dict(start), dict(LOCATION_X_MM), dict(home_x_mm), jitter_mm=jitter_mm,
+                             random_state=scene_seed, specs=dict(specs) if specs is not None else None)
+        camera = Camera(fps=fps, perturb=perturb, random_state=scene_seed, fault=camera_fault)
+        episodes.append(film_demonstration(world, placements, camera, random_state=person_seed))
+    return episodes
+
+
+def demonstration_seeds(orders: Sequence[Sequence[Placement]], *, demos: int,
+                        seed: int) -> list[tuple[int, int, Sequence[Placement]]]:
+    """The plan of ``demos`` filmed demonstrations, in every world alike: demonstration ``k`` sets its scene
+    out and seeds its camera with ``seed * 1000 + k``, seeds its person with ``seed * 1000 + k + 500``, and does
+    ``orders[k % len(orders)]``; (scene seed, person seed, placements) each. :class:`WorldError` for fewer than
+    one demonstration or no order."""
     if demos < 1:
         raise WorldError(f"demos must be at least 1, not {demos}")
     if not orders:
         raise WorldError("no order of placements to demonstrate")
-    episodes = []
-    for k in range(demos):
-        base = seed * 1000 + k
-        world = staged_world(dict(start), dict(LOCATION_X_MM), dict(home_x_mm), jitter_mm=jitter_mm,
-                             random_state=base, specs=dict(specs) if specs is not None else None)
-        camera = Camera(fps=fps, perturb=perturb, random_state=base, fault=camera_fault)
-        episodes.append(film_demonstration(world, orders[k % len(orders)], camera, random_state=base + 500))
-    return episodes
+    return [(seed * 1000 + k, seed * 1000 + k + 500, orders[k % len(orders)]) for k in range(demos)]

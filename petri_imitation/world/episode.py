@@ -8,11 +8,11 @@
 >>> episode.scenes[-1]["blue"].describe()
 'blue block on red at C'
 
-The recorder is a world observer: after every world step it takes a frame when the next frame
-time (``k / camera.fps``) has come. With each frame it keeps the time, every hand's position,
-the block each hand holds, the true state of every block (:mod:`.truth`), the block poses,
-and whether the world is still. :func:`save_episode` writes PNG frames, a GIF and a JSON
-index, each file atomically.
+The recorder is a world observer (:class:`FrameRecorder`, shared with the 3D world's recorder): after
+every world step it takes a frame when the next frame time (``k / camera.fps``) has come. With each
+frame it keeps the time, every hand's position, the block each hand holds, the true state of every
+block (:mod:`.truth`), the block poses, and whether the world is still. :func:`save_episode` writes
+PNG frames, a GIF and a JSON index, each file atomically.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import io
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
+from typing import Any, Generic, Protocol, Self, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,7 +34,7 @@ from .errors import WorldError
 from .physics import BlockPose, BlockWorld
 from .truth import TrueState, true_states
 
-__all__ = ["Episode", "EpisodeRecorder", "save_episode", "save_gif"]
+__all__ = ["Episode", "EpisodeRecorder", "FrameRecorder", "save_episode", "save_gif"]
 
 
 @dataclass
@@ -85,22 +86,49 @@ class Episode:
         return np.array([[p[name].x_mm, p[name].y_mm] for p in self.poses], dtype=float)
 
 
-class EpisodeRecorder:
-    """Records an :class:`Episode` of ``world`` through ``camera`` while attached (a context manager).
+class Filmed(Protocol):
+    """A world a recorder can film: its clock (s) and the observers it calls after every step."""
 
-    The first frame is taken when recording starts (:meth:`start`, or entering the ``with``).
-    ``max_frames`` bounds the recording (:class:`WorldError` when exceeded).
+    @property
+    def time_s(self) -> float: ...
+
+    @property
+    def observers(self) -> list[Any]: ...
+
+
+class Rated(Protocol):
+    """A camera as a recorder sees it: the frames a second it films at."""
+
+    @property
+    def fps(self) -> float: ...
+
+
+W = TypeVar("W", bound=Filmed)
+C = TypeVar("C", bound=Rated)
+
+
+class FrameRecorder(Generic[W, C]):
+    """An observer of ``world`` that takes a frame every ``1 / camera.fps`` seconds of world time while attached
+    (a context manager), the truth beside each for scoring only: what a frame keeps is the subclass's
+    :meth:`capture` (the 2D :class:`EpisodeRecorder`, the 3D
+    :class:`~petri_imitation.embodiment.mujoco.film.Recorder`).
+
+    The first frame is taken when recording starts (:meth:`start`, or entering the ``with``); after every
+    world step a frame is taken when the next frame time has come. ``max_frames`` bounds the recording
+    (:class:`WorldError` when exceeded: a film cut short without a word would be read as the whole).
     """
 
-    def __init__(self, world: BlockWorld, camera: Camera, *, max_frames: int = 5000) -> None:
+    def __init__(self, world: W, camera: C, *, max_frames: int = 5000) -> None:
+        if int(max_frames) < 1:
+            raise WorldError(f"max_frames = {max_frames!r} must be at least 1")
         self.world = world
         self.camera = camera
         self.max_frames = int(max_frames)
-        self.episode = Episode(camera.fps)
         self._next_time = 0.0
         self._started = False
 
-    def start(self) -> EpisodeRecorder:
+    def start(self) -> Self:
+        """Attach to the world and take the first frame (once; later calls do nothing)."""
         if not self._started:
             self._started = True
             self._next_time = self.world.time_s
@@ -108,26 +136,51 @@ class EpisodeRecorder:
             self(self.world)
         return self
 
-    def stop(self) -> Episode:
+    def detach(self) -> None:
+        """Stop filming (the frames taken are kept)."""
         if self in self.world.observers:
             self.world.observers.remove(self)
-        return self.episode
 
-    def __enter__(self) -> EpisodeRecorder:
+    def __enter__(self) -> Self:
         return self.start()
 
     def __exit__(
         self, kind: type[BaseException] | None, value: BaseException | None, trace: TracebackType | None
     ) -> None:
-        self.stop()
+        self.detach()
 
-    def __call__(self, world: BlockWorld) -> None:
+    def __call__(self, world: W) -> None:
         if world.time_s + 1e-9 < self._next_time:
             return
-        if len(self.episode) >= self.max_frames:
-            raise WorldError(f"episode reached max_frames = {self.max_frames}")
+        if self.frame_count() >= self.max_frames:
+            raise WorldError(f"the recording reached max_frames = {self.max_frames}")
         self._next_time += 1.0 / self.camera.fps
         self.capture()
+
+    def frame_count(self) -> int:
+        """The frames taken so far."""
+        raise NotImplementedError
+
+    def capture(self) -> object:
+        """Take one frame now, with the truth beside it; returns the frame."""
+        raise NotImplementedError
+
+
+class EpisodeRecorder(FrameRecorder[BlockWorld, Camera]):
+    """Records an :class:`Episode` of ``world`` through ``camera`` while attached (a context manager; see
+    :class:`FrameRecorder`: a frame every ``1 / camera.fps`` s, :class:`WorldError` past ``max_frames``)."""
+
+    def __init__(self, world: BlockWorld, camera: Camera, *, max_frames: int = 5000) -> None:
+        super().__init__(world, camera, max_frames=max_frames)
+        self.episode = Episode(camera.fps)
+
+    def frame_count(self) -> int:
+        return len(self.episode)
+
+    def stop(self) -> Episode:
+        """Stop recording; the episode."""
+        self.detach()
+        return self.episode
 
     def capture(self) -> Frame:
         """Take one frame now, with the truth beside it."""

@@ -28,7 +28,7 @@ import pymunk
 from .errors import WorldError
 from .layout import BLOCK_RESTITUTION, BLOCKS, TABLE_HALF_WIDTH_MM, WOOD_FRICTION, BlockSpec
 
-__all__ = ["BlockWorld", "Block", "BlockPose", "Hand", "GRAVITY_MM_S2", "FLOOR_Y_MM"]
+__all__ = ["BlockWorld", "Block", "BlockPose", "Hand", "SteppedWorld", "GRAVITY_MM_S2", "FLOOR_Y_MM"]
 
 GRAVITY_MM_S2 = 9810.0
 FLOOR_Y_MM = -740.0
@@ -152,7 +152,37 @@ class Hand:
         self.body.angular_velocity = 0.0
 
 
-class BlockWorld:
+
+class SteppedWorld:
+    """What every world stepped in fixed time steps of ``dt_s`` seconds shares (this 2D world and the 3D
+    :class:`~petri_imitation.embodiment.mujoco.physics.MujocoSim`): :meth:`settle`, from the world's own
+    :meth:`step` and :meth:`is_stable`."""
+
+    dt_s: float
+
+    def step(self, steps: int = 1) -> None:
+        """Advance ``steps`` fixed time steps."""
+        raise NotImplementedError
+
+    def is_stable(self) -> bool:
+        """True when every block is at rest."""
+        raise NotImplementedError
+
+    def settle(self, max_seconds: float = 3.0, *, rest_seconds: float = 0.1) -> bool:
+        """Step (hands still) until all blocks rest for ``rest_seconds``; False if ``max_seconds`` pass first."""
+        if max_seconds < 0:
+            raise WorldError(f"max_seconds = {max_seconds!r} must not be negative")
+        needed = max(1, int(round(rest_seconds / self.dt_s)))
+        calm = 0
+        for _ in range(int(math.ceil(max_seconds / self.dt_s))):
+            self.step()
+            calm = calm + 1 if self.is_stable() else 0
+            if calm >= needed:
+                return True
+        return False
+
+
+class BlockWorld(SteppedWorld):
     """A table with blocks and a hand; see the module docstring.
 
     ``blocks``: block name -> x of its centre on the table (mm); the block specs come from
@@ -346,19 +376,6 @@ class BlockWorld:
             and abs(b.body.angular_velocity) < _REST_SPIN_RAD_S
             for name, b in self.blocks.items()
         )
-
-    def settle(self, max_seconds: float = 3.0, *, rest_seconds: float = 0.1) -> bool:
-        """Step (hand still) until all blocks rest for ``rest_seconds``; False if ``max_seconds`` pass first."""
-        if max_seconds < 0:
-            raise WorldError(f"max_seconds = {max_seconds!r} must not be negative")
-        needed = max(1, int(round(rest_seconds / self.dt_s)))
-        calm = 0
-        for _ in range(int(math.ceil(max_seconds / self.dt_s))):
-            self.step()
-            calm = calm + 1 if self.is_stable() else 0
-            if calm >= needed:
-                return True
-        return False
 
     def run_until(self, condition: Callable[[], bool], max_seconds: float = 30.0) -> bool:
         """Step until ``condition()`` holds (checked before each step); False if ``max_seconds`` pass first."""

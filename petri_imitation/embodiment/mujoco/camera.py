@@ -6,7 +6,8 @@ does but with real perspective (the table's front and the blocks' front faces ar
 NAO), shading and occlusion (a hand behind a block is hidden by it). Each rendered image then gets
 the perturbations of :class:`petri_imitation.world.camera.Camera` (illumination gradient, dark frames,
 colour cast, blur, noise; the same strengths, the same seeding by ``random_state`` and frame index),
-by the 2D camera's own code. ``fault`` breaks the camera on purpose as there (``"frozen"``, ``"blank"``).
+and its ``fault`` (``"frozen"``, ``"blank"``), by the 2D camera's own code
+(:meth:`petri_imitation.world.camera.Camera.perturbed`).
 """
 
 from __future__ import annotations
@@ -32,17 +33,6 @@ class Shot:
     perturbations: dict[str, float]
 
 
-class _Perturber(Camera):
-    """The 2D camera's perturbation code, applied to images rendered elsewhere."""
-
-    def perturbed(self, image: NDArray[np.uint8], index: int) -> tuple[NDArray[np.uint8], dict[str, float]]:
-        rng = np.random.default_rng([self.random_state, 1, int(index)])
-        strengths, channel, direction = self._sample(rng)
-        if self.perturb > 0:
-            image = self._apply(image, strengths, channel, direction, rng)
-        return image, strengths
-
-
 class MujocoCamera:
     """Renders :class:`Shot` s of a :class:`~.physics.MujocoSim` from its fixed camera ``front``.
 
@@ -54,13 +44,12 @@ class MujocoCamera:
                  perturbations: Perturbations | None = None, fault: str | None = None) -> None:
         spec = sim.spec.camera
         self.sim = sim
-        self._perturber = _Perturber(fps=fps, perturb=perturb, random_state=random_state,
-                                     perturbations=perturbations, fault=fault, ruler=None)
+        self._perturber = Camera(fps=fps, perturb=perturb, random_state=random_state,  # its perturbations and fault
+                                 perturbations=perturbations, fault=fault, ruler=None)
         self.fps, self.perturb, self.fault = float(fps), float(perturb), fault
         self.random_state = int(random_state)
         self._renderer = sim.mj.Renderer(sim.model, spec.height_px, spec.width_px)
         self._camera = "front"
-        self._frozen: NDArray[np.uint8] | None = None
         self._count = 0
 
     def render_clean(self) -> NDArray[np.uint8]:
@@ -73,13 +62,7 @@ class MujocoCamera:
         if index is None:
             index = self._count
         self._count = index + 1
-        image, strengths = self._perturber.perturbed(self.render_clean(), index)
-        if self.fault == "blank":
-            image = np.full_like(image, 128)
-        elif self.fault == "frozen":
-            if self._frozen is None:
-                self._frozen = image
-            image = self._frozen.copy()
+        image, strengths, _ = self._perturber.perturbed(self.render_clean(), index)
         return Shot(image, int(index), self.sim.time_s, strengths)
 
     def close(self) -> None:

@@ -1,19 +1,21 @@
 """Filming the 3D scene: the camera's frames at its fps while the simulation runs, with the truth beside them.
 
-:class:`Recorder` is an observer of a :class:`~.physics.MujocoSim`: at every ``1 / fps`` seconds of world
-time it takes a frame (:class:`~petri_imitation.embodiment.protocols.Frame`, the image and time only: what
-the robot gets) and, for scoring only, the true scene then (:func:`.truth.true_scene_3d`).
+:class:`Recorder` is an observer of a :class:`~.physics.MujocoSim` on the 2D recorder's clock
+(:class:`petri_imitation.world.episode.FrameRecorder`): at every ``1 / fps`` seconds of world time it takes a
+frame (:class:`~petri_imitation.embodiment.protocols.Frame`, the image and time only: what the robot gets)
+and, for scoring only, the true scene then (:func:`.truth.true_scene_3d`). A recording that reaches
+``max_frames`` raises, as in 2D, rather than stop without a word.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from types import TracebackType
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ...states import ObjectState
+from ...world.episode import FrameRecorder
 from ..protocols import Frame
 from .camera import MujocoCamera
 from .physics import MujocoSim
@@ -43,30 +45,18 @@ class Film:
         return [f.time_s for f in self.frames]
 
 
-class Recorder:
-    """Films ``sim`` with ``camera`` while it runs (a context manager; see the module docstring)."""
+class Recorder(FrameRecorder[MujocoSim, MujocoCamera]):
+    """Films ``sim`` with ``camera`` while it runs (a context manager; the 2D recorder's clock,
+    :class:`~petri_imitation.world.episode.FrameRecorder`: a frame every ``1 / camera.fps`` s,
+    :class:`~petri_imitation.world.errors.WorldError` past ``max_frames``); the frames go to :attr:`film`."""
 
     def __init__(self, sim: MujocoSim, camera: MujocoCamera, *, max_frames: int = 5000) -> None:
-        self.sim, self.camera, self.max_frames = sim, camera, int(max_frames)
+        super().__init__(sim, camera, max_frames=max_frames)
+        self.sim = sim
         self.film = Film(camera.fps)
-        self._next = sim.time_s
 
-    def __enter__(self) -> Recorder:
-        self.capture()
-        self._next = self.sim.time_s + 1.0 / self.camera.fps
-        self.sim.observers.append(self)
-        return self
-
-    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
-                 trace: TracebackType | None) -> None:
-        if self in self.sim.observers:
-            self.sim.observers.remove(self)
-
-    def __call__(self, sim: MujocoSim) -> None:
-        if sim.time_s + 1e-9 < self._next or len(self.film) >= self.max_frames:
-            return
-        self._next += 1.0 / self.camera.fps
-        self.capture()
+    def frame_count(self) -> int:
+        return len(self.film)
 
     def capture(self) -> Frame:
         shot = self.camera.render(index=len(self.film))

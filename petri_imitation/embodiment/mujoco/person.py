@@ -3,12 +3,14 @@
 The person's hand is the grip body ``grip_person`` (:mod:`.hand`), moved along the strokes of
 :mod:`petri_imitation.world.hand_motion` (minimum-jerk reach and lift-carry-place strokes with seeded
 speed, heights and via point), in the blocks' plane. :meth:`Person.place` reaches the block's centre,
-closes the hand, carries the block above the others to its target (a named position's x on the table,
+closes the hand, carries the block above the others to its target (aimed as the 2D person aims,
+:meth:`~petri_imitation.world.demonstrator.SeededPerson.target_mm`: a named position's x on the table,
 or centred on its supports, let go 1 mm above them, with a seeded aiming error of ``placement_sd_mm``),
 opens, withdraws to rest and waits for the scene to come to rest. A block taken tilted is turned as it
-rises (:func:`~petri_imitation.world.hand_motion.turn_shares`) so that it is set down the way it should rest,
-as the 2D person does, and a block taken turned about the vertical is set square again
-(:meth:`Person.squaring_turn_rad`). It reads the scene itself (the person sees the world; the robot does not).
+rises (:func:`~petri_imitation.world.hand_motion.turn_shares`) so that it is set down the way it should
+rest, as the 2D person does (:func:`~petri_imitation.world.demonstrator.righting_turn_rad`), and a block
+taken turned about the vertical is set square again (:meth:`Person.squaring_turn_rad`). It reads the
+scene itself (the person sees the world; the robot does not).
 """
 
 from __future__ import annotations
@@ -16,9 +18,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-import numpy as np
-
 from ...states import ObjectState
+from ...world.demonstrator import SeededPerson, demonstration_seeds, righting_turn_rad
 from ...world.errors import WorldError
 from ...world.hand_motion import HandTrajectory, HumanStyle, carry_trajectory, reach_trajectory, turn_shares
 from ...world.layout import BLOCK_DEPTH_MM, LOCATION_X_MM, BlockSpec, Placement, TaskDefinition
@@ -29,24 +30,37 @@ __all__ = ["Person", "REST_MM", "film_demonstrations_3d"]
 
 REST_MM = (60.0, 260.0)
 """Where the person's hand waits, (x, y) mm."""
-_DROP_GAP_MM = 1.0
 _CLEAR_MM = 4.0
 
 
-class Person:
-    """A person acting in ``sim`` (see the module docstring); ``random_state`` seeds motion and aiming."""
+class Person(SeededPerson):
+    """A person acting in ``sim`` (see the module docstring): the 2D person's seeded habits
+    (:class:`~petri_imitation.world.demonstrator.SeededPerson`: ``random_state`` seeds motion and aiming,
+    ``style``, ``placement_sd_mm``, ``pause_s``, where a block is aimed), knowing the positions
+    ``location_x_mm`` by name."""
 
     def __init__(self, sim: MujocoSim, *, random_state: int | None = 0, style: HumanStyle | None = None,
                  placement_sd_mm: float = 1.0, pause_s: float = 0.8,
                  location_x_mm: Mapping[str, float] = LOCATION_X_MM) -> None:
+        super().__init__(random_state=random_state, style=style, placement_sd_mm=placement_sd_mm, pause_s=pause_s)
         self.sim = sim
         self.hand = sim.hands["person"]
-        self.rng = np.random.default_rng(random_state)
-        self.style = style or HumanStyle()
-        self.placement_sd_mm = float(placement_sd_mm)
-        self.pause_s = float(pause_s)
         self.location_x_mm = dict(location_x_mm)
         self.hand.move_to(*REST_MM)
+
+    def _spec(self, block: str) -> BlockSpec:
+        return self.sim.block(block)
+
+    def _centre_x_mm(self, block: str) -> float:
+        return self.sim.pose_mm(block)[0]
+
+    def _top_mm(self, block: str) -> float:
+        return self.sim.top_mm(block)
+
+    def _location_x_mm(self, location: str) -> float:
+        if location not in self.location_x_mm:
+            raise WorldError(f"unknown location {location!r}; known: {', '.join(self.location_x_mm)}")
+        return self.location_x_mm[location]
 
     def follow(self, trajectory: HandTrajectory, turn_rad: float = 0.0, vertical_rad: float = 0.0) -> None:
         """Move the hand along ``trajectory``, turning the wrist by ``turn_rad`` in all as it rises (and by
@@ -73,32 +87,12 @@ class Person:
     def righting_turn_rad(self, block: str) -> float:
         """The turn (rad) that sets ``block`` down the way it should rest (a bar on its long side, a square on
         any side); 0 when it is tilted under 1 degree."""
-        spec = self.sim.block(block)
-        quarter = math.pi / 2 if spec.width_mm == spec.height_mm else math.pi
-        angle = self.sim.pose_mm(block)[2]
-        turn = round(angle / quarter) * quarter - angle
-        return turn if abs(turn) > math.radians(1.0) else 0.0
+        return righting_turn_rad(self.sim.block(block), self.sim.pose_mm(block)[2])
 
     def pause(self) -> None:
         """Keep still for ``pause_s`` and until the scene rests (at most 3 s more)."""
         self.sim.step(int(round(self.pause_s / self.sim.dt_s)))
         self.sim.settle(3.0)
-
-    def _noise_mm(self) -> float:
-        sd = self.placement_sd_mm
-        return float(np.clip(self.rng.normal(0.0, sd), -2.5 * sd, 2.5 * sd)) if sd > 0 else 0.0
-
-    def target_mm(self, placement: Placement, offset_mm: float = 0.0) -> tuple[float, float]:
-        """Where the block's centre goes: (x, y) mm."""
-        sim, spec = self.sim, self.sim.block(placement.block)
-        if placement.onto:
-            x = float(np.mean([sim.pose_mm(b)[0] for b in placement.onto]))
-            top = max(sim.top_mm(b) for b in placement.onto)
-        else:
-            if placement.location not in self.location_x_mm:
-                raise WorldError(f"unknown location {placement.location!r}; known: {', '.join(self.location_x_mm)}")
-            x, top = self.location_x_mm[placement.location], 0.0
-        return x + offset_mm + self._noise_mm(), top + spec.height_mm / 2 + _DROP_GAP_MM
 
     def _clearance(self, block: str, start: tuple[float, float], goal: tuple[float, float]) -> float:
         """The height above the higher end the carry must pass at, to clear the blocks between."""
@@ -133,9 +127,7 @@ class Person:
     def perform(self, definition: TaskDefinition, order: Sequence[Placement] | None = None) -> list[Placement]:
         """Do the task (``order``: its placements; default a seeded choice among its orders), pausing at rest
         before and after."""
-        orders = definition.orders()
-        return self.perform_placements(list(order) if order is not None
-                                       else orders[int(self.rng.integers(len(orders)))])
+        return self.perform_placements(list(order) if order is not None else self.seeded_order(definition.orders()))
 
     def perform_placements(self, placements: Sequence[Placement]) -> list[Placement]:
         """Do ``placements`` in order, pausing at rest before and after each."""
@@ -150,24 +142,19 @@ def film_demonstrations_3d(start: Mapping[str, ObjectState], orders: Sequence[Se
                            perturb: float = 0.5, fps: float = 6.0, camera_fault: str | None = None,
                            specs: Mapping[str, BlockSpec] | None = None) -> list[Film]:
     """``demos`` demonstrations in the 3D scene, filmed by its fixed camera, as
-    :func:`petri_imitation.world.demonstrator.film_demonstrations` does in 2D: for demonstration ``k`` the
-    blocks are set out as the 2D staging sets them (seed ``seed * 1000 + k``), the person (seed
-    ``seed * 1000 + k + 500``) does ``orders[k % len(orders)]``, the camera (perturbations at ``perturb``,
-    seeded by ``seed * 1000 + k``) films at ``fps``."""
+    :func:`petri_imitation.world.demonstrator.film_demonstrations` does in 2D, on the same plan
+    (:func:`~petri_imitation.world.demonstrator.demonstration_seeds`): demonstration ``k``'s blocks are set
+    out as the 2D staging sets them and its camera (perturbations at ``perturb``, ``fps`` frames a second)
+    seeded with its scene seed, its person with its person seed."""
     from .film import Recorder
     from .world import mujoco_world
 
-    if demos < 1:
-        raise WorldError(f"demos must be at least 1, not {demos}")
-    if not orders:
-        raise WorldError("no order of placements to demonstrate")
     films = []
-    for k in range(demos):
-        base = seed * 1000 + k
-        world = mujoco_world(start, home_x_mm, seed=base, jitter_mm=jitter_mm, perturb=perturb, specs=specs,
+    for scene_seed, person_seed, placements in demonstration_seeds(orders, demos=demos, seed=seed):
+        world = mujoco_world(start, home_x_mm, seed=scene_seed, jitter_mm=jitter_mm, perturb=perturb, specs=specs,
                              camera_fault=camera_fault, fps=fps)
         with Recorder(world.sim, world.camera) as recorder:
-            Person(world.sim, random_state=base + 500).perform_placements(orders[k % len(orders)])
+            Person(world.sim, random_state=person_seed).perform_placements(placements)
         world.close()
         films.append(recorder.film)
     return films

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from ...robot.kinematics import ArmSide
 from ...world.errors import WorldError
 from ...world.layout import BLOCK_DEPTH_MM, BlockSpec
+from ...world.physics import SteppedWorld
 from .arm import ArmDrive
 from .gl import load_mujoco
 from .hand import Grip
@@ -33,8 +34,9 @@ REST_SPEED_MM_S = 2.0
 _REST_SPIN_RAD_S = 0.02
 
 
-class MujocoSim:
-    """The scene of ``spec`` in MuJoCo (see the module docstring); ``random_state`` seeds the IK restarts."""
+class MujocoSim(SteppedWorld):
+    """The scene of ``spec`` in MuJoCo (see the module docstring); ``random_state`` seeds the IK restarts.
+    :meth:`~petri_imitation.world.physics.SteppedWorld.settle` is the 2D world's."""
 
     def __init__(self, spec: SceneSpec, *, control_dt_s: float = 1 / 120, random_state: int = 0) -> None:
         self.mj = load_mujoco()
@@ -98,18 +100,6 @@ class MujocoSim:
             if np.linalg.norm(v[:3]) * 1000 >= REST_SPEED_MM_S or np.linalg.norm(v[3:]) >= _REST_SPIN_RAD_S:
                 return False
         return True
-
-    def settle(self, max_seconds: float = 3.0, *, rest_seconds: float = 0.1) -> bool:
-        """Step until every block rests for ``rest_seconds``; False when ``max_seconds`` pass first."""
-        if max_seconds < 0:
-            raise WorldError(f"max_seconds = {max_seconds!r} must not be negative")
-        needed, calm = max(1, int(round(rest_seconds / self.dt_s))), 0
-        for _ in range(int(math.ceil(max_seconds / self.dt_s))):
-            self.step()
-            calm = calm + 1 if self.is_stable() else 0
-            if calm >= needed:
-                return True
-        return False
 
     # ---- hands
     def holder(self, block: str) -> Grip | None:
