@@ -20,14 +20,14 @@
 Faults for experiments are physical: ``offsets_mm`` shifts the release point of an action along
 x (physics turns it into a misalignment, a slide or a fall); ``arrange`` has a person rearrange
 the blocks during an action. :meth:`correct` is the scripted person correcting an error (taps
-misaligned blocks into line, puts other blocks where they should be). Both the person and
-:meth:`truth` read the world itself: the person sees the world; the robot does not.
+misaligned blocks into line, puts other blocks where they should be: :class:`~.person_side.PersonSide`,
+shared with the 3D world, with its rule that a block more than 11 mm off its spot is wrong). Both the
+person and :meth:`truth` read the world itself: the person sees the world; the robot does not.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -35,14 +35,15 @@ from numpy.typing import NDArray
 
 from ..robot.executor import NaoRobot
 from ..robot.kinematics import ArmSide
-from ..states import TABLE, ObjectState, Scene
+from ..states import ObjectState, Scene
 from ..world.camera import Camera
 from ..world.demonstrator import Demonstrator
 from ..world.episode import Episode, EpisodeRecorder
 from ..world.hand_motion import reach_trajectory, turn_shares
-from ..world.layout import LOCATION_X_MM, Placement, nearest_location
+from ..world.layout import LOCATION_X_MM, Placement
 from ..world.physics import BlockWorld
 from ..world.truth import true_scene
+from .person_side import PersonSide
 from .protocols import Action, Frame, Outcome
 
 __all__ = ["ArmBody", "CameraSensor", "PhysicalWorld", "frames_of"]
@@ -110,7 +111,7 @@ class ArmBody:
         return outcome
 
 
-class PhysicalWorld:
+class PhysicalWorld(PersonSide):
     """The pymunk block world seen by a camera and acted on by the NAO arms or a plain hand.
 
     ``robot``: the NAO arms (None: the world's own hand follows paths exactly); ``camera``:
@@ -139,7 +140,7 @@ class PhysicalWorld:
         self.person_blunders = person_blunders
         self.settle_s = settle_s
         self.location_x_mm = dict(location_x_mm or LOCATION_X_MM)
-        self.person = Demonstrator(world, random_state=random_state, placement_sd_mm=0.5)
+        self.person: Demonstrator = Demonstrator(world, random_state=random_state, placement_sd_mm=0.5)
         self.home = self.truth()
         self.home_x_mm = {b: world.block(b).pose().x_mm for b in self.home}
         self.actions = 0
@@ -339,40 +340,15 @@ class PhysicalWorld:
         return Outcome(True, detail={"arm": arm, "kind": "push",
                                      "max_error_mm": float(error.max()) if error.size else 0.0})
 
-    # ------------------------------------------------------------------ the person
-    def in_world_terms(self, scene: Mapping[str, ObjectState]) -> dict[str, ObjectState]:
-        """``scene`` with each location named as the world's layout names the position nearest its x
-        (the robot names the positions it learned its own way; ``location_x_mm`` knows both names)."""
-        out = {}
-        for block, state in scene.items():
-            x = self.location_x_mm.get(state.location)
-            out[block] = state if x is None else replace(state, location=nearest_location(x))
-        return out
+    # ------------------------------------------------------------------ the person (see PersonSide)
+    def _told(self, state: ObjectState, there: ObjectState) -> str:
+        return there.location  # the 2D person knows the layout's names only
 
-    def arrange(self, target: Scene) -> None:
-        """A person puts the blocks into ``target``: to the table first (blocks on top first), then the stacked."""
-        truth = self.truth()
-        world_target = self.in_world_terms(target)
-        wrong = [b for b in target if truth.get(b) != world_target[b] or self._off_its_spot(b, target[b])]
-        for block in sorted(wrong, key=lambda b: (target[b].support != TABLE, truth[b].support == TABLE, b)):
-            state, there = target[block], world_target[block]
-            onto = () if state.support == TABLE else tuple(state.support.split("+"))
-            offset = self.location_x_mm.get(state.location, LOCATION_X_MM[there.location]) - LOCATION_X_MM[
-                there.location]
-            if there == self.home.get(block):  # back to where it started (two blocks may start "at R")
-                offset = self.home_x_mm[block] - LOCATION_X_MM[there.location]
-            self.person.place(Placement(block, there.location, onto), offset_mm=offset)
+    def _block_x_mm(self, block: str) -> float | None:
+        return self.world.block(block).pose().x_mm if block in self.world.blocks else None
 
-    #: A person sees a block on the table as off its spot this far from it, mm (a learned position's radius).
-    SPOT_TOLERANCE_MM = 11.0
-
-    def _off_its_spot(self, block: str, state: ObjectState) -> bool:
-        """A block ``state`` puts on the table stands farther than :attr:`SPOT_TOLERANCE_MM` from that
-        spot (the world's coarse position names can call both places the same)."""
-        x = self.location_x_mm.get(state.location)
-        if state.support != TABLE or x is None or block not in self.world.blocks:
-            return False
-        return abs(self.world.block(block).pose().x_mm - x) > self.SPOT_TOLERANCE_MM
+    def _fell(self, block: str) -> bool:
+        return self.world.block(block).pose().y_mm < 0
 
     def correct(self, target: Mapping[str, ObjectState]) -> dict[str, Any]:
         """The person corrects the error towards ``target``: taps misaligned blocks, places the others.
@@ -380,9 +356,7 @@ class PhysicalWorld:
         Raises LookupError when the person does not help or a block has left the table. With
         ``person_blunders`` left, the person instead puts the first wrong block on the table at L.
         """
-        truth = self.truth()
-        if not self.helps or set(truth) != set(target) or any(self.world.block(b).pose().y_mm < 0 for b in truth):
-            raise LookupError("no correction: the person cannot help with this")
+        truth = self._truth_to_correct(target)
         off_spot = {b for b in target if self._off_its_spot(b, target[b])}
         target = self.in_world_terms(target)
         if self.person_blunders > 0:
@@ -399,10 +373,4 @@ class PhysicalWorld:
             self.world.settle(self.settle_s)
             for _ in range(4):  # a few still frames after the correction
                 self.wait(1.0 / self.camera.fps)
-        now = self.truth()
-        placed = sorted(b for b in target if now[b] == target[b] and (truth[b] != target[b] or b in off_spot)
-                        and b not in tapped)
-        record = {"kind": "tap", "blocks": tapped} if tapped and not placed else {"kind": "place", "blocks": placed}
-        self.corrections.append(dict(record))
-        record["frames"] = frames_of(film.episode)  # what the robot's camera saw of it
-        return record
+        return self._corrected(truth, target, off_spot, tapped, frames_of(film.episode))  # what the camera saw

@@ -96,8 +96,8 @@ class SeededPerson:
     ``placement_sd_mm``: the sd of the aim's error along x (clipped at 2.5 sd); ``pause_s``: the stillness
     after each action (so a camera at 6 fps sees several stationary frames). :meth:`target_mm` is where
     the person aims a block; a task's order, when not told, is a seeded choice (:meth:`seeded_order`).
-    A world's person says how it reads its world: :meth:`_spec`, :meth:`_centre_x_mm`, :meth:`_top_mm`,
-    :meth:`_location_x_mm`.
+    A world's person says how it reads its world (:meth:`_spec`, :meth:`_centre_x_mm`, :meth:`_top_mm`,
+    :meth:`position_x_mm`) and how it carries a block (:meth:`place`).
     """
 
     def __init__(self, *, random_state: int | np.random.Generator | None, style: HumanStyle | None,
@@ -120,8 +120,12 @@ class SeededPerson:
     def _top_mm(self, block: str) -> float:
         raise NotImplementedError
 
-    def _location_x_mm(self, location: str) -> float:
-        """x (mm) of a named position; :class:`WorldError` for a name the person does not know."""
+    def position_x_mm(self, location: str) -> float:
+        """x (mm) of a named position as this person knows it; :class:`WorldError` for a name it does not know."""
+        raise NotImplementedError
+
+    def place(self, placement: Placement, *, offset_mm: float = 0.0) -> None:
+        """Carry ``placement.block`` to :meth:`target_mm` (``offset_mm`` misplaces it on purpose), blocking."""
         raise NotImplementedError
 
     # ---- shared habits -----------------------------------------------------------------
@@ -138,7 +142,7 @@ class SeededPerson:
             x = float(np.mean([self._centre_x_mm(b) for b in placement.onto]))
             top = max(self._top_mm(b) for b in placement.onto)
         else:
-            x, top = self._location_x_mm(placement.location), 0.0
+            x, top = self.position_x_mm(placement.location), 0.0
         return x + offset_mm + self._noise_mm(), top + spec.height_mm / 2 + _DROP_GAP_MM
 
     def seeded_order(self, orders: Sequence[_Order]) -> _Order:
@@ -282,7 +286,7 @@ class Demonstrator(SeededPerson):
     def _top_mm(self, block: str) -> float:
         return self.world.top_mm(block)
 
-    def _location_x_mm(self, location: str) -> float:
+    def position_x_mm(self, location: str) -> float:
         return location_x(location)
 
     def _reach(self, x: float, y: float) -> HandTrajectory:

@@ -116,3 +116,41 @@ def test_a_release_off_centre_misaligns_the_block_and_the_person_corrects_it(gl:
     record = world.correct(definition.goal_scene())
     assert record["kind"] == "place" and record["blocks"] == ["green"] and len(record["frames"]) > 10
     assert world.truth() == definition.goal_scene()
+
+
+def test_the_3d_person_sets_a_block_back_on_its_spot_when_the_coarse_names_call_both_the_same(gl: str) -> None:
+    """The 2D person's spot rule, from the same home (:class:`~petri_imitation.embodiment.person_side.PersonSide`):
+    red stands 30 mm from its start, still nearest L in the world's names; the correction towards 'red on the
+    table at L' puts it back on its spot, filmed."""
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.embodiment.physical import PhysicalWorld
+
+    definition = TASKS["two_blocks"]
+    scene = definition.initial_scene()
+    world = mujoco_world(scene, definition.initial_x_mm, seed=0, with_nao=False)
+    try:
+        home = world.home_x_mm["red"]
+        world.person.place(Placement("red", "L"), offset_mm=30.0)
+        world.sim.settle()
+        assert world.truth()["red"] == scene["red"]  # the same state in the world's names
+        assert abs(world.sim.pose_mm("red")[0] - home) > PhysicalWorld.SPOT_TOLERANCE_MM  # the 2D world's rule
+        record = world.correct(scene)
+        assert record["kind"] == "place" and record["blocks"] == ["red"] and len(record["frames"]) > 10
+        assert abs(world.sim.pose_mm("red")[0] - home) <= 3.0  # back where it started
+        assert world.truth() == scene
+    finally:
+        world.close()
+
+
+def test_a_3d_recording_past_max_frames_raises_as_in_2d(gl: str) -> None:
+    from petri_imitation.embodiment.mujoco.film import Recorder
+    from petri_imitation.embodiment.mujoco.world import mujoco_world
+    from petri_imitation.world.errors import WorldError
+
+    definition = TASKS["two_blocks"]
+    world = mujoco_world(definition.initial_scene(), definition.initial_x_mm, seed=0, with_nao=False)
+    try:
+        with pytest.raises(WorldError, match="max_frames = 3"), Recorder(world.sim, world.camera, max_frames=3):
+            world.wait(2.0)
+    finally:
+        world.close()

@@ -114,3 +114,18 @@ def test_a_block_picked_up_tilted_is_set_down_the_way_it_rests(angle_deg: float)
     green = true_states(world)["green"]
     assert green.state == ObjectState("green", "L", "table", aligned=True)
     assert abs(math.remainder(world.block("green").pose().angle_rad, math.pi)) < math.radians(2.0)
+
+
+def test_the_plan_of_filmed_demonstrations_cycles_the_orders_with_its_seeds() -> None:
+    """The one seeding scheme of filmed demonstrations in 2D and 3D: scene and camera ``seed * 1000 + k``,
+    person ``+ 500``, ``orders[k % len(orders)]``."""
+    from petri_imitation.world.demonstrator import demonstration_seeds
+
+    orders = task("three_blocks").orders()
+    plan = demonstration_seeds(orders, demos=3, seed=2)
+    assert [(s, p) for s, p, _ in plan] == [(2000, 2500), (2001, 2501), (2002, 2502)]
+    assert [o for _, _, o in plan] == [orders[0], orders[1], orders[0]]
+    with pytest.raises(WorldError, match="demos must be at least 1"):
+        demonstration_seeds(orders, demos=0, seed=0)
+    with pytest.raises(WorldError, match="no order"):
+        demonstration_seeds([], demos=1, seed=0)

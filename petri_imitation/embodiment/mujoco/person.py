@@ -57,7 +57,7 @@ class Person(SeededPerson):
     def _top_mm(self, block: str) -> float:
         return self.sim.top_mm(block)
 
-    def _location_x_mm(self, location: str) -> float:
+    def position_x_mm(self, location: str) -> float:
         if location not in self.location_x_mm:
             raise WorldError(f"unknown location {location!r}; known: {', '.join(self.location_x_mm)}")
         return self.location_x_mm[location]

@@ -22,7 +22,9 @@
 
 ``offsets_mm`` shifts an action's release point along x, and ``arrange`` has a person rearrange the blocks
 during an action (faults for experiments, as in 2D); :meth:`MujocoWorld.correct` is the person correcting
-an error while the robot's camera films it (the 3D person puts blocks right by hand; it does not tap).
+an error while the robot's camera films it (the 3D person puts blocks right by hand; it does not tap). The
+person's side (what counts as wrong, with the rule that a table block more than 11 mm off its spot is wrong,
+and the order the person puts blocks right in) is the 2D world's, :class:`~..person_side.PersonSide`.
 :meth:`MujocoWorld.truth` is the true scene (:mod:`.truth`), for scoring only. :func:`mujoco_world` stages
 a world in a scene the way the 2D staging does (same positions, same seeded jitter).
 """
@@ -30,7 +32,6 @@ a world in a scene the way the 2D staging does (same positions, same seeded jitt
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -38,10 +39,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...robot.kinematics import ArmSide
-from ...states import TABLE, ObjectState, Scene
+from ...states import ObjectState, Scene
 from ...world.hand_motion import reach_trajectory, turn_shares
-from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec, Placement, nearest_location
+from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec
 from ...world.staging import staged_world
+from ..person_side import PersonSide
 from ..physical import _shifted
 from ..protocols import Action, Frame, Outcome
 from .arm import in_plane_rad
@@ -296,7 +298,7 @@ class NaoBody:
         return Outcome(True, detail=detail)
 
 
-class MujocoWorld:
+class MujocoWorld(PersonSide):
     """The MuJoCo scene seen by its fixed camera and acted on by the NAO's arms (see the module docstring).
 
     ``sim``: the simulation; ``camera``: the robot's camera (default: perturbations at 0.5 seeded by
@@ -344,43 +346,28 @@ class MujocoWorld:
         self.home = self.truth()
         self.home_x_mm = {b: sim.pose_mm(b)[0] for b in sim.block_names}
 
-    # ------------------------------------------------------------------ the person
-    def _world_location(self, location: str) -> str:
-        x = self.location_x_mm.get(location)
-        return location if x is None else nearest_location(x)
+    # ------------------------------------------------------------------ the person (see PersonSide)
+    def _told(self, state: ObjectState, there: ObjectState) -> str:
+        return state.location  # the 3D person knows the robot's names too (location_x_mm)
 
-    def arrange(self, target: Scene) -> None:
-        """A person puts the blocks into ``target``: blocks on top first to the table, then the stacked ones."""
-        truth = self.truth()
-        wanted = {b: replace(s, location=self._world_location(s.location)) for b, s in target.items()}
-        wrong = [b for b in target if truth.get(b) != wanted[b]]
-        for block in sorted(wrong, key=lambda b: (target[b].support != TABLE, truth[b].support == TABLE, b)):
-            state = target[block]
-            onto = () if state.support == TABLE else tuple(state.support.split("+"))
-            offset = 0.0
-            if wanted[block] == self.home.get(block):  # back where it started
-                offset = self.home_x_mm[block] - self.location_x_mm.get(state.location, LOCATION_X_MM[
-                    wanted[block].location])
-            self.person.place(Placement(block, state.location, onto), offset_mm=offset)
+    def _block_x_mm(self, block: str) -> float | None:
+        return self.sim.pose_mm(block)[0] if block in self.sim.block_names else None
+
+    def _fell(self, block: str) -> bool:
+        return self.sim.fell(block)
 
     def correct(self, target: Mapping[str, ObjectState]) -> dict[str, Any]:
         """The person corrects the error towards ``target``, filmed by the robot's camera: each block not in its
-        target state is put there by hand (a misaligned block is picked up and set down centred: the 3D person
-        does not tap). LookupError when the person does not help or a block has left the table."""
-        truth = self.truth()
-        if not self.helps or set(truth) != set(target) or any(self.sim.fell(b) for b in truth):
-            raise LookupError("no correction: the person cannot help with this")
-        wanted = {b: replace(s, location=self._world_location(s.location)) for b, s in target.items()}
+        target state, or more than :attr:`SPOT_TOLERANCE_MM` off its spot on the table, is put there by hand (a
+        misaligned block is picked up and set down centred: the 3D person does not tap). LookupError when the
+        person does not help or a block has left the table."""
+        truth = self._truth_to_correct(target)
+        off_spot = {b for b in target if self._off_its_spot(b, target[b])}
         with Recorder(self.sim, self.camera, max_frames=20_000) as film:  # the robot watches
             self.arrange(dict(target))
             self.sim.settle(self.settle_s)
             self.wait(4.0 / self.camera.fps)
-        now = self.truth()
-        placed = sorted(b for b in target if now[b] == wanted[b] and truth[b] != wanted[b])
-        record: dict[str, Any] = {"kind": "place", "blocks": placed}
-        self.corrections.append(dict(record))
-        record["frames"] = list(film.film.frames)
-        return record
+        return self._corrected(truth, self.in_world_terms(target), off_spot, [], list(film.film.frames))
 
     @property
     def time_s(self) -> float:
