@@ -94,13 +94,14 @@ class PersonSide:
                 wanted = self.home_x_mm[block]
             self.person.place(Placement(block, told, onto), offset_mm=wanted - aimed)
 
-    def _truth_to_correct(self, target: Mapping[str, ObjectState]) -> dict[str, ObjectState]:
-        """The true scene, when the person can correct towards ``target``; LookupError when the person does not
-        help, ``target`` is not of the world's blocks, or a block has left the table."""
+    def _before_correcting(self, target: Mapping[str, ObjectState]) -> tuple[dict[str, ObjectState], set[str]]:
+        """The true scene and the blocks off their spots (:meth:`_off_its_spot`), when the person can correct
+        towards ``target``; LookupError when the person does not help, ``target`` is not of the world's blocks,
+        or a block has left the table."""
         truth = self.truth()
         if not self.helps or set(truth) != set(target) or any(self._fell(b) for b in truth):
             raise LookupError("no correction: the person cannot help with this")
-        return truth
+        return truth, {b for b in target if self._off_its_spot(b, target[b])}
 
     def _corrected(self, before: Mapping[str, ObjectState], target: Mapping[str, ObjectState], off_spot: set[str],
                    tapped: Sequence[str], frames: list[Any]) -> dict[str, Any]:

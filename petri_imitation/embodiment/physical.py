@@ -356,8 +356,7 @@ class PhysicalWorld(PersonSide):
         Raises LookupError when the person does not help or a block has left the table. With
         ``person_blunders`` left, the person instead puts the first wrong block on the table at L.
         """
-        truth = self._truth_to_correct(target)
-        off_spot = {b for b in target if self._off_its_spot(b, target[b])}
+        truth, off_spot = self._before_correcting(target)
         target = self.in_world_terms(target)
         if self.person_blunders > 0:
             self.person_blunders -= 1

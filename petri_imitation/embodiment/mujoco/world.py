@@ -361,8 +361,7 @@ class MujocoWorld(PersonSide):
         target state, or more than :attr:`SPOT_TOLERANCE_MM` off its spot on the table, is put there by hand (a
         misaligned block is picked up and set down centred: the 3D person does not tap). LookupError when the
         person does not help or a block has left the table."""
-        truth = self._truth_to_correct(target)
-        off_spot = {b for b in target if self._off_its_spot(b, target[b])}
+        truth, off_spot = self._before_correcting(target)
         with Recorder(self.sim, self.camera, max_frames=20_000) as film:  # the robot watches
             self.arrange(dict(target))
             self.sim.settle(self.settle_s)
