@@ -30,18 +30,48 @@ the width and the level is redone.
 When the state space turns out to be large (``HANDOVER_STATES`` states, or a frontier
 of ``HANDOVER_FRONTIER``), the explored levels and the frontier are handed to the numpy
 engine, which continues with the same numbering.
+
+The expansion of a level's frontier (the per-edge loop, most of the time) has two
+implementations with identical results: :func:`_expand_block` in pure Python, the reference,
+and the optional C extension ``_scalar_kernel`` (built at install when a C compiler is
+there), which does the same on 64-bit words with its own hash table of visited codes, 2-3x
+faster overall on small nets. :data:`KERNEL` is the loaded extension, or None where it was
+not built or ``PETRI_IMITATION_NO_KERNEL=1`` is set; the level loop, limits, widening and
+renumbering around it are this module's in both cases.
 """
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..petrinet.net import PetriNet
 from .errors import AnalysisError, CountOverflowError
+
+if TYPE_CHECKING:
+    from ._scalar_kernel import Expander
+
+
+def _load_kernel() -> ModuleType | None:
+    """The compiled frontier expansion, or None: not built, or ``PETRI_IMITATION_NO_KERNEL=1``."""
+    if os.environ.get("PETRI_IMITATION_NO_KERNEL", "") not in ("", "0"):
+        return None
+    try:
+        from . import _scalar_kernel
+    except ImportError:  # built without a compiler: the pure-Python loop serves
+        return None
+    return _scalar_kernel
+
+
+#: The compiled loop (module ``_scalar_kernel``) when built and not switched off, else None:
+#: the pure-Python :func:`_expand_block` runs. The two give identical results.
+KERNEL = _load_kernel()
 
 #: Hand over to the numpy engine once this many states are known ...
 HANDOVER_STATES = 40_000
@@ -66,10 +96,6 @@ def _first_width(need: int, n_places: int) -> int:
 #: One successor rule of a live transition t: (t, delta, keep mask, input-only re-tests
 #: (add, bit), re-tests with a capacity side (add, upper, bit)).
 _Item = tuple[int, int, int, tuple[tuple[int, int], ...], tuple[tuple[int, int, int], ...]]
-
-
-class _Widen(Exception):
-    """A firing would overflow a field: recode with wider fields and redo the level."""
 
 
 @dataclass
@@ -243,8 +269,93 @@ def _bits(mask: int) -> list[int]:
     return out
 
 
-# One long function on purpose: the per-state loop keeps its tables in locals (no attribute
-# or call overhead per successor), which is most of this engine's speed.
+def _rules(e: int, cache: dict[int, list[_Item]], items: dict[int, _Item]) -> list[_Item]:
+    """The successor rules of enabled set ``e``, lowest transition first (memoised in ``cache``)."""
+    succ = cache.get(e)
+    if succ is None:
+        succ = cache[e] = [items[1 << t] for t in _bits(e)]
+    return succ
+
+
+def _expander(tab: _Tables, affected: list[int]) -> Expander | None:
+    """The compiled kernel's tables for ``tab`` (``_scalar_kernel.Expander``), None without the kernel."""
+    if KERNEL is None or tab.nbytes == 0:
+        return None
+    n_t = len(affected)
+    nb = -(-tab.nbytes // 8) * 8                  # whole 64-bit words per code
+    ne = max(1, -(-n_t // 64)) * 8
+    all_bits = (1 << n_t) - 1
+
+    def words(values: list[int], size: int) -> bytes:
+        return b"".join((v % (1 << 8 * size)).to_bytes(size, "little") for v in values)
+
+    live = tab.live
+    retests = [_bits(affected[t] & live) if live >> t & 1 else [] for t in range(n_t)]
+    ptr = np.cumsum([0] + [len(r) for r in retests], dtype=np.int64)
+    flat = np.asarray([u for r in retests for u in r], dtype=np.int32)
+    expander: Expander = KERNEL.Expander(
+        tab.nbytes, n_t, words([tab.guard], nb), words(tab.delta, nb), words(tab.add, nb),
+        words([u or 0 for u in tab.upper], nb), bytes(u is not None for u in tab.upper),
+        words([all_bits & ~a for a in affected], ne), ptr.tobytes(), flat.tobytes())
+    return expander
+
+
+# One long function on purpose: the per-edge loop keeps its tables in locals (no attribute or
+# call overhead per successor), which is most of this engine's speed.
+def _expand_block(  # noqa: C901
+    frontier: list[int], frontier_en: list[int], b0: int, b1: int, lo: int, base: int, nxt: int, g: int,
+    cache: dict[int, list[_Item]], items: dict[int, _Item], index: dict[int, int], codes: list[int],
+    prov_parent: list[int], prov_pt: list[int], nen: list[int], degrees: list[int], tg: list[int],
+    tt: list[int], store_edges: bool,
+) -> int:
+    """Expand ``frontier[b0:b1]`` (ids ``lo + b0`` on) in place; the next provisional id, -1 on overflow.
+
+    The reference of the compiled ``_scalar_kernel.Expander.expand`` (which holds ``g``, the
+    rules and the visited set itself, and has the same effects on the lists). Per state: its out-degree to ``degrees`` and its successor
+    rules (``cache``, built from ``items`` per enabled set); per edge: the target's provisional
+    id (a new state gets ``nxt``, its code, parent, transition and enabled set appended), the
+    BFS-parent rule for states of this level (ids from ``base``), and the edge to ``tg``/``tt``.
+    On a successor with a guard bit set, returns -1 at once (the caller recodes wider and redoes
+    the level).
+    """
+    get = index.get
+    add_code, add_parent, add_pt, add_en = codes.append, prov_parent.append, prov_pt.append, nen.append
+    add_deg, add_tg, add_tt = degrees.append, tg.append, tt.append
+    for src, c, e in zip(range(lo + b0, lo + b1), frontier[b0:b1], frontier_en[b0:b1], strict=True):
+        succ = cache.get(e)
+        if succ is None:
+            succ = _rules(e, cache, items)
+        add_deg(len(succ))
+        for t, dl, keep, t_in, t_cap in succ:
+            c2 = c + dl
+            j = get(c2)
+            if j is None:
+                if c2 & g:
+                    return -1
+                j = nxt
+                nxt += 1
+                index[c2] = j
+                add_code(c2)
+                add_parent(src)
+                add_pt(t)
+                e2 = e & keep
+                for add, bit in t_in:
+                    if (c2 + add) & g == g:
+                        e2 |= bit
+                for add, upper, bit in t_cap:
+                    if (c2 + add) & g == g and (upper - c2) & g == g:
+                        e2 |= bit
+                add_en(e2)
+            elif j >= base and t < prov_pt[j]:
+                prov_parent[j] = src
+                prov_pt[j] = t
+            if store_edges:
+                add_tg(j)
+                add_tt(t)
+    return nxt
+
+
+# One long function on purpose: the level loop with its limits, widening, truncation and renumbering.
 def explore_scalar(  # noqa: C901
     net: PetriNet,
     start: np.ndarray,
@@ -273,6 +384,9 @@ def explore_scalar(  # noqa: C901
 
     codes: list[int] = tab.encode_rows(np.asarray(start_list, dtype=np.int64)[None, :])
     index: dict[int, int] = {codes[0]: 0}
+    kern = _expander(tab, affected)         # the compiled loop's tables and visited set, or None
+    if kern is not None:
+        kern.rebuild(codes)
     prov_parent: list[int] = [-1]           # final id of the parent, per provisional id
     prov_pt: list[int] = [-1]
     order_of_final: list[int] = [0]         # provisional id of each final id
@@ -306,7 +420,7 @@ def explore_scalar(  # noqa: C901
     frontier: list[int] = [codes[0]]
 
     def widen() -> None:
-        nonlocal tab, codes, index, frontier
+        nonlocal tab, codes, index, frontier, kern
         nw = tab.width * 2
         if nw > 64:
             raise CountOverflowError("a reachable marking holds more than 2**63 - 1 tokens in a place, past the "
@@ -314,11 +428,15 @@ def explore_scalar(  # noqa: C901
         old = tab
         tab = _Tables(net, nw, bounds)
         codes = tab.encode_rows(old.decode(codes))
-        index = {c: i for i, c in enumerate(codes)}
         frontier = tab.encode_rows(old.decode(frontier))
         cache.clear()
         items.clear()
         items.update(build_items())
+        kern = _expander(tab, affected)
+        if kern is None:
+            index = {c: i for i, c in enumerate(codes)}
+        else:
+            kern.rebuild(codes)
 
     cache: dict[int, list[_Item]] = {}
     items = build_items()
@@ -343,59 +461,23 @@ def explore_scalar(  # noqa: C901
         nen: list[int] = []                  # enabled masks of this level's new states
         timed_out = False
         nxt = base
-        try:
-            g = tab.guard
-            get = index.get
-            add_code, add_parent, add_pt, add_en = codes.append, prov_parent.append, prov_pt.append, nen.append
-            add_deg, add_tg, add_tt = degrees.append, tg.append, tt.append
-            for b0 in range(0, len(frontier), _CLOCK_EVERY):
-                if deadline is not None and time.perf_counter() > deadline:
-                    timed_out = True
-                    break
-                b1 = min(b0 + _CLOCK_EVERY, len(frontier))
-                for src, c, e in zip(range(lo + b0, lo + b1), frontier[b0:b1], frontier_en[b0:b1], strict=True):
-                    succ = cache.get(e)
-                    if succ is None:
-                        succ = []
-                        m = e
-                        while m:
-                            low = m & -m
-                            m ^= low
-                            succ.append(items[low])
-                        cache[e] = succ
-                    add_deg(len(succ))
-                    for t, dl, keep, t_in, t_cap in succ:
-                        c2 = c + dl
-                        j = get(c2)
-                        if j is None:
-                            if c2 & g:
-                                raise _Widen
-                            j = nxt
-                            nxt += 1
-                            index[c2] = j
-                            add_code(c2)
-                            add_parent(src)
-                            add_pt(t)
-                            e2 = e & keep
-                            for add, bit in t_in:
-                                if (c2 + add) & g == g:
-                                    e2 |= bit
-                            for add, upper, bit in t_cap:
-                                if (c2 + add) & g == g and (upper - c2) & g == g:
-                                    e2 |= bit
-                            add_en(e2)
-                        elif j >= base and t < prov_pt[j]:
-                            prov_parent[j] = src
-                            prov_pt[j] = t
-                        if store_edges:
-                            add_tg(j)
-                            add_tt(t)
-        except _Widen:
-            for c2 in codes[base:]:
-                del index[c2]
-            del codes[base:], prov_parent[base:], prov_pt[base:]
-            del tg[mark:], tt[mark:], degrees[dmark:]
-            widen()
+        for b0 in range(0, len(frontier), _CLOCK_EVERY):
+            if deadline is not None and time.perf_counter() > deadline:
+                timed_out = True
+                break
+            b1 = min(b0 + _CLOCK_EVERY, len(frontier))
+            if kern is None:
+                nxt = _expand_block(frontier, frontier_en, b0, b1, lo, base, nxt, tab.guard, cache, items, index,
+                                    codes, prov_parent, prov_pt, nen, degrees, tg, tt, store_edges)
+            else:
+                nxt = kern.expand(frontier, frontier_en, b0, b1, lo, base, nxt, codes, prov_parent, prov_pt, nen,
+                                  degrees, tg, tt, store_edges)
+            if nxt < 0:  # a count overflows its field: recode wider (index and kernel too), redo the level
+                del codes[base:], prov_parent[base:], prov_pt[base:]
+                del tg[mark:], tt[mark:], degrees[dmark:]
+                widen()
+                break
+        if nxt < 0:
             continue
         if timed_out:
             del codes[base:], prov_parent[base:], prov_pt[base:]
@@ -411,7 +493,7 @@ def explore_scalar(  # noqa: C901
             r = max(0, max_states - n_states)
             dropped = {ncodes[i] for i in order[r:]}
             keep_states = next(pos for pos, (c, e) in enumerate(zip(frontier, frontier_en, strict=True))
-                               if any(c + it[1] in dropped for it in cache[e]))
+                               if any(c + it[1] in dropped for it in _rules(e, cache, items)))
             kept_edges = sum(degrees[dmark:dmark + keep_states])
             degrees[dmark + keep_states:] = [0] * (len(frontier) - keep_states)
             del tg[mark + kept_edges:], tt[mark + kept_edges:]

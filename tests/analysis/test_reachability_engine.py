@@ -17,22 +17,26 @@ from petri_imitation.petrinet import PetriNet, thesis_example_net
 from ..nets import parallel_buffers
 from ..strategies import random_nets
 
-PATHS = {  # (handover after this many states, or before a frontier this large)
-    "scalar": (10**9, 10**9),   # pure Python all the way
-    "vector": (0, 0),           # numpy from the start state on
-    "hybrid": (4, 3),           # a few levels in Python, then numpy
+PATHS = {  # (handover after this many states, or before a frontier this large; the compiled loop if built)
+    "scalar": (10**9, 10**9, True),          # the scalar engine all the way (its compiled loop when built)
+    "scalar-python": (10**9, 10**9, False),  # the same with its pure-Python loop forced
+    "vector": (0, 0, True),                  # numpy from the start state on
+    "hybrid": (4, 3, True),                  # a few levels in Python, then numpy
+    "hybrid-python": (4, 3, False),
 }
 
 
 @contextmanager
 def engine_path(name: str):
-    """Force one exploration path of the engine (module thresholds, restored after)."""
-    old = scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER
-    scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER = PATHS[name]
+    """Force one exploration path of the engine (module thresholds and kernel, restored after)."""
+    old = scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER, scalar.KERNEL
+    scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER, compiled = PATHS[name]
+    if not compiled:
+        scalar.KERNEL = None
     try:
         yield
     finally:
-        scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER = old
+        scalar.HANDOVER_STATES, scalar.HANDOVER_FRONTIER, scalar.KERNEL = old
 
 
 def explore_on(path: str, net, **kwargs):
@@ -297,12 +301,13 @@ def test_scalar_widening_of_narrow_fields():
     net.add_arc("pump", "b", weight=3)  # b reaches 9 > 7
     graphs = {path: explore_on(path, net, max_states=5000) for path in PATHS}
     assert int(graphs["scalar"].markings[:, -1].max()) == 9
-    for path in ("vector", "hybrid"):
+    for path in PATHS:
         assert_same_graph(graphs["scalar"], graphs[path])
 
 
-def test_time_limit_in_the_scalar_engine():
-    with engine_path("scalar"):
+@pytest.mark.parametrize("path", ["scalar", "scalar-python"])
+def test_time_limit_in_the_scalar_engine(path):
+    with engine_path(path):
         g = reachability_graph(unbounded_counter(), max_states=None, max_seconds=0.05)
     assert not g.complete and g.stop_reason == "max_seconds" and g.n_states > 10
     assert g.expanded.sum() == g.n_states - 1       # every level but the last is expanded
