@@ -5,7 +5,9 @@ times only the state-space construction, and reports states, edges, seconds and 
 peak resident memory (``resource.getrusage(RUSAGE_SELF).ru_maxrss``), and the CPU time
 (user + system) of the same region. The table gives the median over the repetitions; a run
 over the timeout counts as a timeout. The speed ratios are given in wall-clock time and in
-CPU time (which a loaded machine disturbs less), with the load average before and after.
+CPU time (which a loaded machine disturbs less), with the load average before and after. Our
+engine's children also report which expansion loop ran (the compiled kernel or pure Python;
+``PETRI_IMITATION_NO_KERNEL=1`` in the environment forces the latter in every child).
 
     python analysis/bench_reachability.py                 # default models, 3 runs
     python analysis/bench_reachability.py --runs 1 --models Kanban-PT-00005
@@ -76,13 +78,17 @@ if engine in ("ours", "ours_markings"):
     # imports are not timed, as for pm4py and SNAKES (PYTHONDONTWRITEBYTECODE may be set:
     # a fresh process then compiles every module it imports)
     from petri_imitation.analysis import reachability_graph
+    from petri_imitation.analysis._explore_scalar import KERNEL
+    loop = "compiled" if KERNEL is not None else "python"  # the scalar engine's expansion loop
     t0, c0 = time.perf_counter(), time.process_time()
     g = reachability_graph(net, max_states=None, store_edges=(engine == "ours"))
     assert g.complete
     states, edges = g.n_states, g.n_edges
 elif engine == "plain":
+    loop = None
     states, edges = plain_bfs(net)
 elif engine == "pm4py":
+    loop = None
     import contextlib, io
     with contextlib.redirect_stdout(io.StringIO()):
         from pm4py.objects.petri_net.obj import Marking, PetriNet as PN
@@ -100,6 +106,7 @@ elif engine == "pm4py":
     ts = construct_reachability_graph(pn, im)
     states, edges = len(ts.states), len(ts.transitions)
 elif engine == "snakes":
+    loop = None
     import snakes.nets as sn
     t0, c0 = time.perf_counter(), time.process_time()
     s = sn.PetriNet(net.id)
@@ -119,7 +126,7 @@ elif engine == "snakes":
 seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
 rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 print(json.dumps({"states": states, "edges": edges, "seconds": seconds, "cpu_seconds": cpu_seconds,
-                  "rss_bytes": rss}))
+                  "rss_bytes": rss, "loop": loop}))
 '''
 
 
@@ -181,7 +188,8 @@ def main(argv=None) -> int:
                 row.update(states=ok[0]["states"], edges=ok[0]["edges"],
                            seconds=statistics.median(r["seconds"] for r in ok),
                            cpu_seconds=statistics.median(r["cpu_seconds"] for r in ok),
-                           rss_mb=statistics.median(r["rss_bytes"] for r in ok) / 2**20)
+                           rss_mb=statistics.median(r["rss_bytes"] for r in ok) / 2**20,
+                           loop=ok[0].get("loop"))
                 row["states_per_s"] = row["states"] / row["seconds"] if row["seconds"] > 0 else float("inf")
                 row["status"] = "ok"
             else:
@@ -196,7 +204,7 @@ def main(argv=None) -> int:
 def report(rows: list[dict], args) -> None:
     """The CSV, the markdown table with the speed ratios, and the bar chart of ``rows``."""
     fields = ["model", "engine", "status", "runs", "states", "edges", "seconds", "cpu_seconds", "states_per_s",
-              "rss_mb"]
+              "rss_mb", "loop"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore")
     w.writeheader()
@@ -207,7 +215,11 @@ def report(rows: list[dict], args) -> None:
     models = list(dict.fromkeys(r["model"] for r in rows))
     load = "load average (1/5/15 min) {:.2f} {:.2f} {:.2f} before, {:.2f} {:.2f} {:.2f} after".format(
         *args.load_before, *args.load_after)
-    lines = [*_table(by, models, args), "", f"- {load}", *_ratios(by, models, args.engines), ""]
+    loops = sorted({r["loop"] for r in rows if r.get("loop")})
+    lines = [*_table(by, models, args), "", f"- {load}",
+             f"- our scalar engine's expansion loop: {', '.join(loops) or '-'} "
+             "(PETRI_IMITATION_NO_KERNEL=1 forces python)",
+             *_ratios(by, models, args.engines), ""]
     write_atomic(OUT / "bench_reachability.md", "\n".join(lines))
     _plot(by, models, args.engines)
 

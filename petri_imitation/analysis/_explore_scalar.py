@@ -214,11 +214,26 @@ class _Tables:
         nb, n_p = self.nbytes, self.n_p
         if nb == 0:
             return np.zeros((len(codes), n_p), dtype=self.dtype)
-        raw = np.frombuffer(b"".join([c.to_bytes(nb, "little") for c in codes]), dtype=self.dtype)
+        raw = np.frombuffer(_joined(codes, nb), dtype=self.dtype)
         if self.aligned:
             return raw.reshape(len(codes), n_p)
         fields = self.lut[raw].view(np.uint8).reshape(len(codes), nb * self.per_byte)
         return fields[:, :n_p]
+
+
+def _ints(values: list[int], dtype: type[np.signedinteger]) -> np.ndarray:
+    """``np.asarray(values, dtype)``, through the kernel when built (numpy's scan of a list is ~10x slower)."""
+    if KERNEL is None:
+        return np.asarray(values, dtype=dtype)
+    return np.frombuffer(KERNEL.ints(values), dtype=np.int64).astype(dtype, copy=False)
+
+
+def _joined(codes: list[int], nbytes: int) -> bytes:
+    """The codes as ``nbytes`` little-endian bytes each, concatenated (through the kernel when built)."""
+    if KERNEL is None:
+        return b"".join([c.to_bytes(nbytes, "little") for c in codes])
+    joined: bytes = KERNEL.join_codes(codes, nbytes)
+    return joined
 
 
 def _sparse_rows(matrix: np.ndarray) -> list[list[tuple[int, int]]]:
@@ -310,13 +325,13 @@ def _expand_block(  # noqa: C901
 ) -> int:
     """Expand ``frontier[b0:b1]`` (ids ``lo + b0`` on) in place; the next provisional id, -1 on overflow.
 
-    The reference of the compiled ``_scalar_kernel.Expander.expand`` (which holds ``g``, the
-    rules and the visited set itself, and has the same effects on the lists). Per state: its out-degree to ``degrees`` and its successor
-    rules (``cache``, built from ``items`` per enabled set); per edge: the target's provisional
-    id (a new state gets ``nxt``, its code, parent, transition and enabled set appended), the
-    BFS-parent rule for states of this level (ids from ``base``), and the edge to ``tg``/``tt``.
-    On a successor with a guard bit set, returns -1 at once (the caller recodes wider and redoes
-    the level).
+    The reference of the compiled ``_scalar_kernel.Expander.expand``, which holds ``g``, the
+    rules and the visited set itself and has the same effects on the lists. Per state: its
+    out-degree to ``degrees`` and its successor rules (``cache``, built from ``items`` per
+    enabled set); per edge: the target's provisional id (a new state gets ``nxt``, its code,
+    parent, transition and enabled set appended), the BFS-parent rule for states of this level
+    (ids from ``base``), and the edge to ``tg``/``tt``. On a successor with a guard bit set,
+    returns -1 at once (the caller recodes wider and redoes the level).
     """
     get = index.get
     add_code, add_parent, add_pt, add_en = codes.append, prov_parent.append, prov_pt.append, nen.append
@@ -526,20 +541,20 @@ def explore_scalar(  # noqa: C901
             stop_reason = "max_seconds"
 
     n_states = len(codes)
-    prov_of_final = np.asarray(order_of_final, dtype=np.int64)
+    prov_of_final = _ints(order_of_final, np.int64)
     final_of_prov = np.empty(n_states, dtype=np.int64)
     final_of_prov[prov_of_final] = np.arange(n_states, dtype=np.int64)
     rows = tab.decode([codes[i] for i in order_of_final])
-    parent = np.asarray(prov_parent, dtype=np.int64)[prov_of_final]
-    parent_t = np.asarray(prov_pt, dtype=np.int32)[prov_of_final]
+    parent = _ints(prov_parent, np.int64)[prov_of_final]
+    parent_t = _ints(prov_pt, np.int32)[prov_of_final]
     t_dtype = np.int16 if n_t < (1 << 15) else np.int32
-    deg = np.asarray(degrees, dtype=np.int32)
-    edge_src_t = np.asarray(tt, dtype=np.int64)
+    deg = _ints(degrees, np.int32)
+    edge_src_t = _ints(tt, np.int64)
     n_edges = int(deg.sum(dtype=np.int64))
     edge_target: np.ndarray | None
     edge_transition: np.ndarray | None
     if store_edges:
-        edge_target = final_of_prov[np.asarray(tg, dtype=np.int64)].astype(np.int32) if tg \
+        edge_target = final_of_prov[_ints(tg, np.int64)].astype(np.int32) if tg \
             else np.zeros(0, dtype=np.int32)
         edge_transition = edge_src_t.astype(t_dtype)
     else:

@@ -440,6 +440,80 @@ Expander_expand(Expander *x, PyObject *const *args, Py_ssize_t nargs)
     return PyLong_FromSsize_t(nxt);
 }
 
+/* ints(values) -> bytearray: the ints of a list as native int64 (numpy's list scan costs ~10x more). */
+static PyObject *
+ints(PyObject *module, PyObject *values)
+{
+    (void)module;
+    if (!PyList_CheckExact(values)) {
+        PyErr_SetString(PyExc_TypeError, "ints: values must be a list");
+        return NULL;
+    }
+    Py_ssize_t n = PyList_GET_SIZE(values);
+    PyObject *out = PyByteArray_FromStringAndSize(NULL, n * 8);
+    if (out == NULL)
+        return NULL;
+    int64_t *w = (int64_t *)PyByteArray_AS_STRING(out);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *v = PyList_GET_ITEM(values, i);
+        long long x = PyLong_Check(v) ? PyLong_AsLongLong(v) : (PyErr_SetString(PyExc_TypeError, "ints: not an int"), -1);
+        if (x == -1 && PyErr_Occurred()) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        w[i] = (int64_t)x;
+    }
+    return out;
+}
+
+/* join_codes(codes, nbytes) -> bytes: b"".join(c.to_bytes(nbytes, "little") for c in codes). */
+static PyObject *
+join_codes(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)module;
+    if (nargs != 2 || !PyList_CheckExact(args[0])) {
+        PyErr_SetString(PyExc_TypeError, "join_codes(codes: list, nbytes: int)");
+        return NULL;
+    }
+    PyObject *codes = args[0];
+    Py_ssize_t nb = PyLong_AsSsize_t(args[1]), n = PyList_GET_SIZE(codes);
+    if (nb == -1 && PyErr_Occurred())
+        return NULL;
+    if (nb < 1) {
+        PyErr_SetString(PyExc_ValueError, "join_codes: nbytes must be >= 1");
+        return NULL;
+    }
+    PyObject *out = PyBytes_FromStringAndSize(NULL, n * nb);
+    if (out == NULL)
+        return NULL;
+    unsigned char *p = (unsigned char *)PyBytes_AS_STRING(out);
+    Py_ssize_t nw = (nb + 7) / 8;
+    uint64_t w[nw];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *c = PyList_GET_ITEM(codes, i);
+        if (to_words(c, w, nw) < 0) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        for (Py_ssize_t k = nb; k < nw * 8; k++) {
+            if (((unsigned char *)w)[k]) {
+                PyErr_SetString(PyExc_OverflowError, "join_codes: a code is wider than nbytes");
+                Py_DECREF(out);
+                return NULL;
+            }
+        }
+        memcpy(p + i * nb, w, (size_t)nb);
+    }
+    return out;
+}
+
+static PyMethodDef module_methods[] = {
+    {"ints", (PyCFunction)ints, METH_O, "ints(values: list[int]) -> bytearray of native int64."},
+    {"join_codes", (PyCFunction)(void (*)(void))join_codes, METH_FASTCALL,
+     "join_codes(codes, nbytes) -> b''.join(c.to_bytes(nbytes, 'little') for c in codes)."},
+    {NULL, NULL, 0, NULL},
+};
+
 static PyMethodDef Expander_methods[] = {
     {"rebuild", (PyCFunction)Expander_rebuild, METH_O, "rebuild(codes): the visited set becomes {codes[i]: i}."},
     {"expand", (PyCFunction)(void (*)(void))Expander_expand, METH_FASTCALL,
@@ -464,6 +538,7 @@ static struct PyModuleDef module_def = {
     PyModuleDef_HEAD_INIT, .m_name = "_scalar_kernel",
     .m_doc = "The scalar explorer's frontier expansion, compiled (optional; see _explore_scalar.py).",
     .m_size = -1,
+    .m_methods = module_methods,
 };
 
 PyMODINIT_FUNC

@@ -11,3 +11,9 @@ class Expander:
                codes: list[int], prov_parent: list[int], prov_pt: list[int], nen: list[int], degrees: list[int],
                tg: list[int], tt: list[int], store_edges: bool, /) -> int:
         """As ``_explore_scalar._expand_block``: the next provisional id, or -1 on a field overflow."""
+
+def ints(values: list[int], /) -> bytearray:
+    """The ints of ``values`` as native int64."""
+
+def join_codes(codes: list[int], nbytes: int, /) -> bytes:
+    """``b"".join(c.to_bytes(nbytes, "little") for c in codes)``."""

@@ -150,3 +150,17 @@ def test_expander_refuses_tables_of_the_wrong_size():
     with pytest.raises(ValueError, match="re-test"):
         kernel.Expander(8, 1, bytes(8), bytes(8), bytes(8), bytes(8), bytes(1), bytes(8),
                         np.array([0, 1], np.int64).tobytes(), np.array([5], np.int32).tobytes())
+
+
+def test_list_conversions_match_numpy_and_to_bytes():
+    values = [0, 1, -1, 2**40, -(2**63), 2**63 - 1, 300]
+    assert np.array_equal(np.frombuffer(kernel.ints(values), dtype=np.int64), np.asarray(values, dtype=np.int64))
+    with pytest.raises(OverflowError):
+        kernel.ints([2**63])
+    codes = [0, 5, 2**70 + 3, 2**87 - 1]
+    for nb in (11, 16):
+        assert kernel.join_codes(codes, nb) == b"".join(c.to_bytes(nb, "little") for c in codes)
+    with pytest.raises(OverflowError):
+        kernel.join_codes([2**88], 11)
+    with pytest.raises(OverflowError):
+        kernel.join_codes([-1], 11)
