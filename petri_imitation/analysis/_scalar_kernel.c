@@ -44,8 +44,13 @@ to_words(PyObject *v, uint64_t *w, Py_ssize_t nwords)
 #if PY_VERSION_HEX >= 0x030D0000
     Py_ssize_t n = PyLong_AsNativeBytes(v, w, nwords * 8, Py_ASNATIVEBYTES_LITTLE_ENDIAN
                                         | Py_ASNATIVEBYTES_UNSIGNED_BUFFER | Py_ASNATIVEBYTES_REJECT_NEGATIVE);
-    if (n < 0)
+    if (n < 0) {
+        if (PyErr_ExceptionMatches(PyExc_ValueError)) {  /* a negative int: OverflowError, as before 3.13 */
+            PyErr_Clear();
+            PyErr_SetString(PyExc_OverflowError, "can't convert negative int to unsigned");
+        }
         return -1;
+    }
     if (n > nwords * 8) {
         PyErr_SetString(PyExc_OverflowError, "Expander: a code or mask is wider than its words");
         return -1;
