@@ -288,7 +288,13 @@ def _rules(e: int, cache: dict[int, list[_Item]], items: dict[int, _Item]) -> li
     """The successor rules of enabled set ``e``, lowest transition first (memoised in ``cache``)."""
     succ = cache.get(e)
     if succ is None:
-        succ = cache[e] = [items[1 << t] for t in _bits(e)]
+        succ = []
+        m = e
+        while m:
+            low = m & -m
+            m ^= low
+            succ.append(items[low])
+        cache[e] = succ
     return succ
 
 
