@@ -129,12 +129,18 @@ def normalise_illumination(frame: Frame, background_level: float = 190.0) -> Fra
     ``background_level`` grey, so an additive cast on one channel, a gradient across the frame
     and a frame at half brightness all flatten out.
     """
+    return np.clip(flattened(frame, background_level), 0, 255).astype(np.uint8)
+
+
+def flattened(frame: Frame, background_level: float = 190.0) -> NDArray[np.float32]:
+    """:func:`normalise_illumination` before it is cut to uint8: float32 (H, W, 3), unclipped (a white surface
+    brighter than the background's estimate reads over 255 here; a measurement that mixes colours linearly, such as
+    :mod:`.faces`, needs it so)."""
     image = _check_frame(frame).astype(np.float32)
     small = cv2.resize(image, (16, 12), interpolation=cv2.INTER_AREA)
     small = cv2.medianBlur(small, 5)
     field_ = cv2.resize(cv2.GaussianBlur(small, (5, 5), 0), (image.shape[1], image.shape[0]))
-    out = image / np.maximum(field_, 1.0) * float(background_level)
-    return np.clip(out, 0, 255).astype(np.uint8)
+    return np.asarray(image / np.maximum(field_, 1.0) * float(background_level), dtype=np.float32)
 
 
 def block_masks(

@@ -48,13 +48,14 @@ from .calibrate import CalibrationSettings, calibrate_from_ruler
 from .calibration import LinearCalibration
 from .discovery import DiscoverySettings, discover_colours
 from .errors import VisionError
-from .faces import turn_about_vertical_deg
+from .faces import EndFaces, FaceModel, FaceSample, end_faces, learn_face_model, turn_from_end_faces
 from .features import (
     BlockFeatures,
     ColourModel,
     SegmentationParams,
     block_masks,
     extract_features,
+    flattened,
     normalise_illumination,
 )
 from .learned_states import StateMap, StateScales, is_resting, state_vector, support_of
@@ -155,6 +156,8 @@ class CameraPerceiver:
         self.read_turn = read_turn
         self._history: deque[Observation] = deque()
         self._flat: Image | None = None
+        self._masks: dict[str, NDArray[np.uint8]] | None = None
+        self._linear: NDArray[np.float32] | None = None
 
     # ---- settings with defaults ----------------------------------------------------------
 
@@ -295,7 +298,9 @@ class CameraPerceiver:
     def observe(self, image: Image) -> Observation:
         """What one image (or Frame) shows: the features of every known block seen, and its motion image."""
         self._check_fitted("observe")
-        self._flat = normalise_illumination(_as_image(image))
+        self._linear = flattened(_as_image(image))
+        self._flat = np.clip(self._linear, 0, 255).astype(np.uint8)  # normalise_illumination's image
+        self._masks = None
         return self._measure(self._flat)
 
     def _quiet(self, window: Sequence[Observation]) -> bool:
@@ -402,46 +407,57 @@ class CameraPerceiver:
         return self.states_.state_of(unit, self.hues_, self.positions_, settings)
 
     def learn_turn(self, frames: Sequence[Image] | Sequence[Frame], every: int = 3) -> CameraPerceiver:
-        """Switch the 3D-specific step on (``read_turn``) and learn what square blocks look like to it: off the
-        camera's axis a level camera sees a little of a square block's end face (the one towards the axis), which
-        :mod:`.faces` reads as a turn. From every ``every``-th of ``frames`` (demonstrations, in which the person
-        sets blocks down square), the turn read for each resting block seen with two faces against its x is fitted
-        by a line
-        (``turn_offsets_``: degrees, degrees a mm), which :meth:`perceive` then takes off. Learns nothing else."""
+        """Switch the 3D-specific step on (``read_turn``) and learn what it needs (``face_model_``,
+        :class:`~.faces.FaceModel`) from ``frames`` (demonstrations, in which the person sets blocks down square):
+        how much darker an end face is lit than a front face, and where the camera stands, from the slivers of end
+        face that square blocks off the camera's axis show (:func:`~.faces.learn_face_model`), over the resting
+        blocks of every ``every``-th still frame. Learns nothing else; VisionError when the frames do not show it."""
         self._check_fitted("learn_turn")
+        images = [_as_image(item) for item in frames]
+        observations = [self.observe(image) for image in images]
+        still = self._still_flags(observations)
+        samples = []
+        for k in range(0, len(images), max(1, int(every))):
+            if not still[k]:
+                continue
+            self.observe(images[k])
+            for name, block in observations[k].features.items():
+                if name not in self.usual_size_mm_ or not is_resting(block) or \
+                        self._visible(name, block) < self.readable_above or abs(block.angle_deg) > 1.0:
+                    continue
+                faces = self._end_faces(name)
+                if faces is not None:
+                    samples.append(FaceSample(name, faces, block.left_mm, block.right_mm,
+                                              self.usual_size_mm_[name][1], self.calibration_.mm_per_px_x))
+        self.face_model_: FaceModel = learn_face_model(samples)
         self.read_turn = True
-        xs, turns = [], []
-        for item in list(frames)[::max(1, int(every))]:
-            observation = self.observe(_as_image(item))
-            for name, block in observation.features.items():
-                if name in self.usual_size_mm_ and is_resting(block):
-                    raw = self._turn(name, block, raw=True)
-                    if raw and abs(raw) < 15.0:  # two faces seen
-                        xs.append(block.x_mm)
-                        turns.append(raw)
-        if len(xs) >= 3 and np.ptp(xs) > 20.0:
-            slope, intercept = np.polyfit(np.asarray(xs), np.asarray(turns), 1)
-            self.turn_offsets_ = (float(intercept), float(slope))
         self._flat = None
         return self
 
-    def _turn(self, name: str, block: BlockFeatures, raw: bool = False) -> float | None:
-        """The 3D-specific step (``read_turn``, :mod:`.faces`): the block's turn about the vertical, degrees, less the
-        turn square blocks seem to have where it is (:meth:`learn_turn`; not with ``raw``); None when it is tilted in
-        the camera's plane (the faces' step is then not a turn's)."""
+    def _end_faces(self, name: str) -> EndFaces | None:
+        """:func:`~.faces.end_faces` of block ``name`` in the last image observed."""
+        assert self._flat is not None
+        if self._masks is None:
+            self._masks = block_masks(self._flat, self.colours_, self._segmentation)
+        others = np.zeros_like(self._masks[name])
+        for other, mask in self._masks.items():
+            if other != name:
+                others |= mask
+        return end_faces(self._linear if self._linear is not None else self._flat, self._masks[name], others)
+
+    def _turn(self, name: str, block: BlockFeatures) -> float | None:
+        """The 3D-specific step (``read_turn``, :mod:`.faces`): the block's turn about the vertical, degrees; None when
+        it is tilted in the camera's plane (the faces' step is then not a turn's) or its end faces cannot be read."""
         if self._flat is None or abs(block.angle_deg) > self.angle_tolerance_deg:
             return None
-        colour = next(c for c in self.colours_ if c.name == name)
-        mask = block_masks(self._flat, [colour], self._segmentation)[name]
-        (u0, v0), (u1, v1) = self.calibration_.to_px([[block.left_mm, block.top_mm], [block.right_mm, block.bottom_mm]])
-        box = np.zeros_like(mask)
-        box[max(0, int(round(v0))): int(round(v1)) + 1, max(0, int(round(u0))): int(round(u1)) + 1] = 1
-        width, height = self.usual_size_mm_[name]
-        turn = turn_about_vertical_deg(self._flat, mask * box, mm_per_px=self.calibration_.mm_per_px_x,
-                                       width_mm=width, depth_mm=height)
-        if not raw:
-            intercept, slope = getattr(self, "turn_offsets_", (0.0, 0.0))
-            turn -= intercept + slope * block.x_mm if turn else 0.0
+        if not hasattr(self, "face_model_"):
+            raise VisionError("CameraPerceiver: read_turn needs what learn_turn learns from demonstration frames")
+        faces = self._end_faces(name)
+        if faces is None:
+            return None
+        turn = turn_from_end_faces(faces, left_mm=block.left_mm, right_mm=block.right_mm,
+                                   mm_per_px=self.calibration_.mm_per_px_x, depth_mm=self.usual_size_mm_[name][1],
+                                   model=self.face_model_)
         return round(turn, 1)
 
     def _size(self, name: str, block: BlockFeatures) -> tuple[float, float]:
