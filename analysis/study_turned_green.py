@@ -4,7 +4,7 @@ Usage::
 
     python analysis/study_turned_green.py [--seeds 0 1 2] [--figure docs/images/world3d_turned_green.png] [--json OUT]
     python analysis/study_turned_green.py --reach
-    python analysis/study_turned_green.py --sweep [--turns 0 2 3 4 5 6 7 8 10 12 15 20 30]
+    python analysis/study_turned_green.py --sweep [--turns 2 3 4 5 6 7 8 10 12 15 20 30] [--json OUT]
 
 For the free and the held wrist with ``grip="full"`` (a block follows the hand's whole rotation) and each seed: red
 and blue are set at CL and CR, and the NAO's left hand carries green from x = 165 mm to the centre of red and blue
@@ -17,9 +17,12 @@ figure shows each end scene from the robot's level camera and from a view above 
 ``--sweep`` measures what turns the faces step can see: in the goal scene (red and blue on the table at x = -22
 and 22 mm, green on them), one block at a time is set turned about the vertical by each of ``--turns`` (degrees,
 both ways) and left to rest, and a perceiver fitted on a filmed person's demonstration, with the faces step and what
-it learned from those frames of square blocks (``learn_turn``), reads it in the robot's camera (perturbations at
-0.5, seeded) over 1.5 s; reported per turn: the turn read for each block and whether the block was perceived
-misaligned, and the smallest turn from which every block, both ways, was.
+it learned from those frames of square blocks (``learn_turn``: the end faces' light and the camera's viewpoint,
+printed), reads it in the robot's camera (perturbations at 0.5, seeded) over 1.5 s (9 frames). Reported per block
+and turn: the turns read in the still frames, the worst error, the share of frames that perceived the block
+misaligned; then, per block, how closely turns of 5 degrees and under are read; the smallest turn from which every
+block, both ways, was perceived misaligned in every frame; and, over 3 x 9 frames of the square scene, how many
+frames perceived a block misaligned (the false-positive rate) and the largest turn read there.
 
 ``--reach`` asks the arm's kinematics instead (no physics): how near each NAO arm, having closed on a block at the
 centre of red and blue (0, 61) mm, can come to turning it about the vertical by -30 to +30 degrees while keeping it
@@ -64,11 +67,6 @@ def filmed_demonstration(seed: int = 4) -> list[Frame]:
     return list(recorder.film.frames)
 
 
-def fitted_perceiver(seed: int = 4) -> CameraPerceiver:
-    """A perceiver fitted on the robot's camera filming a person doing the 3-block task."""
-    return CameraPerceiver(random_state=0).fit(filmed_demonstration(seed))
-
-
 def set_turned(world: MujocoWorld, block: str, x_mm: float, y_mm: float, turn_deg: float) -> None:
     """Put ``block`` at (x, y) mm square in the plane, turned ``turn_deg`` about the vertical (the world's sign)."""
     sim = world.sim
@@ -79,34 +77,70 @@ def set_turned(world: MujocoWorld, block: str, x_mm: float, y_mm: float, turn_de
     sim.mj.mj_forward(sim.model, sim.data)
 
 
-def sweep(turns_deg: list[float], seed: int = 0) -> list[dict[str, Any]]:
-    """See ``--sweep`` in the module docstring: a row per block and turn."""
-    frames = filmed_demonstration()
-    perceiver = CameraPerceiver(random_state=0).fit(frames).learn_turn(frames)
+def frame_readings(world: MujocoWorld, perceiver: CameraPerceiver, frames: int = 9) -> list[dict[str, Any]]:
+    """Per still frame of the resting scene over ``frames`` camera frames: for each block seen, the turn read and
+    whether it was perceived misaligned."""
+    perceiver.reset()
+    out = []
+    for _ in range(frames):
+        world.wait(1.0 / world.camera.fps)
+        shot = world.camera.render()
+        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
+        if percept.still:
+            out.append({name: {"turn_deg": view.turn_deg,
+                               "misaligned": view.state is not None and not view.state.aligned}
+                        for name, view in percept.blocks.items()})
+    return out
+
+
+def sweep(turns_deg: list[float], seed: int = 0, frames: int = 9) -> dict[str, Any]:
+    """See ``--sweep`` in the module docstring: a row per block and turn, and the square scene's frames."""
+    demonstration = filmed_demonstration()
+    perceiver = CameraPerceiver(random_state=0).fit(demonstration).learn_turn(demonstration)
+    print(f"learned: {perceiver.face_model_}")
     world = mujoco_world(DEFINITION.initial_scene(), DEFINITION.initial_x_mm, seed=seed)
+    square = {"red": (-22.0, 20.2), "blue": (22.0, 20.2), "green": (0.0, 60.4)}
+
+    def stage(block: str | None, turn: float) -> None:
+        for name, (x, y) in square.items():
+            set_turned(world, name, x, y, turn if name == block else 0.0)
+        world.sim.settle(1.0)
+
+    square_frames = []
+    for _ in range(3):  # the square scene, 3 x 9 frames (each frame perturbed its own way)
+        stage(None, 0.0)
+        square_frames += frame_readings(world, perceiver, frames)
+    false = sum(any(v["misaligned"] for v in f.values()) for f in square_frames)
+    worst = max(abs(v["turn_deg"] or 0.0) for f in square_frames for v in f.values())
+    print(f"square blocks: {len(square_frames)} still frames, a block perceived misaligned in {false} "
+          f"(false-positive rate {false / max(1, len(square_frames)):.3f}); largest turn read {worst:.1f} deg")
     rows = []
-    for turn in sorted({t * sign for t in turns_deg for sign in (1.0, -1.0)}):
+    for turn in sorted({t * sign for t in turns_deg for sign in (1.0, -1.0)} - {0.0}):
         for block in ("red", "blue", "green"):
-            square = {"red": (-22.0, 20.2), "blue": (22.0, 20.2), "green": (0.0, 60.4)}
-            for name, (x, y) in square.items():
-                set_turned(world, name, x, y, turn if name == block else 0.0)
-            world.sim.settle(1.0)
+            stage(block, turn)
             rotation = world.sim.rotation(block)
             at_rest = math.degrees(math.atan2(rotation[1, 0], rotation[0, 0]))
-            seen = perceived(world, perceiver, block)
-            state = seen.get("state") or {}
-            rows.append({"block": block, "turn_deg": turn, "at_rest_deg": round(at_rest, 2),
-                         "read_deg": seen.get("turn_deg"), "perceived_misaligned": state.get("aligned") is False,
+            seen = [f[block] for f in frame_readings(world, perceiver, frames) if block in f]
+            read = [v["turn_deg"] for v in seen if v["turn_deg"] is not None]
+            share = sum(v["misaligned"] for v in seen) / max(1, len(seen))
+            rows.append({"block": block, "turn_deg": turn, "at_rest_deg": round(at_rest, 2), "frames": len(seen),
+                         "read_deg": read, "perceived_misaligned_share": round(share, 3),
                          "truly_misaligned": world.truth()[block].aligned is False})
-            print(f"{block:5s} turned {turn:+5.1f} deg (at rest {at_rest:+6.2f}): read {seen.get('turn_deg')}, "
-                  f"perceived misaligned {rows[-1]['perceived_misaligned']}, truly {rows[-1]['truly_misaligned']}")
+            error = max((abs(r - at_rest) for r in read), default=float("nan"))
+            print(f"{block:5s} turned {turn:+5.1f} deg (at rest {at_rest:+6.2f}): read {min(read, default=None)} to "
+                  f"{max(read, default=None)} over {len(seen)} frames (worst error {error:.1f}), perceived "
+                  f"misaligned in {share:.0%}, truly misaligned {rows[-1]['truly_misaligned']}")
     world.close()
     seen_from = [t for t in sorted({abs(r["turn_deg"]) for r in rows})
-                 if all(r["perceived_misaligned"] for r in rows if abs(r["turn_deg"]) >= t)]
-    square_ok = all(not r["perceived_misaligned"] for r in rows if r["turn_deg"] == 0.0)
-    print(f"every block, both ways, perceived misaligned from {seen_from[0] if seen_from else None} deg on; "
-          f"square blocks perceived aligned: {square_ok}")
-    return rows
+                 if all(r["perceived_misaligned_share"] == 1.0 for r in rows if abs(r["turn_deg"]) >= t)]
+    small = [r for r in rows if abs(r["turn_deg"]) <= 5.0 and r["read_deg"]]
+    for name in ("red", "blue", "green"):
+        errors = [abs(v - r["at_rest_deg"]) for r in small if r["block"] == name for v in r["read_deg"]]
+        print(f"{name}: turns of 5 deg and under read within {max(errors, default=float('nan')):.1f} deg "
+              f"(median {float(np.median(errors)) if errors else float('nan'):.1f}) in every frame")
+    print(f"every block, both ways, perceived misaligned in every frame from {seen_from[0] if seen_from else None} "
+          f"deg on; square blocks perceived misaligned in {false} of {len(square_frames)} frames")
+    return {"model": asdict(perceiver.face_model_), "square_frames": square_frames, "rows": rows}
 
 
 def carry_green(wrist: str, seed: int) -> MujocoWorld:
@@ -192,16 +226,16 @@ def main() -> None:
     parser.add_argument("--json", type=Path, default=None)
     parser.add_argument("--reach", action="store_true", help="the kinematic question instead (see the docstring)")
     parser.add_argument("--sweep", action="store_true", help="what turns the faces step sees (see the docstring)")
-    parser.add_argument("--turns", type=float, nargs="+", default=[0, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20, 30])
+    parser.add_argument("--turns", type=float, nargs="+", default=[2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20, 30])
     args = parser.parse_args()
     if args.sweep or args.reach:
         found = sweep(args.turns) if args.sweep else turn_back_reach()
         if args.json is not None:
             args.json.write_text(json.dumps(found, indent=1))
         return
-    perceiver = fitted_perceiver()
-    faces = copy.deepcopy(perceiver)
-    faces.read_turn = True
+    demonstration = filmed_demonstration()
+    perceiver = CameraPerceiver(random_state=0).fit(demonstration)
+    faces = copy.deepcopy(perceiver).learn_turn(demonstration)
     rows, panels = [], []
     for wrist in ("free", "hold"):
         for seed in args.seeds:
