@@ -46,7 +46,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from petri_imitation.embodiment.mujoco.film import Recorder  # noqa: E402
-from petri_imitation.embodiment.mujoco.world import MujocoWorld, mujoco_world  # noqa: E402
+from petri_imitation.embodiment.mujoco.world import MujocoWorld, mujoco_world, watch  # noqa: E402
 from petri_imitation.embodiment.protocols import Action, Frame  # noqa: E402
 from petri_imitation.states import ObjectState  # noqa: E402
 from petri_imitation.vision.perceiver import CameraPerceiver  # noqa: E402
@@ -80,17 +80,8 @@ def set_turned(world: MujocoWorld, block: str, x_mm: float, y_mm: float, turn_de
 def frame_readings(world: MujocoWorld, perceiver: CameraPerceiver, frames: int = 9) -> list[dict[str, Any]]:
     """Per still frame of the resting scene over ``frames`` camera frames: for each block seen, the turn read and
     whether it was perceived misaligned."""
-    perceiver.reset()
-    out = []
-    for _ in range(frames):
-        world.wait(1.0 / world.camera.fps)
-        shot = world.camera.render()
-        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
-        if percept.still:
-            out.append({name: {"turn_deg": view.turn_deg,
-                               "misaligned": view.state is not None and not view.state.aligned}
-                        for name, view in percept.blocks.items()})
-    return out
+    return [{name: {"turn_deg": view.turn_deg, "misaligned": view.state is not None and not view.state.aligned}
+             for name, view in percept.blocks.items()} for percept in watch(world, perceiver, frames) if percept.still]
 
 
 def sweep(turns_deg: list[float], seed: int = 0, frames: int = 9) -> dict[str, Any]:
@@ -160,13 +151,7 @@ def carry_green(wrist: str, seed: int) -> MujocoWorld:
 
 def perceived(world: MujocoWorld, perceiver: CameraPerceiver, block: str = "green") -> dict[str, Any]:
     """What the perceiver reads of ``block`` in the robot's camera frames over 1.5 s of the resting scene."""
-    perceiver.reset()
-    percept = None
-    for _ in range(9):
-        world.wait(1.0 / world.camera.fps)
-        shot = world.camera.render()
-        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
-    assert percept is not None
+    percept = watch(world, perceiver, 9)[-1]
     view = percept.blocks.get(block)
     if view is None:
         return {"seen": False}

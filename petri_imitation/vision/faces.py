@@ -27,8 +27,9 @@ table cannot see, is taken to be the block's learned height (true of the toy blo
 assumption, named here).
 
 The sign is the world's: positive when the block's right end has turned away from the camera (its left end face
-shows), as MuJoCo's turn about the vertical axis. Only :class:`~.perceiver.CameraPerceiver` with ``read_turn=True``
-(the 3D world, :meth:`~.perceiver.CameraPerceiver.learn_turn`) uses it.
+shows), as MuJoCo's turn about the vertical axis. Only :class:`~.perceiver.CameraPerceiver` uses it, once
+:meth:`~.perceiver.CameraPerceiver.learn_turn` has learned its :class:`FaceModel` (the 3D world; ``read_turn``
+without it is refused).
 """
 
 from __future__ import annotations

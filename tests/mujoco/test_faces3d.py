@@ -11,7 +11,6 @@ from pathlib import Path
 import pytest
 
 from petri_imitation.embodiment.mujoco.world import MujocoWorld
-from petri_imitation.embodiment.protocols import Frame
 from petri_imitation.vision.perceiver import CameraPerceiver
 
 SQUARE = {"red": (-22.0, 20.2), "blue": (22.0, 20.2), "green": (0.0, 60.4)}  # the goal scene, mm
@@ -57,15 +56,10 @@ def _turned(world: MujocoWorld, block: str | None, turn_deg: float) -> float:
 
 def _looks(world: MujocoWorld, perceiver: CameraPerceiver, frames: int = 8) -> list[dict[str, tuple[float, bool]]]:
     """Per still frame: block -> (turn read, perceived misaligned)."""
-    perceiver.reset()
-    out = []
-    for _ in range(frames):
-        world.wait(1.0 / world.camera.fps)
-        shot = world.camera.render()
-        percept = perceiver.perceive(Frame(shot.index, shot.time_s, image=shot.image))
-        if percept.still:
-            out.append({name: (float(view.turn_deg or 0.0), view.state is not None and not view.state.aligned)
-                        for name, view in percept.blocks.items()})
+    from petri_imitation.embodiment.mujoco.world import watch
+
+    out = [{name: (float(view.turn_deg or 0.0), view.state is not None and not view.state.aligned)
+            for name, view in percept.blocks.items()} for percept in watch(world, perceiver, frames) if percept.still]
     assert len(out) >= 4
     return out
 
@@ -109,3 +103,23 @@ def test_square_blocks_are_never_read_turned(seeing: tuple[MujocoWorld, CameraPe
         for name, (read, misaligned) in frame.items():
             assert not misaligned, name
             assert abs(read) < 2.5, name
+
+
+def test_the_faces_step_unlearned_or_learned_from_frames_that_cannot_teach_it_is_refused_clearly(
+        seeing: tuple[MujocoWorld, CameraPerceiver]) -> None:
+    import copy
+
+    from petri_imitation.vision.errors import VisionError
+
+    world, perceiver = seeing
+    unlearned = copy.deepcopy(perceiver)
+    del unlearned.face_model_
+    with pytest.raises(VisionError, match="learn_turn"):
+        unlearned.perceive(world.sensor.frame())
+    _turned(world, None, 0.0)  # only the goal scene: no block off the camera's axis, so no sliver to learn from
+    frames = []
+    for _ in range(12):
+        world.wait(1.0 / world.camera.fps)
+        frames.append(world.sensor.frame())
+    with pytest.raises(VisionError, match="off the camera's axis"):
+        copy.deepcopy(unlearned).learn_turn(frames)

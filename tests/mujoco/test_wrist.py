@@ -170,8 +170,7 @@ def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_fac
     reads it on red and blue, aligned; with the 3D-specific step (``learn_turn`` on the same film) it reads it
     misaligned and turned by about as much, and the person then sets it square."""
     from petri_imitation.embodiment.mujoco.film import Recorder
-    from petri_imitation.embodiment.mujoco.world import mujoco_world
-    from petri_imitation.embodiment.protocols import Frame
+    from petri_imitation.embodiment.mujoco.world import mujoco_world, watch
     from petri_imitation.vision.perceiver import CameraPerceiver
     from petri_imitation.world.layout import TASKS, Placement
 
@@ -195,13 +194,8 @@ def test_the_robot_sees_the_green_its_wrist_set_down_turned_only_through_the_fac
     assert world.truth()["green"] == ObjectState("green", "C", "blue+red", aligned=False)
 
     def look(seeing: CameraPerceiver) -> BlockView:
-        seeing.reset()
-        percept = None
-        for _ in range(9):
-            world.wait(1.0 / world.camera.fps)
-            shot = world.camera.render()
-            percept = seeing.perceive(Frame(shot.index, shot.time_s, image=shot.image))
-        assert percept is not None and percept.still
+        percept = watch(world, seeing, 9)[-1]
+        assert percept.still
         return percept.blocks["green"]
 
     plain = look(copy.deepcopy(perceiver))
