@@ -216,27 +216,33 @@ def learn_face_model(samples: Sequence[FaceSample], *, min_samples: int = 6) -> 
     """:class:`FaceModel` from square blocks' end faces (see the module docstring). VisionError when the samples do
     not show it: fewer than ``min_samples``, or no slivers at blocks off the camera's axis to learn the light and
     the viewpoint from."""
+    # a square block shows at most one end face: where both ends read dark, the background beyond one was not even
+    # (e.g. a shaded arm behind it), and the sample teaches nothing; where the hidden end reads lighter than none,
+    # its sliver still tells the view at its end, but its width is not the block's
+    samples = [s for s in samples if min(s.faces.left_px, s.faces.right_px) < MIN_DARK_PX]
     if len(samples) < min_samples:
-        raise VisionError(f"learning the end faces needs at least {min_samples} resting blocks seen square, got "
-                          f"{len(samples)}")
-    names = sorted({s.name for s in samples})
-    darkness = np.array([max(s.faces.left_px, s.faces.right_px) for s in samples])
-    if float(np.ptp(darkness)) < 0.3:
+        raise VisionError(f"learning the end faces needs at least {min_samples} resting blocks seen square with at "
+                          f"most one end face, got {len(samples)}")
+    even = [s for s in samples if min(s.faces.left_px, s.faces.right_px) > -MIN_DARK_PX]
+    names = sorted({s.name for s in even})
+    darkness = np.array([max(s.faces.left_px, s.faces.right_px) for s in even])
+    if len(even) < min_samples or float(np.ptp(darkness)) < 0.3:
         raise VisionError("learning the end faces needs square blocks both on and off the camera's axis (their "
-                          f"slivers of end face); the darkest sliver seen is {float(darkness.max()):.2f} px")
+                          f"slivers of end face); the darkest sliver seen is {float(darkness.max(initial=0.0)):.2f} px")
     # whole width = the block's front face width + the sliver's width (darkness / dark): one slope, a width a block
-    design = np.zeros((len(samples), len(names) + 1))
-    for i, s in enumerate(samples):
+    design = np.zeros((len(even), len(names) + 1))
+    for i, s in enumerate(even):
         design[i, names.index(s.name)] = 1.0
         design[i, -1] = darkness[i]
-    widths = np.array([s.faces.width_px for s in samples])
+    widths = np.array([s.faces.width_px for s in even])
     slope = float(np.linalg.lstsq(design, widths, rcond=None)[0][-1])
     if not 1.05 < slope < 20.0:
         raise VisionError(f"learning the end faces: the blocks' widths do not grow with their slivers (slope "
                           f"{slope:.2f}); the light cannot be learned from these frames")
     dark = 1.0 / slope
     xs, tans = [], []
-    for s, shade in zip(samples, darkness, strict=True):
+    for s in samples:
+        shade = max(s.faces.left_px, s.faces.right_px)
         if shade < 2 * MIN_DARK_PX:
             continue
         on_left = s.faces.left_px >= s.faces.right_px

@@ -299,3 +299,48 @@ def test_a_squaring_carry_turns_its_block_clear_of_its_supports_and_carries_on_w
     else:
         assert len(world.executions) == 1
     world.close()
+
+
+def test_a_squaring_carry_lets_a_block_held_tipped_go_where_its_corner_meets_its_supports(gl: str,
+                                                                                          nao_urdf: Path) -> None:
+    """Green turned -28 degrees on red and blue (as t3 sets it down), squared by the NAO's right arm: at the top of
+    the carry the joint ranges leave it tipped (over 25 degrees), and the let-down stops where its lowest corner,
+    by the wrist's own joint angles and green's perceived size and turn, meets its supports' level, so it settles
+    onto them. Without a size (the carry before this rule) it goes down to where green would rest level, and
+    presses its corner into red and blue, dragging red round."""
+    from petri_imitation.world.layout import TASKS
+
+    definition = TASKS["three_blocks"]
+    lowest: dict[bool, float] = {}
+    for sized in (False, True):
+        world = _rigid_world(nao_urdf, -22.0, 22.0)
+        sim = world.sim
+        sim.set_block("green", 0.0, 60.4)
+        adr = int(sim.model.jnt_qposadr[sim.model.body_jntadr[sim.block_body["green"]]])
+        sim.data.qpos[adr + 3: adr + 7] = [math.cos(math.radians(-14.0)), 0.0, 0.0, math.sin(math.radians(-14.0))]
+        sim.mj.mj_forward(sim.model, sim.data)
+        sim.settle(1.0)
+        tops = max(sim.top_mm("red"), sim.top_mm("blue"))
+        low: list[float] = []
+
+        def observe(s: MujocoSim, low: list[float] = low, tops: float = tops) -> None:
+            if s.holder("green") is not None:
+                low.append(float(s.corners_mm("green")[:, 1].min()) - tops)
+
+        x, y, _ = sim.pose_mm("green")
+        path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
+        sim.observers.append(observe)
+        outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=28.0,
+                                          size_mm=(80.0, 40.0) if sized else None))
+        sim.observers.remove(observe)
+        assert outcome.ok, outcome.cause
+        first = world.executions[0]
+        assert first["side"] == "right" and first["released_tip_deg"] > 25.0  # let go tipped
+        lowest[sized] = min(low[: len(low) * 3 // 4][len(low) // 2:])  # over the first carry's let-down
+        if sized:
+            for block in ("red", "blue"):
+                rotation = sim.rotation(block)
+                assert abs(math.degrees(math.atan2(rotation[1, 0], rotation[0, 0]))) < 0.5  # not dragged round
+        world.close()
+    assert lowest[False] < -1.0  # pressed into red and blue (the soft grip lets the corner sink in)
+    assert lowest[True] > 0.0  # let go as its corner came down to them

@@ -209,21 +209,24 @@ class NaoBody:
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
     def _let_down(self, side: ArmSide, path: NDArray[np.float64], keep: list[float] | None, yaw: float,
-                  size_mm: tuple[float, float] | None) -> tuple[list[float], NDArray[np.float64]]:
+                  size_mm: tuple[float, float] | None, taken_turn_deg: float) -> tuple[list[float], NDArray[np.float64]]:
         """Follow the let-down of a squaring carry (``path``, from the top to where the block rests level, holding the
         turn ``yaw`` reached, and the in-plane turns ``keep``) until the held block's lowest corner, tipped as the
         wrist holds it at that moment (its own joint angles), meets the level of the bottom it will rest with: a
         tipped block is let go there, to settle onto its supports, not pressed corner first into them. The block's
         size is ``size_mm`` (width, height) as perceived, its depth taken to be its height (as the faces step takes
-        it); with no size the whole path is followed. (The tracking errors, mm, and the point where it stopped.)"""
+        it), and it was taken turned ``taken_turn_deg`` about the vertical (as perceived); with no size the whole path
+        is followed. (The tracking errors, mm, and the point where it stopped.)"""
         if not len(path):
             return [], np.asarray(self.owner.sim.arms[side].fingertip_mm(), dtype=float)
         drive = self.owner.sim.arms[side]
         half = np.array([size_mm[0], size_mm[1], size_mm[1]]) / 2 if size_mm is not None else np.zeros(3)
+        turn = np.radians(taken_turn_deg)
+        taken = np.array([[np.cos(turn), -np.sin(turn), 0.0], [np.sin(turn), np.cos(turn), 0.0], [0.0, 0.0, 1.0]])
         corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)]) * half  # x, depth, up
         end, errors = float(path[-1, 1]), list[float]()
         for k in range(len(path)):
-            drop = max(0.0, -float((corners @ drive.hand_motion().T)[:, 2].min()) - float(half[2]))
+            drop = max(0.0, -float((corners @ (drive.hand_motion() @ taken).T)[:, 2].min()) - float(half[2]))
             if k and float(path[k, 1]) < end + drop:
                 return errors, path[k - 1]
             errors += self._track(side, path[k: k + 1], keep[k: k + 1] if keep else None, [yaw])
@@ -297,7 +300,8 @@ class NaoBody:
             self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
             motion = drive.hand_motion()
             reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
-            lowered, stop = self._let_down(side, path[top + 1:], held[top + 1:] if held else None, reached, size_mm)
+            lowered, stop = self._let_down(side, path[top + 1:], held[top + 1:] if held else None, reached, size_mm,
+                                           -turn_vertical_deg)
             errors += lowered
             drive.turning = False
             self._arrive(side, stop, 1.0)
