@@ -308,9 +308,6 @@ def test_a_squaring_carry_lets_a_block_held_tipped_go_where_its_corner_meets_its
     by the wrist's own joint angles and green's perceived size and turn, meets its supports' level, so it settles
     onto them. Without a size (the carry before this rule) it goes down to where green would rest level, and
     presses its corner into red and blue, dragging red round."""
-    from petri_imitation.world.layout import TASKS
-
-    definition = TASKS["three_blocks"]
     lowest: dict[bool, float] = {}
     for sized in (False, True):
         world = _rigid_world(nao_urdf, -22.0, 22.0)
@@ -330,13 +327,13 @@ def test_a_squaring_carry_lets_a_block_held_tipped_go_where_its_corner_meets_its
         x, y, _ = sim.pose_mm("green")
         path = carry_trajectory((x, y), (0.0, 61.0), dt_s=sim.dt_s, random_state=3, clearance_mm=30.0).positions_mm
         sim.observers.append(observe)
-        outcome = world.body.carry(Action("green", definition.goal_scene()["green"], path, turn_vertical_deg=28.0,
-                                          size_mm=(80.0, 40.0) if sized else None))
+        outcome = world.body.carry_along("green", path, turn_vertical_deg=28.0, repeats=0,
+                                         size_mm=(80.0, 40.0) if sized else None)
         sim.observers.remove(observe)
         assert outcome.ok, outcome.cause
         first = world.executions[0]
         assert first["side"] == "right" and first["released_tip_deg"] > 25.0  # let go tipped
-        lowest[sized] = min(low[: len(low) * 3 // 4][len(low) // 2:])  # over the first carry's let-down
+        lowest[sized] = min(low[len(low) // 2:])  # over the let-down
         if sized:
             for block in ("red", "blue"):
                 rotation = sim.rotation(block)

@@ -209,7 +209,8 @@ class NaoBody:
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
     def _let_down(self, side: ArmSide, path: NDArray[np.float64], keep: list[float] | None, yaw: float,
-                  size_mm: tuple[float, float] | None, taken_turn_deg: float) -> tuple[list[float], NDArray[np.float64]]:
+                  size_mm: tuple[float, float] | None,
+                  taken_turn_deg: float) -> tuple[list[float], NDArray[np.float64]]:
         """Follow the let-down of a squaring carry (``path``, from the top to where the block rests level, holding the
         turn ``yaw`` reached, and the in-plane turns ``keep``) until the held block's lowest corner, tipped as the
         wrist holds it at that moment (its own joint angles), meets the level of the bottom it will rest with: a
@@ -242,13 +243,16 @@ class NaoBody:
         vertical that the wrist, by its joint angles, left short by over :data:`SQUARING_SHORT_DEG` is carried on
         in place by up to ``repeats`` more such carries. ``size_mm``: the block's (width, height) as perceived; a
         squaring carry lets a block its wrist holds tipped go where its lowest corner meets its resting level
-        (:meth:`_let_down`)."""
+        (:meth:`_let_down`), and then does not take it again blind (it may have slid: the robot looks first)."""
         outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg,
                                    size_mm=size_mm)
         reached = outcome.detail.get("wrist_turn_vertical_deg")
         short = turn_vertical_deg - (float(reached) if isinstance(reached, int | float) else turn_vertical_deg)
+        above = outcome.detail.get("let_go_above_mm", 0.0)
         if not (outcome.ok and self._turns_vertically() and repeats > 0 and abs(short) > SQUARING_SHORT_DEG):
             return outcome
+        if isinstance(above, int | float) and above > 1.0:  # let go tipped, above its rest: it may have slid, so
+            return outcome  # the robot looks before it takes it again (a block seen turned is squared by another t4)
         end = np.asarray(path, dtype=float)[-1]
         return self.carry_along(block, np.tile(end, (len(path), 1)), turn_vertical_deg=short, repeats=repeats - 1,
                                 size_mm=size_mm)
@@ -305,6 +309,7 @@ class NaoBody:
             errors += lowered
             drive.turning = False
             self._arrive(side, stop, 1.0)
+            detail["let_go_above_mm"] = round(float(stop[1] - path[-1, 1]), 2)
         else:
             errors = self._track(side, path, held)
             self._arrive(side, path[-1], 1.0)
