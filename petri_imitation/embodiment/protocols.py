@@ -127,8 +127,7 @@ class Action:
     symbolic world); ``kind``: see :data:`ActionKind`; ``transition``: the net transition;
     ``turn_deg``: how far the hand turns the carried block over the path (counter-clockwise,
     degrees; a learned correction that sets a tilted block right); ``turn_vertical_deg``: how far it turns it
-    about the vertical (the sign of :attr:`BlockView.turn_deg`; a block seen turned set square, 3D world only);
-    ``size_mm``: the block's (width, height) as perceived (:attr:`BlockView.size_mm`), None when not seen.
+    about the vertical (the sign of :attr:`BlockView.turn_deg`; a block seen turned set square, 3D world only).
     """
 
     block: str
@@ -138,7 +137,6 @@ class Action:
     transition: str = ""
     turn_deg: float = 0.0
     turn_vertical_deg: float = 0.0
-    size_mm: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

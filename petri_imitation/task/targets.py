@@ -228,8 +228,7 @@ def plan_actions(task: TaskNet, transition: str, percept: Percept, *, dt_s: floa
         turned = view.turn_deg is not None and view.state is not None and not view.state.aligned
         square = -float(view.turn_deg or 0.0) if state.aligned and turned else 0.0  # set a turned block square
         actions.append(Action(block, state, _carry_path(model, percept, block, goal, dt_s), "carry", transition,
-                              turn_deg=righting_turn_deg(model, view.tilt_deg), turn_vertical_deg=square,
-                              size_mm=view.size_mm))
+                              turn_deg=righting_turn_deg(model, view.tilt_deg), turn_vertical_deg=square))
     return actions
 
 

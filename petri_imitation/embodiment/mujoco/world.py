@@ -142,7 +142,7 @@ class NaoBody:
         else:
             path = _shifted(np.asarray(action.path_mm, dtype=float), owner.offsets_mm.get(k, 0.0))
             outcome = self.carry_along(action.block, path, turn_deg=action.turn_deg,
-                                       turn_vertical_deg=action.turn_vertical_deg, size_mm=action.size_mm)
+                                       turn_vertical_deg=action.turn_vertical_deg)
         if k in owner.arrangements:
             owner.arrange(owner.arrangements[k])
         owner.sim.settle(owner.settle_s)
@@ -208,57 +208,24 @@ class NaoBody:
             sim.step()
         return float(np.hypot(*(drive.fingertip_mm() - point)))
 
-    def _let_down(self, side: ArmSide, path: NDArray[np.float64], keep: list[float] | None, yaw: float,
-                  size_mm: tuple[float, float] | None,
-                  taken_turn_deg: float) -> tuple[list[float], NDArray[np.float64]]:
-        """Follow the let-down of a squaring carry (``path``, from the top to where the block rests level, holding the
-        turn ``yaw`` reached, and the in-plane turns ``keep``) until the held block's lowest corner, tipped as the
-        wrist holds it at that moment (its own joint angles), meets the level of the bottom it will rest with: a
-        tipped block is let go there, to settle onto its supports, not pressed corner first into them. The block's
-        size is ``size_mm`` (width, height) as perceived, its depth taken to be its height (as the faces step takes
-        it), and it was taken turned ``taken_turn_deg`` about the vertical (as perceived); with no size the whole path
-        is followed. (The tracking errors, mm, and the point where it stopped.)"""
-        if not len(path):
-            return [], np.asarray(self.owner.sim.arms[side].fingertip_mm(), dtype=float)
-        drive = self.owner.sim.arms[side]
-        half = np.array([size_mm[0], size_mm[1], size_mm[1]]) / 2 if size_mm is not None else np.zeros(3)
-        turn = np.radians(taken_turn_deg)
-        taken = np.array([[np.cos(turn), -np.sin(turn), 0.0], [np.sin(turn), np.cos(turn), 0.0], [0.0, 0.0, 1.0]])
-        corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)]) * half  # x, depth, up
-        end, errors = float(path[-1, 1]), list[float]()
-        for k in range(len(path)):
-            drop = max(0.0, -float((corners @ (drive.hand_motion() @ taken).T)[:, 2].min()) - float(half[2]))
-            if k and float(path[k, 1]) < end + drop:
-                return errors, path[k - 1]
-            errors += self._track(side, path[k: k + 1], keep[k: k + 1] if keep else None, [yaw])
-        return errors, path[-1]
-
     def carry_along(self, block: str, path: NDArray[np.float64], *, turn_deg: float = 0.0,
-                    turn_vertical_deg: float = 0.0, repeats: int = SQUARING_REPEATS,
-                    size_mm: tuple[float, float] | None = None) -> Outcome:
+                    turn_vertical_deg: float = 0.0, repeats: int = SQUARING_REPEATS) -> Outcome:
         """Reach the path's start, grasp whatever block is there, follow the path holding the hand's
         orientation (turned by ``turn_deg`` in the camera's plane as the block rises,
         :func:`~petri_imitation.world.hand_motion.turn_shares`, and, with a rigid grip and the held wrist, by
         ``turn_vertical_deg`` about the vertical) as far as the wrist allows, release, withdraw. A turn about the
         vertical that the wrist, by its joint angles, left short by over :data:`SQUARING_SHORT_DEG` is carried on
-        in place by up to ``repeats`` more such carries. ``size_mm``: the block's (width, height) as perceived; a
-        squaring carry lets a block its wrist holds tipped go where its lowest corner meets its resting level
-        (:meth:`_let_down`), and then does not take it again blind (it may have slid: the robot looks first)."""
-        outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg,
-                                   size_mm=size_mm)
+        in place by up to ``repeats`` more such carries."""
+        outcome = self._carry_once(block, path, turn_deg=turn_deg, turn_vertical_deg=turn_vertical_deg)
         reached = outcome.detail.get("wrist_turn_vertical_deg")
         short = turn_vertical_deg - (float(reached) if isinstance(reached, int | float) else turn_vertical_deg)
-        above = outcome.detail.get("let_go_above_mm", 0.0)
         if not (outcome.ok and self._turns_vertically() and repeats > 0 and abs(short) > SQUARING_SHORT_DEG):
             return outcome
-        if isinstance(above, int | float) and above > 1.0:  # let go tipped, above its rest: it may have slid, so
-            return outcome  # the robot looks before it takes it again (a block seen turned is squared by another t4)
         end = np.asarray(path, dtype=float)[-1]
-        return self.carry_along(block, np.tile(end, (len(path), 1)), turn_vertical_deg=short, repeats=repeats - 1,
-                                size_mm=size_mm)
+        return self.carry_along(block, np.tile(end, (len(path), 1)), turn_vertical_deg=short, repeats=repeats - 1)
 
     def _carry_once(self, block: str, path: NDArray[np.float64], *, turn_deg: float,
-                    turn_vertical_deg: float, size_mm: tuple[float, float] | None = None) -> Outcome:
+                    turn_vertical_deg: float) -> Outcome:
         """One carry of :meth:`carry_along` (no repeat)."""
         sim = self.owner.sim
         if block not in sim.block_names:
@@ -304,12 +271,10 @@ class NaoBody:
             self._arrive(side, path[top], 2.0, turning=True)  # the turn finished in the air, as far as it goes
             motion = drive.hand_motion()
             reached = float(np.arctan2(motion[1, 0], motion[0, 0]))  # kept (not fought for) on the way down
-            lowered, stop = self._let_down(side, path[top + 1:], held[top + 1:] if held else None, reached, size_mm,
-                                           -turn_vertical_deg)
-            errors += lowered
+            errors += self._track(side, path[top + 1:], held[top + 1:] if held else None,
+                                  [reached] * (len(path) - top - 1))
             drive.turning = False
-            self._arrive(side, stop, 1.0)
-            detail["let_go_above_mm"] = round(float(stop[1] - path[-1, 1]), 2)
+            self._arrive(side, path[-1], 1.0)
         else:
             errors = self._track(side, path, held)
             self._arrive(side, path[-1], 1.0)
