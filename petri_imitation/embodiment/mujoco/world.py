@@ -45,7 +45,7 @@ from ...world.layout import BLOCKS, LOCATION_X_MM, BlockSpec
 from ...world.staging import staged_world
 from ..person_side import PersonSide
 from ..physical import _shifted
-from ..protocols import Action, Frame, Outcome
+from ..protocols import Action, Frame, Outcome, Percept, Perception
 from .arm import in_plane_rad
 from .camera import MujocoCamera
 from .film import Recorder
@@ -54,7 +54,7 @@ from .physics import MujocoSim
 from .scene import SceneSpec, default_urdf
 from .truth import true_scene_3d
 
-__all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world"]
+__all__ = ["MujocoSensor", "MujocoWorld", "NaoBody", "mujoco_world", "watch"]
 
 #: How high a block is lifted before a turn about the vertical begins, mm.
 CLEAR_MM = 10.0
@@ -79,6 +79,19 @@ class MujocoSensor:
     def frame(self) -> Frame:
         shot = self.camera.render()
         return Frame(shot.index, shot.time_s, image=shot.image)
+
+
+def watch(world: MujocoWorld, perception: Perception, frames: int) -> list[Percept]:
+    """What ``perception`` perceives (from a fresh start) in ``frames`` camera frames of ``world``, one a frame
+    period apart while the world runs on: its percepts, in order."""
+    reset = getattr(perception, "reset", None)
+    if callable(reset):
+        reset()
+    percepts = []
+    for _ in range(frames):
+        world.wait(1.0 / world.camera.fps)
+        percepts.append(perception.perceive(world.sensor.frame()))
+    return percepts
 
 
 def _clear_shares(path: NDArray[np.float64], clear_mm: float = CLEAR_MM) -> NDArray[np.float64]:
