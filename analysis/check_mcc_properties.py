@@ -118,7 +118,7 @@ def report_line(r: dict[str, Any]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--nets", nargs="*", help="net folder names (default: all)")
-    parser.add_argument("--max-states", type=int, default=3_000_000)
+    parser.add_argument("--max-states", type=int, default=4_000_000)  # Peterson-PT-3 has 3,407,946 markings
     parser.add_argument("--deadlock", default="mcc", choices=("mcc", "stutter", "maximal"))
     parser.add_argument("--categories", nargs="*", default=list(CATEGORIES))
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
