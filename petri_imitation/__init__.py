@@ -6,10 +6,28 @@ The layers, bottom up: :mod:`petri_imitation.petrinet` (the engine),
 """
 
 import sys
+from typing import TYPE_CHECKING, Any
 
-from .petrinet import Marking, NotEnabledError, PetriNet, PetriNetError, union
+if TYPE_CHECKING:
+    from .petrinet import Marking, NotEnabledError, PetriNet, PetriNetError, union
 
 __version__ = "0.1.0"
+
+#: The engine's names offered here, imported on first use: ``import petri_imitation`` loads no numpy, so
+#: that the command line (:mod:`petri_imitation.cli`) can choose its BLAS threads before numpy loads.
+_ENGINE_NAMES = frozenset({"Marking", "NotEnabledError", "PetriNet", "PetriNetError", "union"})
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ENGINE_NAMES:
+        from . import petrinet
+
+        return getattr(petrinet, name)
+    raise AttributeError(f"module 'petri_imitation' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_ENGINE_NAMES})
 
 
 def _install_notebook_display() -> None:

@@ -53,7 +53,7 @@ def lp_place_bounds(net: PetriNet, start: np.ndarray, max_places: int = 400) -> 
     if n_p == 0 or net.n_transitions == 0 or n_p > max_places:
         return [None] * n_p
     try:
-        from scipy.optimize import linprog
+        from .lp import linprog
     except ImportError:  # pragma: no cover - scipy is a dependency
         return [None] * n_p
     from .invariants import certified_lp_bound
@@ -272,8 +272,9 @@ class _CertificateCover:
     @native_stdout_to_stderr()  # HiGHS prints to C stdout: keep it out of the data
     def _solve(self, batch: list[int]) -> None:
         """The LPs of ``batch``'s places, as one block-diagonal LP; each alone when one has no optimum."""
-        from scipy.optimize import linprog
         from scipy.sparse import block_diag, csc_matrix
+
+        from .lp import linprog
 
         k = len(batch)
         self.n_lps += k

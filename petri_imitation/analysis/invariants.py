@@ -747,7 +747,7 @@ def is_conservative(net: PetriNet) -> ConservativeResult:
     >>> r.conservative, r.weights
     (True, {'p1': 1, 'p2': 1, 'p3': 1, 'p4': 1, 'p5': 2})
     """
-    from scipy.optimize import linprog
+    from .lp import linprog
 
     c = _sparse_incidence(net)
     n_p = net.n_places
@@ -818,7 +818,7 @@ def structurally_bounded(net: PetriNet, *, max_seconds: float | None = None) -> 
     >>> r.bounded, r.increasing
     (False, {'src': 1})
     """
-    from scipy.optimize import linprog
+    from .lp import linprog
 
     n_p, n_t = net.n_places, net.n_transitions
     if n_p == 0:
@@ -850,9 +850,10 @@ def _increasing_vector(net: PetriNet, c: Any, opts: Any) -> dict[str, int] | Non
     ``c`` is the sparse incidence matrix (T x P, int64) of :func:`_sparse_incidence`. Called from
     :func:`structurally_bounded` only, whose guard keeps the solver's prints off standard output.
     """
-    from scipy.optimize import linprog
     from scipy.sparse import csr_matrix
     from scipy.sparse import vstack as sparse_vstack
+
+    from .lp import linprog
 
     n_p, n_t = net.n_places, net.n_transitions
     # alternative: x >= 0, C^T x >= 0, sum(C^T x) >= 1
@@ -892,7 +893,7 @@ def place_bounds_lp(net: PetriNet, marking: MarkingLike | None = None) -> dict[s
     >>> place_bounds_lp(thesis_example_net())
     {'p1': 1, 'p2': 1, 'p3': 1, 'p4': 1, 'p5': 1}
     """
-    from scipy.optimize import linprog
+    from .lp import linprog
 
     m0_int = net.marking(marking).tokens
     m0 = np.array(m0_int, dtype=float)

@@ -164,7 +164,9 @@ class StateEquationModel:
     ) -> tuple[str, float | None, np.ndarray | None]:
         """``(status, objective, x)`` of one branch: "optimal", "infeasible" (certified),
         "unproved" or "time_limit"."""
-        from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+        from scipy.optimize import Bounds, LinearConstraint
+
+        from .lp import linprog, milp
 
         n_t = self.net.n_transitions
         exact = self._system(m0, ub, lb)
@@ -273,7 +275,7 @@ def farkas_certificate(
     >>> farkas_certificate(a, np.array([2, -1], dtype=object)) is None  # 1 <= x <= 2 is not empty
     True
     """
-    from scipy.optimize import linprog
+    from .lp import linprog
 
     a = a_ub if a_eq is None else np.vstack([a_ub, a_eq])
     b = b_ub if b_eq is None else np.concatenate([b_ub, b_eq])

@@ -118,7 +118,7 @@ def _implied(rows: list[np.ndarray], c_old: np.ndarray) -> np.ndarray:
 
 def _lowest(a: np.ndarray, c_old: np.ndarray) -> tuple[float, np.ndarray] | None:
     """min ``a.y`` over the old semiflows with the sum of ``y`` at 1 (None: the cone is only 0)."""
-    from scipy.optimize import linprog
+    from ..analysis.lp import linprog
 
     n = c_old.shape[1]
     a_eq = np.vstack([c_old.astype(float), np.ones((1, n))]) if c_old.size else np.ones((1, n))

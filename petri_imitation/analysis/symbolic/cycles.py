@@ -27,8 +27,9 @@ _COVERS = 1e-6
 
 def cycle_transitions(net: PetriNet) -> frozenset[int]:
     """Indices of the transitions in the support of some T-semiflow (a superset of those on cycles)."""
-    from scipy.optimize import linprog
     from scipy.sparse import coo_matrix
+
+    from ..lp import linprog
 
     n = net.n_transitions
     rows: list[int] = []
