@@ -312,9 +312,6 @@ class Until(_Infix):
     _strength: ClassVar[int] = 60
 
 
-_CTL_NAMES = {Next: "X", Finally: "F", Globally: "G"}
-
-
 @dataclass(frozen=True, slots=True)
 class _Quantifier(Formula):
     """A path quantifier over the path formula ``path``.
@@ -369,7 +366,7 @@ def _quantified(q: str, path: Formula, ltl: bool = False) -> str:
     if ltl:
         return f"{q} ({path})" if isinstance(path, (Next, Finally, Globally, Until)) else f"{q} {_wrap(path, 70)}"
     if isinstance(path, (Next, Finally, Globally)) and is_state_formula(path.operand):
-        return f"{q}{_CTL_NAMES[type(path)]} {_wrap(path.operand, 70)}"
+        return f"{q}{path._word} {_wrap(path.operand, 70)}"
     if isinstance(path, Until) and is_state_formula(path.left) and is_state_formula(path.right):
         return f"{q}[{path.left} U {path.right}]"
     return f"{q} {_wrap(path, 70)}"

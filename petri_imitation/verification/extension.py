@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import ReachabilityGraph, Semiflow, is_bounded, is_safe, reachability_graph
+from ..analysis import ReachabilityGraph, Semiflow, is_bounded, is_safe, place_bounds, reachability_graph
 from ..petrinet.errors import PetriNetError
 from ..petrinet.marking import Marking
 from ..petrinet.net import PetriNet
@@ -153,19 +153,18 @@ def _check_bounded(new: PetriNet, limit: int) -> Check | None:
                  getattr(b.witness, "sequence", None), None if run is None else list(run))
 
 
-def _unsafe_places(net: PetriNet, graph: ReachabilityGraph | None, limit: int) -> tuple[bool | None, tuple[str, ...],
-                                                                                       str | None]:
+def _unsafe_places(net: PetriNet, graph: ReachabilityGraph, limit: int) -> tuple[bool | None, tuple[str, ...],
+                                                                                str | None]:
     """(safe, places above 1, why undecided) of a bounded net: read off its complete reachability graph
     (its place bounds are exact), else by the coverability graph within ``limit`` states."""
-    if graph is not None and graph.complete:
-        tops = graph.markings.max(axis=0, initial=0) if graph.n_states else np.zeros(net.n_places, dtype=int)
-        unsafe = tuple(p for p, top in zip(net.place_ids, tops.tolist(), strict=True) if top > 1)
-        return not unsafe, unsafe, None
+    if graph.complete:
+        bounds = place_bounds(graph)
+        return bounds.safe, tuple(p for p, top in bounds.bounds.items() if top > 1), None
     s = is_safe(net, max_states=limit)
     return s.safe, tuple(s.unsafe_places), s.stop_reason
 
 
-def _check_safe(old: PetriNet, new: PetriNet, old_g: ReachabilityGraph | None, new_g: ReachabilityGraph | None,
+def _check_safe(old: PetriNet, new: PetriNet, old_g: ReachabilityGraph, new_g: ReachabilityGraph,
                 limit: int) -> Check:
     """``bounded_safe`` of a bounded new net: safe wherever the old net was safe."""
     old_safe, _, _ = _unsafe_places(old, old_g, limit)
